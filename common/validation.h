@@ -8,6 +8,9 @@
 /// Values are printed with an SI prefix where the unit is a simple one (`20 nm`, `6.5e-20 J`, `13 kHz`).
 /// Validation runs once, at load/construction; per-tick code never calls it.
 
+#include <cstdint>
+#include <cstring>
+#include <span>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -30,6 +33,20 @@ std::string FormatValidationMessage(std::string_view struct_name, std::string_vi
 
 [[noreturn]] void ThrowValidationError(std::string_view struct_name, std::string_view field, double value,
                                        std::string_view unit, std::string_view rule);
+
+/// True when every value is finite. Tests the exponent bits with an OR reduction, which vectorises: a scan of
+/// the channels of a force curve costs a fraction of reading it (the caller locates the bad value only on failure).
+inline bool AllFinite(std::span<const double> values) {
+  // exponent + 1 reaches 0x800 (bit 11) only for an all-ones exponent (inf, NaN); shifts, adds and ORs of 64-bit
+  // lanes are baseline SSE2, a 64-bit compare is not.
+  std::uint64_t non_finite = 0;
+  for (const double v : values) {
+    std::uint64_t bits = 0;
+    std::memcpy(&bits, &v, sizeof bits);
+    non_finite |= (((bits >> 52) & 0x7FFU) + 1U) >> 11;
+  }
+  return non_finite == 0;
+}
 
 /// Checks fields of one struct. Each check throws `ValidationError` on the first failure.
 /// Non-finite values fail every check with the rule "finite".

@@ -4,6 +4,8 @@
 #include <limits>
 #include <string>
 
+#include "common/validation.h"
+
 namespace nanoteleop::identification {
 
 void ThrowAfmDataError(std::string_view source, std::string_view message) {
@@ -98,10 +100,7 @@ void AfmCurve::ValidateOrThrow(std::size_t min_points) const {
                                       std::to_string(values.size()) + " points but 'force' has " +
                                       std::to_string(n) + "; all channels must have the same length");
       }
-      // Branch-free scan first (vectorises); locate the offending sample only on failure.
-      bool all_finite = true;
-      for (const double v : values) all_finite &= std::abs(v) <= std::numeric_limits<double>::max();
-      if (all_finite) continue;
+      if (common::AllFinite(values)) continue;
       for (std::size_t i = 0; i < n; ++i) {
         if (!std::isfinite(values[i])) {
           ThrowAfmDataError(source, where + ": channel '" + std::string(AfmChannelName(channel)) +

@@ -39,6 +39,22 @@ T LoadValue(const unsigned char* data, ByteOrder order) noexcept {
   return std::bit_cast<T>(LoadUnsigned<UInt>(data, order));
 }
 
+/// `count` values of type T stored back to back at `data` in `order`, converted to double into `out`. No bounds
+/// check (callers check). In the machine's own byte order this is a plain vectorisable copy-and-convert.
+template <typename T>
+void LoadValuesAsDouble(const unsigned char* data, std::size_t count, ByteOrder order, double* out) noexcept {
+  const bool native = (order == ByteOrder::kLittle) == (std::endian::native == std::endian::little);
+  if (native) {
+    for (std::size_t i = 0; i < count; ++i) {
+      T value;
+      std::memcpy(&value, data + i * sizeof(T), sizeof(T));
+      out[i] = static_cast<double>(value);
+    }
+    return;
+  }
+  for (std::size_t i = 0; i < count; ++i) out[i] = static_cast<double>(LoadValue<T>(data + i * sizeof(T), order));
+}
+
 /// A read cursor over a byte buffer that refuses to read past its end.
 class ByteReader {
  public:

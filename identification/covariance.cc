@@ -10,17 +10,33 @@
 namespace nanoteleop::identification {
 
 Eigen::MatrixXd EvaluateDenseJacobian(ceres::Problem* problem, const std::vector<double*>& blocks, bool apply_loss) {
-  ceres::Problem::EvaluateOptions options;
-  options.parameter_blocks = blocks;
-  options.apply_loss_function = apply_loss;
-  ceres::CRSMatrix crs;
-  // A failed evaluation (a cost function returning false at these values) leaves no Jacobian: return 0 × p.
-  if (!problem->Evaluate(options, nullptr, nullptr, nullptr, &crs)) {
-    return Eigen::MatrixXd(0, static_cast<Eigen::Index>(blocks.size()));
-  }
-  Eigen::MatrixXd dense = Eigen::MatrixXd::Zero(crs.num_rows, crs.num_cols);
-  for (int row = 0; row < crs.num_rows; ++row) {
-    for (int k = crs.rows[row]; k < crs.rows[row + 1]; ++k) dense(row, crs.cols[k]) = crs.values[k];
+  const auto p = static_cast<Eigen::Index>(blocks.size());
+  // Residual block by residual block straight into the dense columns (every block here has size 1, so a block's
+  // row-major m × 1 Jacobian is a contiguous column segment), in the order Problem::Evaluate uses. Going through
+  // Problem::Evaluate's CRSMatrix instead costs a sparse copy of J as large as the solve's own evaluations.
+  std::vector<ceres::ResidualBlockId> residual_blocks;
+  problem->GetResidualBlocks(&residual_blocks);
+  Eigen::MatrixXd dense = Eigen::MatrixXd::Zero(problem->NumResiduals(), p);
+  std::vector<double*> parameter_blocks;
+  std::vector<double*> jacobians;
+  std::vector<double> residuals;
+  Eigen::Index row = 0;
+  for (const ceres::ResidualBlockId id : residual_blocks) {
+    problem->GetParameterBlocksForResidualBlock(id, &parameter_blocks);
+    const int rows = problem->GetCostFunctionForResidualBlock(id)->num_residuals();
+    jacobians.assign(parameter_blocks.size(), nullptr);
+    for (size_t k = 0; k < parameter_blocks.size(); ++k) {
+      for (Eigen::Index column = 0; column < p; ++column) {
+        if (blocks[static_cast<size_t>(column)] == parameter_blocks[k]) jacobians[k] = dense.col(column).data() + row;
+      }
+    }
+    residuals.resize(static_cast<size_t>(rows));
+    double cost = 0.0;
+    // A failed evaluation (a cost function returning false at these values) leaves no Jacobian: return 0 × p.
+    if (!problem->EvaluateResidualBlock(id, apply_loss, &cost, residuals.data(), jacobians.data())) {
+      return Eigen::MatrixXd(0, p);
+    }
+    row += rows;
   }
   return dense;
 }

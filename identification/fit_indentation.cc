@@ -21,6 +21,10 @@ using internal::ScaledParameter;
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr int kPointsPerBlock = 256;
+/// Margin before the initial contact point, in indentation depths, beyond which LumpedElasticCost lumps the points.
+/// Any margin gives the same fit (a contact point found below it repeats the fit unlumped); 0.25 keeps the
+/// repeats rare (the linearised initial guess is within a few % of the depth) and the rows few.
+constexpr double kLumpMarginDepths = 0.25;
 
 void CheckCurve(std::span<const double> x, std::span<const double> force, int min_points,
                 std::string_view struct_name, std::string_view x_name) {
@@ -29,6 +33,7 @@ void CheckCurve(std::span<const double> x, std::span<const double> force, int mi
                 "equal to " + std::string(x_name) + ".size (" + std::to_string(x.size()) + ")");
   check.Require(static_cast<int>(x.size()) >= min_points, "points", static_cast<double>(x.size()), "",
                 ">= " + std::to_string(min_points) + " (too few points)");
+  if (common::AllFinite(x) && common::AllFinite(force)) return;
   for (size_t i = 0; i < x.size(); ++i) {
     if (!std::isfinite(x[i])) check.Finite(std::string(x_name) + "[" + std::to_string(i) + "]", x[i], "m");
     if (!std::isfinite(force[i])) check.Finite("force_N[" + std::to_string(i) + "]", force[i], "N");
@@ -170,6 +175,170 @@ struct MaugisCost {
   }
 };
 
+// ----- elastic laws without a robust loss: analytic Jacobian, lumped far baseline -------------------------------
+
+/// F = E*·φ(δ) for the elastic laws (linear in E*, φ(δ <= 0) = 0): φ and dφ/dδ at δ > 0. The power laws are
+/// φ = K·δ^n with K the model's own law (models_indentation.h) at E* = 1, δ = 1 m, so dφ/dδ = n·φ/δ; the exact
+/// sphere goes through its law with a one-dimensional Jet.
+struct ElasticShape {
+  enum class Kind { kThreeHalves, kSquare, kSneddonSphere };
+  Kind kind = Kind::kThreeHalves;
+  double coefficient = 0.0;  ///< K (power laws), SI
+  double tip_radius = 0.0;   ///< R (sphere), m
+
+  ElasticShape(IndentationModel model, const IndenterGeometry& geometry)
+      : kind(model == IndentationModel::kSneddonSphere ? Kind::kSneddonSphere
+             : IsConical(model)                         ? Kind::kSquare
+                                                        : Kind::kThreeHalves),
+        coefficient(CalcIndentationForce(model, geometry, 1.0, 0.0, 1.0)),
+        tip_radius(geometry.tip_radius) {}
+
+  void Evaluate(double delta, double* phi, double* dphi_ddelta) const {
+    switch (kind) {
+      case Kind::kThreeHalves: {
+        const double root = std::sqrt(delta);
+        *phi = coefficient * delta * root;
+        *dphi_ddelta = 1.5 * coefficient * root;
+        return;
+      }
+      case Kind::kSquare:
+        *phi = coefficient * delta * delta;
+        *dphi_ddelta = 2.0 * coefficient * delta;
+        return;
+      case Kind::kSneddonSphere: {
+        const ceres::Jet<double, 1> f =
+            CalcSneddonSphereForce(ceres::Jet<double, 1>(1.0), tip_radius, ceres::Jet<double, 1>(delta, 0));
+        *phi = f.a;
+        *dphi_ddelta = f.v[0];
+        return;
+      }
+    }
+  }
+};
+
+/// One residual block for an elastic fit without a robust loss. The m points with indentation ι_i <= ι_lump
+/// (far before contact) enter as two residuals
+///   r_a = √m·(b − F̄)/u,   r_s = √(Σ (F_i − F̄)²)/u       (F̄ their mean force)
+/// instead of m residuals (b − F_i)/u. While the contact point c stays at or above max ι_i of those points they
+/// are all out of contact, their Jacobian rows are identical (only ∂/∂θ_b = b_s/u), and the pair has the same cost,
+/// gradient and JᵀJ as the m residuals — so Levenberg–Marquardt takes the same steps and the covariance is the
+/// same, for a fraction of the rows. An evaluation at c below that sets `lump_violated`; the caller then solves
+/// again without lumping. The other points get their residual (b + E*·φ(ι − c) − F)/u with analytic derivatives
+/// ∂/∂θ_E = f_ν·φ·e_s/u, ∂/∂θ_c = −E*·φ'·c_s/u, ∂/∂θ_b = b_s/u (E* = f_ν·E).
+class LumpedElasticCost final : public ceres::CostFunction {
+ public:
+  LumpedElasticCost(const IndentationData& data, std::span<const double> indentation, std::span<const double> force,
+                    double lump_limit, bool* lump_violated)
+      : data_(data), shape_(data.model, data.geometry), lump_violated_(lump_violated) {
+    double sum = 0.0;
+    int lumped = 0;
+    lump_max_indentation_ = -kInf;
+    for (size_t i = 0; i < indentation.size(); ++i) {
+      if (indentation[i] <= lump_limit) {
+        sum += force[i];
+        ++lumped;
+        lump_max_indentation_ = std::max(lump_max_indentation_, indentation[i]);
+      } else {
+        indentation_.push_back(indentation[i]);
+        force_.push_back(force[i]);
+      }
+    }
+    lumped_ = lumped;
+    if (lumped > 0) {
+      lump_mean_ = sum / lumped;
+      double spread = 0.0;
+      for (size_t i = 0; i < indentation.size(); ++i) {
+        if (indentation[i] <= lump_limit) spread += (force[i] - lump_mean_) * (force[i] - lump_mean_);
+      }
+      lump_spread_ = std::sqrt(spread);
+    }
+    set_num_residuals(static_cast<int>(indentation_.size()) + 2);
+    mutable_parameter_block_sizes()->assign(3, 1);
+  }
+
+  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
+    const IndentationData& d = data_;
+    const double modulus = d.e_center + d.e_scale * parameters[0][0];
+    if (!(modulus > 0.0)) return false;
+    const double contact = d.c_center + d.c_scale * parameters[1][0];
+    const double base = d.b_center + d.b_scale * parameters[2][0];
+    if (lumped_ > 0 && contact < lump_max_indentation_) *lump_violated_ = true;
+    const double reduced = d.modulus_factor * modulus;
+    const double u = d.inv_unit;
+    double* je = jacobians != nullptr ? jacobians[0] : nullptr;
+    double* jc = jacobians != nullptr ? jacobians[1] : nullptr;
+    double* jb = jacobians != nullptr ? jacobians[2] : nullptr;
+    const double sqrt_lumped = std::sqrt(static_cast<double>(lumped_));
+    residuals[0] = sqrt_lumped * (base - lump_mean_) * u;
+    residuals[1] = lump_spread_ * u;
+    if (je != nullptr) je[0] = je[1] = 0.0;
+    if (jc != nullptr) jc[0] = jc[1] = 0.0;
+    if (jb != nullptr) {
+      jb[0] = sqrt_lumped * d.b_scale * u;
+      jb[1] = 0.0;
+    }
+    switch (shape_.kind) {
+      case ElasticShape::Kind::kThreeHalves:
+        EvaluatePoints<ElasticShape::Kind::kThreeHalves>(contact, base, reduced, residuals, je, jc, jb);
+        break;
+      case ElasticShape::Kind::kSquare:
+        EvaluatePoints<ElasticShape::Kind::kSquare>(contact, base, reduced, residuals, je, jc, jb);
+        break;
+      case ElasticShape::Kind::kSneddonSphere:
+        EvaluatePoints<ElasticShape::Kind::kSneddonSphere>(contact, base, reduced, residuals, je, jc, jb);
+        break;
+    }
+    return true;
+  }
+
+ private:
+  // One loop per law so the compiler sees the law inline.
+  template <ElasticShape::Kind kKind>
+  void EvaluatePoints(double contact, double base, double reduced, double* residuals, double* je, double* jc,
+                      double* jb) const {
+    const IndentationData& d = data_;
+    const double u = d.inv_unit;
+    const int n = static_cast<int>(indentation_.size());
+    ElasticShape shape = shape_;
+    shape.kind = kKind;
+    for (int i = 0; i < n; ++i) {
+      const double delta = indentation_[i] - contact;
+      double phi = 0.0;
+      double dphi = 0.0;
+      if (delta > 0.0) shape.Evaluate(delta, &phi, &dphi);
+      residuals[i + 2] = (base + reduced * phi - force_[i]) * u;
+      if (je != nullptr) je[i + 2] = d.modulus_factor * phi * d.e_scale * u;
+      if (jc != nullptr) jc[i + 2] = -reduced * dphi * d.c_scale * u;
+      if (jb != nullptr) jb[i + 2] = d.b_scale * u;
+    }
+  }
+
+  IndentationData data_;
+  ElasticShape shape_;
+  bool* lump_violated_;
+  std::vector<double> indentation_;
+  std::vector<double> force_;
+  int lumped_ = 0;
+  double lump_mean_ = 0.0;
+  double lump_spread_ = 0.0;
+  double lump_max_indentation_ = -kInf;
+};
+
+/// Residuals (b + E*·φ(ι − c) − F)/u of every point in input order, at the parameters' current values.
+std::vector<double> ElasticPointResiduals(const IndentationData& d, const ElasticShape& shape, double modulus,
+                                          double contact, double base) {
+  std::vector<double> residuals(static_cast<size_t>(d.count));
+  const double reduced = d.modulus_factor * modulus;
+  for (int i = 0; i < d.count; ++i) {
+    const double delta = d.indentation[i] - contact;
+    double phi = 0.0;
+    double dphi = 0.0;
+    if (delta > 0.0) shape.Evaluate(delta, &phi, &dphi);
+    residuals[static_cast<size_t>(i)] = (base + reduced * phi - d.force[i]) * d.inv_unit;
+  }
+  return residuals;
+}
+
 double ForceExponent(IndentationModel model) { return IsConical(model) ? 2.0 : 1.5; }
 
 /// κ → E: F = κ·δ^n with κ = (4/3)E*√R (spherical) or coefficient·tan α·E* (conical).
@@ -190,6 +359,13 @@ double ModulusFromCoefficient(const IndentationFitOptions& o, double kappa) {
       break;
   }
   return reduced * (1.0 - o.poisson_ratio * o.poisson_ratio);
+}
+
+void AddReducedModulus(double poisson_ratio, FitResult* result) {
+  const FittedParameter& e = result->parameters[0];
+  const double factor = 1.0 / (1.0 - poisson_ratio * poisson_ratio);
+  result->derived.push_back(
+      FittedParameter{"reduced_modulus", e.value * factor, e.stderr_ * factor, "Pa", e.fixed, 0.0, kInf});
 }
 
 }  // namespace
@@ -287,6 +463,9 @@ FitResult FitIndentation(std::span<const double> indentation_m, std::span<const 
                                                : modulus0,
                                            0.0, kInf, false, "indentation_fit"));
   params.back().lower = std::max(params.back().lower, 1e-9 * params.back().scale);
+  // Every indentation cost rejects E <= 0 (Ceres then shortens the step), so the model's bound E > 0 need not be a
+  // solver bound: an unconstrained problem spares Ceres a projected line search at every step.
+  params.back().solver_enforces_lower = options.youngs_modulus.lower > 0.0;
   params.push_back(internal::MakeParameter("contact_point", "m", options.contact_point, contact0,
                                            std::max(deepest, 1e-12), -kInf, kInf, true, "indentation_fit"));
   params.push_back(internal::MakeParameter("baseline", "N", options.baseline, baseline0,
@@ -333,8 +512,30 @@ FitResult FitIndentation(std::span<const double> indentation_m, std::span<const 
   }
   data.inv_unit = 1.0 / unit;
 
-  ceres::Problem problem;
   ceres::LossFunction* loss = internal::MakeLoss(options.loss, unit);
+  if (loss == nullptr && !adhesive) {
+    // Points more than kLumpMarginDepths indentation depths before the initial contact point are lumped
+    // (LumpedElasticCost);
+    // should the solver visit a contact point below them, the fit is repeated with every point individual.
+    const ElasticShape shape(model, options.geometry);
+    const std::vector<ScaledParameter> initial = params;
+    const double first_limit =
+        options.lump_far_baseline ? contact0 - kLumpMarginDepths * std::max(deepest, 0.0) : -kInf;
+    for (const double lump_limit : {first_limit, -kInf}) {
+      params = initial;
+      bool lump_violated = false;
+      ceres::Problem problem;
+      problem.AddResidualBlock(new LumpedElasticCost(data, indentation_m, force_N, lump_limit, &lump_violated),
+                               nullptr, &params[0].theta, &params[1].theta, &params[2].theta);
+      FitResult result = internal::SolveAndSummarize(
+          &problem, params, options.solver, unit, noise_known, std::string(ToString(model)),
+          [&] { return ElasticPointResiduals(data, shape, params[0].Value(), params[1].Value(), params[2].Value()); });
+      if (lump_violated && std::isfinite(lump_limit)) continue;
+      AddReducedModulus(options.poisson_ratio, &result);
+      return result;
+    }
+  }
+  ceres::Problem problem;
   // Blocks of kPointsPerBlock points without a robust loss (few, cache-sized blocks: Ceres then needs no large
   // per-evaluation scratch allocations); one block per point with it (the loss acts per residual block).
   const int block_points = loss == nullptr ? kPointsPerBlock : 1;
@@ -360,10 +561,7 @@ FitResult FitIndentation(std::span<const double> indentation_m, std::span<const 
   }
   FitResult result = internal::SolveAndSummarize(&problem, params, options.solver, unit, noise_known,
                                                  std::string(ToString(model)));
-  const FittedParameter& e = result.parameters[0];
-  const double factor = 1.0 / (1.0 - options.poisson_ratio * options.poisson_ratio);
-  result.derived.push_back(
-      FittedParameter{"reduced_modulus", e.value * factor, e.stderr_ * factor, "Pa", e.fixed, 0.0, kInf});
+  AddReducedModulus(options.poisson_ratio, &result);
   return result;
 }
 

@@ -24,8 +24,14 @@
 ///   straight-line fit of (F − b)^{1/n} against ι over the points above 10 % of the force rise (n = 3/2 for the
 ///   spherical models, 2 for cones and pyramids): (F − b)^{1/n} = κ^{1/n}·(ι − c); W from the minimum force
 ///   (pull-off: −(3/2)πRW for jkr, −2πRW for dmt and maugis-dugdale); λ = 1.
-/// Solver: Levenberg–Marquardt, DENSE_NORMAL_CHOLESKY, autodiff (Jets) for every model but maugis-dugdale, which uses
-///   ceres::NumericDiffCostFunction (central differences; the law in contact/maugis_dugdale.h is double only).
+/// Solver: Levenberg–Marquardt, DENSE_NORMAL_CHOLESKY. The elastic models without a robust loss (the common case)
+///   use one cost function with analytic derivatives (F = E*·φ(δ) is linear in E*; dφ/dδ = n·φ/δ for the power
+///   laws, a Jet for the exact sphere) in which the points far before contact (more than 0.25 indentation depths
+///   before the initial contact point) are lumped into two residuals with the same cost, gradient and JᵀJ as
+///   theirs (exact while the contact point stays after them; otherwise the fit is repeated unlumped), so a long
+///   approach costs little. With a robust loss (which acts per point) and for the adhesive models: autodiff
+///   (Jets), and ceres::NumericDiffCostFunction (central differences) for maugis-dugdale, whose law in
+///   contact/maugis_dugdale.h is double only. Residuals, N and χ² are always those of every point.
 /// Refusals (common::ValidationError): non-finite input, size mismatch, fewer than `min_points` points or than
 ///   free parameters + 1, no contact (no point with δ > 0 at the initial contact point, or no force rise above
 ///   the baseline noise), bad options.
@@ -54,6 +60,8 @@ struct IndentationFitOptions {
   int min_points = 10;        ///< Refuse fewer points.
   int min_contact_points = 5; ///< Refuse fewer points with δ > 0 at the initial guess.
   SolverSettings solver{};
+  /// False evaluates every point as its own residual (same fit to rounding; slower): for verification.
+  bool lump_far_baseline = true;
 
   void ValidateOrThrow() const;
 };

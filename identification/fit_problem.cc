@@ -89,7 +89,7 @@ void ConfigureParameters(ceres::Problem* problem, std::vector<ScaledParameter>& 
       problem->SetParameterBlockConstant(&p.theta);
       continue;
     }
-    if (std::isfinite(p.lower)) problem->SetParameterLowerBound(&p.theta, 0, (p.lower - p.center) / p.scale);
+    if (std::isfinite(p.lower) && p.solver_enforces_lower) problem->SetParameterLowerBound(&p.theta, 0, (p.lower - p.center) / p.scale);
     if (std::isfinite(p.upper)) problem->SetParameterUpperBound(&p.theta, 0, (p.upper - p.center) / p.scale);
   }
 }
@@ -145,7 +145,8 @@ void FillParameters(const std::vector<ScaledParameter>& parameters, const Eigen:
 
 FitResult SolveAndSummarize(ceres::Problem* problem, std::vector<ScaledParameter>& parameters,
                             const SolverSettings& settings, double residual_unit, bool noise_known,
-                            std::string model) {
+                            std::string model,
+                            const std::function<std::vector<double>()>& point_residuals) {
   ConfigureParameters(problem, parameters);
   ceres::Solver::Summary summary;
   ceres::Solve(MakeSolverOptions(settings), problem, &summary);
@@ -161,7 +162,11 @@ FitResult SolveAndSummarize(ceres::Problem* problem, std::vector<ScaledParameter
   ceres::Problem::EvaluateOptions eval;
   eval.apply_loss_function = false;
   std::vector<double> raw;
-  problem->Evaluate(eval, nullptr, &raw, nullptr, nullptr);
+  if (point_residuals) {
+    raw = point_residuals();
+  } else {
+    problem->Evaluate(eval, nullptr, &raw, nullptr, nullptr);
+  }
   double sum_sq = 0.0;
   for (double r : raw) sum_sq += r * r;
   std::vector<double*> free_blocks;

@@ -7,6 +7,7 @@
 /// and a contact point in m. Residuals are likewise divided by a `residual_unit` (the noise σ when known, else a
 /// data scale), so the solver sees O(1) numbers; FitResult.residuals are multiplied back.
 
+#include <functional>
 #include <limits>
 #include <string>
 #include <vector>
@@ -26,6 +27,9 @@ struct ScaledParameter {
   double theta = 0.0;    ///< Internal value (Ceres parameter block of size 1).
   bool fixed = false;
   double lower = -std::numeric_limits<double>::infinity();  ///< SI.
+  /// False: `lower` is reported (at_bound) but not given to Ceres, because the cost functions reject values below
+  /// it themselves (return false) — a bound-free problem avoids Ceres' projected line search.
+  bool solver_enforces_lower = true;
   double upper = std::numeric_limits<double>::infinity();   ///< SI.
 
   double Value() const { return center + scale * theta; }
@@ -52,10 +56,13 @@ ceres::Solver::Options MakeSolverOptions(const SolverSettings& settings);
 /// Solves, then fills a FitResult: parameters (value, stderr, flags), correlation, residuals (× residual_unit),
 /// reduced χ², covariance (scaled by χ²_red unless noise_known). `residual_weights` (may be empty) are the
 /// per-residual divisors already applied inside the cost functions, in residual_unit (so the stored residual
-/// is r·residual_unit·weight).
+/// is r·residual_unit·weight). `point_residuals`, when given, replaces the problem's residual vector in the
+/// result (residuals, N, χ²) by one residual per data point at the solution, in residual_unit: for problems whose
+/// residual blocks lump several points into fewer residuals with the same cost, gradient and JᵀJ.
 FitResult SolveAndSummarize(ceres::Problem* problem, std::vector<ScaledParameter>& parameters,
                             const SolverSettings& settings, double residual_unit, bool noise_known,
-                            std::string model);
+                            std::string model,
+                            const std::function<std::vector<double>()>& point_residuals = {});
 
 /// Fills `result` (parameters, correlation, stderr) from a θ-space covariance of the free parameters, scaled
 /// by `variance_scale`.

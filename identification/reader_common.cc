@@ -11,29 +11,12 @@
 #include <system_error>
 
 #include <fcntl.h>
-#include <sys/mman.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
 namespace nanoteleop::identification::reader_detail {
 
 std::string ReadFileBytes(const std::string& path) {
-  std::FILE* file = std::fopen(path.c_str(), "rb");
-  if (file == nullptr) {
-    ThrowAfmDataError(FileNameOf(path), std::string("cannot open the file (") + std::strerror(errno) +
-                                            "); check the path '" + path + "'");
-  }
-  std::string bytes;
-  char buffer[1 << 16];
-  std::size_t got = 0;
-  while ((got = std::fread(buffer, 1, sizeof(buffer), file)) > 0) bytes.append(buffer, got);
-  const bool failed = std::ferror(file) != 0;
-  std::fclose(file);
-  if (failed) ThrowAfmDataError(FileNameOf(path), "read error; check the file '" + path + "'");
-  return bytes;
-}
-
-MappedFile::MappedFile(const std::string& path) {
   const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
   if (fd < 0) {
     ThrowAfmDataError(FileNameOf(path), std::string("cannot open the file (") + std::strerror(errno) +
@@ -44,20 +27,23 @@ MappedFile::MappedFile(const std::string& path) {
     ::close(fd);
     ThrowAfmDataError(FileNameOf(path), "not a regular file; check the path '" + path + "'");
   }
-  size_ = static_cast<std::size_t>(info.st_size);
-  if (size_ > 0) {
-    void* map = ::mmap(nullptr, size_, PROT_READ, MAP_PRIVATE | MAP_POPULATE, fd, 0);
-    if (map == MAP_FAILED) {
-      ::close(fd);
-      ThrowAfmDataError(FileNameOf(path), std::string("cannot map the file (") + std::strerror(errno) + ")");
-    }
-    data_ = static_cast<const char*>(map);
+  // One read() into a heap buffer: mapping the file instead costs page faults and, at unmap, a TLB shootdown
+  // on every core — more than copying a force curve's few hundred kB (docs/performance.md).
+  std::string bytes(static_cast<std::size_t>(info.st_size), '\0');
+  std::size_t done = 0;
+  while (done < bytes.size()) {
+    const ssize_t got = ::read(fd, bytes.data() + done, bytes.size() - done);
+    if (got < 0 && errno == EINTR) continue;
+    if (got <= 0) break;
+    done += static_cast<std::size_t>(got);
   }
+  const int read_errno = errno;
   ::close(fd);
-}
-
-MappedFile::~MappedFile() {
-  if (data_ != nullptr) ::munmap(const_cast<char*>(data_), size_);
+  if (done != bytes.size()) {
+    ThrowAfmDataError(FileNameOf(path), std::string("read error (") + std::strerror(read_errno) +
+                                            "); check the file '" + path + "'");
+  }
+  return bytes;
 }
 
 std::string_view Trim(std::string_view text) {

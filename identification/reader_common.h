@@ -16,20 +16,6 @@ namespace nanoteleop::identification::reader_detail {
 /// Whole file as bytes. Throws AfmDataError("<name>: cannot open the file (<reason>)").
 std::string ReadFileBytes(const std::string& path);
 
-/// A read-only memory map of a whole file (no copy); `bytes()` is valid while the object lives.
-class MappedFile {
- public:
-  explicit MappedFile(const std::string& path);  ///< throws AfmDataError like ReadFileBytes
-  ~MappedFile();
-  MappedFile(const MappedFile&) = delete;
-  MappedFile& operator=(const MappedFile&) = delete;
-  std::string_view bytes() const { return {data_, size_}; }
-
- private:
-  const char* data_ = nullptr;
-  std::size_t size_ = 0;
-};
-
 std::string_view Trim(std::string_view text);
 std::string ToLower(std::string_view text);
 bool StartsWith(std::string_view text, std::string_view prefix);

@@ -154,8 +154,8 @@ AfmCurve ParseIgorIbw(std::string_view bytes, const std::string& source_path, co
   {
     std::size_t start = 0;
     while (start < note.size()) {
-      std::size_t end = note.find_first_of("\r\n", start);
-      if (end == std::string_view::npos) end = note.size();
+      std::size_t end = start;
+      while (end < note.size() && note[end] != '\r' && note[end] != '\n') ++end;
       const std::string_view line = note.substr(start, end - start);
       const std::size_t colon = line.find(':');
       if (colon != std::string_view::npos) {
@@ -191,8 +191,10 @@ AfmCurve ParseIgorIbw(std::string_view bytes, const std::string& source_path, co
       if (names[c] != name) continue;
       std::vector<double> values(static_cast<std::size_t>(rows));
       const unsigned char* p = data + c * static_cast<std::size_t>(rows) * element;
-      for (std::size_t i = 0; i < values.size(); ++i, p += element) {
-        values[i] = element == 4 ? static_cast<double>(LoadValue<float>(p, order)) : LoadValue<double>(p, order);
+      if (element == 4) {
+        LoadValuesAsDouble<float>(p, values.size(), order, values.data());
+      } else {
+        LoadValuesAsDouble<double>(p, values.size(), order, values.data());
       }
       return values;
     }

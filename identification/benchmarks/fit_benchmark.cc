@@ -62,15 +62,20 @@ std::string AfmFile(const char* name) {
   return std::string(dir != nullptr ? dir : NANOTELEOP_SOURCE_DIR "/../shared/data/afm") + "/" + name;
 }
 
+/// The file's path, or "" after marking the benchmark skipped when the file is absent.
+std::string AfmFileOrSkip(benchmark::State& state, const char* name) {
+  const std::string path = AfmFile(name);
+  if (std::ifstream(path).good()) return path;
+  state.SkipWithError((path + " absent").c_str());
+  return "";
+}
+
 // The `identify hertz-paraboloid` pipeline without the CLI: read, preprocess (baseline, tip position), contact
 // point (baseline-deviation), indentation, Hertz fit with standard errors (R = 20 nm).
 void EndToEnd(benchmark::State& state, const char* name, double spring_constant) {
   namespace id = nanoteleop::identification;
-  const std::string path = AfmFile(name);
-  if (!std::ifstream(path).good()) {
-    state.SkipWithError((path + " absent").c_str());
-    return;
-  }
+  const std::string path = AfmFileOrSkip(state, name);
+  if (path.empty()) return;
   id::ReaderOptions reader;
   if (spring_constant > 0.0) reader.spring_constant_N_per_m = spring_constant;
   id::IndentationFitOptions fit;
@@ -90,14 +95,55 @@ void EndToEnd(benchmark::State& state, const char* name, double spring_constant)
 }
 BENCHMARK_CAPTURE(EndToEnd, ibw, "fmt-igor-fd_U3_3_p10004.ibw", 0.0)->Unit(benchmark::kMicrosecond);
 
+// The same pipeline phase by phase (each case times one phase on the outputs of the ones before it), so a change
+// of one phase shows in its own row: read, preprocess (baseline + tip position), contact point, indentation + fit.
+enum class Phase { kRead, kPreprocess, kContactPoint, kFit };
+
+void EndToEndPhase(benchmark::State& state, const char* name, Phase phase) {
+  namespace id = nanoteleop::identification;
+  const std::string path = AfmFileOrSkip(state, name);
+  if (path.empty()) return;
+  const id::ReaderOptions reader;
+  id::IndentationFitOptions fit;
+  fit.geometry.tip_radius = 20e-9;
+  fit.contact_point = id::ParameterSetting::Free(0.0);
+  fit.baseline = id::ParameterSetting::Fixed(0.0);
+  const id::AfmCurve curve = id::ReadAfmCurve(path, reader);
+  const id::PreprocessedCurve pre = id::Preprocess(curve);
+  const id::ContactPoint contact = id::CalcContactPoint(pre);
+  for (auto _ : state) {
+    switch (phase) {
+      case Phase::kRead:
+        benchmark::DoNotOptimize(id::ReadAfmCurve(path, reader).segments.data());
+        break;
+      case Phase::kPreprocess:
+        benchmark::DoNotOptimize(id::Preprocess(curve).approach().force_N.data());
+        break;
+      case Phase::kContactPoint:
+        benchmark::DoNotOptimize(id::CalcContactPoint(pre).tip_position_m);
+        break;
+      case Phase::kFit: {
+        const std::vector<double> indentation = id::CalcIndentation(pre.approach(), contact.tip_position_m);
+        benchmark::DoNotOptimize(FitIndentation(indentation, pre.approach().force_N, fit).parameters.data());
+        break;
+      }
+    }
+  }
+}
+BENCHMARK_CAPTURE(EndToEndPhase, ibw_read, "fmt-igor-fd_U3_3_p10004.ibw", Phase::kRead)
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(EndToEndPhase, ibw_preprocess, "fmt-igor-fd_U3_3_p10004.ibw", Phase::kPreprocess)
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(EndToEndPhase, ibw_contact_point, "fmt-igor-fd_U3_3_p10004.ibw", Phase::kContactPoint)
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(EndToEndPhase, ibw_fit, "fmt-igor-fd_U3_3_p10004.ibw", Phase::kFit)
+    ->Unit(benchmark::kMicrosecond);
+
 // The JPK sample's approach does not reach the sample (no contact to fit): read + preprocess only.
 void ReadAndPreprocess(benchmark::State& state, const char* name, double spring_constant) {
   namespace id = nanoteleop::identification;
-  const std::string path = AfmFile(name);
-  if (!std::ifstream(path).good()) {
-    state.SkipWithError((path + " absent").c_str());
-    return;
-  }
+  const std::string path = AfmFileOrSkip(state, name);
+  if (path.empty()) return;
   id::ReaderOptions reader;
   if (spring_constant > 0.0) reader.spring_constant_N_per_m = spring_constant;
   for (auto _ : state) {

@@ -10,6 +10,7 @@
 
 #include "identification/fit_indentation.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -289,6 +290,77 @@ TEST(FitIndentationTest, FixedContactPointAndFixedBaseline) {
   EXPECT_EQ(r.StdErr("contact_point"), 0.0);
   EXPECT_EQ(r.correlation.rows(), 1);
   EXPECT_LE(std::abs(r.Value("youngs_modulus") - 5e3), 4.0 * r.StdErr("youngs_modulus"));
+}
+
+// The elastic fits without a robust loss lump the far baseline and use analytic derivatives (fit_indentation.h).
+// Two independent references: the same fit with every point its own residual (lump_far_baseline = false), and the
+// autodiff path, reached through a Huber loss whose scale (1 µN = 5e4 σ) no residual comes near — ρ(s) = s there,
+// the same least-squares problem. Agreement: the solver stops at relative steps of 1e-10 (SolverSettings), so
+// values agree to ~1e-9 relative; stderrs and χ² to 1e-6 (J at solutions that differ by that much).
+void ExpectSameFit(const FitResult& a, const FitResult& b, const char* what) {
+  SCOPED_TRACE(what);
+  ASSERT_EQ(a.parameters.size(), b.parameters.size());
+  for (size_t i = 0; i < a.parameters.size(); ++i) {
+    const FittedParameter& pa = a.parameters[i];
+    const FittedParameter& pb = b.parameters[i];
+    const double scale = std::max({std::abs(pb.value), pb.stderr_, 1e-30});
+    EXPECT_NEAR(pa.value, pb.value, 1e-7 * scale) << pa.name;
+    EXPECT_NEAR(pa.stderr_, pb.stderr_, 1e-6 * std::max(pb.stderr_, 1e-30)) << pa.name;
+  }
+  EXPECT_EQ(a.num_points, b.num_points);
+  ASSERT_EQ(a.residuals.size(), b.residuals.size());
+  EXPECT_NEAR(a.reduced_chi_square, b.reduced_chi_square, 1e-6 * b.reduced_chi_square);
+  for (Eigen::Index i = 0; i < a.correlation.rows(); ++i) {
+    for (Eigen::Index j = 0; j < a.correlation.cols(); ++j) EXPECT_NEAR(a.correlation(i, j), b.correlation(i, j), 1e-6);
+  }
+}
+
+TEST(FitIndentationTest, LumpedAnalyticFitEqualsPointwiseAndAutodiffFits) {
+  struct Case {
+    IndentationModel model;
+    bool baseline_free;
+  };
+  for (const Case& test_case : {Case{IndentationModel::kHertzParaboloid, true}, Case{IndentationModel::kHertzParaboloid, false},
+                                Case{IndentationModel::kHertzCone, true}, Case{IndentationModel::kHertzPyramid4, false},
+                                Case{IndentationModel::kSneddonSphere, true}}) {
+    IndentationFitOptions options;
+    options.model = test_case.model;
+    options.geometry.tip_radius = 1e-6;
+    if (!test_case.baseline_free) options.baseline = ParameterSetting::Fixed(0.1e-9);
+    common::RandomGenerator rng(77);
+    // A long approach (3 µm before contact, 300 nm indentation): most points are lumped.
+    const Curve c = Simulate(options, 5e3, 30e-9, 0.1e-9, 0.0, -3000e-9, 330e-9, 3000, 20e-12, rng);
+    const FitResult lumped = FitIndentation(c.indentation, c.force, options);
+    options.lump_far_baseline = false;
+    const FitResult pointwise = FitIndentation(c.indentation, c.force, options);
+    options.loss = {RobustLoss::kHuber, 1e-6};
+    const FitResult autodiff = FitIndentation(c.indentation, c.force, options);
+    const std::string what = std::string(ToString(test_case.model)) + (test_case.baseline_free ? " b free" : " b fixed");
+    ASSERT_TRUE(lumped.converged && pointwise.converged && autodiff.converged) << what;
+    EXPECT_EQ(lumped.num_points, 3000) << what;
+    ExpectSameFit(lumped, pointwise, (what + ": lumped vs pointwise").c_str());
+    ExpectSameFit(lumped, autodiff, (what + ": analytic vs autodiff").c_str());
+    for (size_t i = 0; i < lumped.residuals.size(); ++i) {
+      ASSERT_NEAR(lumped.residuals[i], pointwise.residuals[i], 1e-15) << what << " residual " << i;
+    }
+  }
+}
+
+TEST(FitIndentationTest, ContactPointFoundBeforeTheLumpedPointsRepeatsTheFitUnlumped) {
+  // The initial contact point is given 150 nm late (true 30 nm), so the lumped region starts at 180 − 0.25·150 =
+  // 142.5 nm, after the true contact: the solver must leave it, and the fit is repeated with every point.
+  IndentationFitOptions options;
+  options.geometry.tip_radius = 1e-6;
+  common::RandomGenerator rng(78);
+  const Curve c = Simulate(options, 5e3, 30e-9, 0.0, 0.0, -1000e-9, 330e-9, 2000, 20e-12, rng);
+  options.contact_point = ParameterSetting::Free(180e-9);
+  const FitResult lumped = FitIndentation(c.indentation, c.force, options);
+  options.lump_far_baseline = false;
+  const FitResult pointwise = FitIndentation(c.indentation, c.force, options);
+  ASSERT_TRUE(lumped.converged);
+  EXPECT_LT(lumped.Value("contact_point"), 142.5e-9);
+  EXPECT_NEAR(lumped.Value("contact_point"), 30e-9, 5.0 * lumped.StdErr("contact_point"));
+  ExpectSameFit(lumped, pointwise, "late initial contact point");
 }
 
 TEST(FitIndentationTest, Refusals) {
