@@ -126,6 +126,11 @@ struct IdentifyCommandOptions {
   std::string max_threshold;
   std::string step_time;
   std::string reference_time;
+  std::string creep_law;  ///< piezo-creep: "" (= log), "log" or "kelvin-voigt"
+  std::string tau_min;
+  std::string tau_max;
+  int elements_per_decade = 0;  ///< 0 = not given (2)
+  std::string step_amplitude;
   // model `scenario` (apps/identify_scenario.h)
   std::string scenario_path;
   std::vector<std::string> sets;

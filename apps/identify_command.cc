@@ -307,7 +307,11 @@ void WriteSeriesPlot(const IdentifyOutcome& o, const std::string& plot_path, con
   } else {
     script = "plot_fit_piezo.py";
     const bool creep = model == "piezo-creep";
-    if (creep) {
+    if (creep && fit.Has("settled_gain")) {
+      const FittedParameter& g0 = fit.Get("instantaneous_gain");
+      title += ": KV chain, " + Short(fit.Value("active_elements")) + " elements, g0 = " + Short(g0.value) +
+               (g0.unit == "1" ? "" : " " + g0.unit);
+    } else if (creep) {
       title += ": creep " + Short(100.0 * fit.Value("creep_coefficient")) + " % per decade";
     } else if (fit.Has("piezo_coefficient")) {
       title += ": d_p = " + common::FormatQuantity(fit.Value("piezo_coefficient"), "m/V");
@@ -406,6 +410,20 @@ CLI::App* AddIdentifyCommand(CLI::App& app, IdentifyCommandOptions& options) {
   command->add_option("--step-time", options.step_time, "piezo-creep: time of the voltage step (default \"0 s\").");
   command->add_option("--reference-time", options.reference_time,
                       "piezo-creep: t0 of the log law (default \"0.1 s\").");
+  command->add_option("--creep-law", options.creep_law,
+                      "piezo-creep: log (default) or kelvin-voigt (a chain of Kelvin-Voigt elements, NNLS).")
+      ->check(CLI::IsMember({"log", "kelvin-voigt"}));
+  command->add_option("--tau-min", options.tau_min,
+                      "piezo-creep kelvin-voigt: shortest time constant (default: first sample after the step), "
+                      "e.g. \"10 ms\".");
+  command->add_option("--tau-max", options.tau_max,
+                      "piezo-creep kelvin-voigt: longest time constant (default: the log's time since the step), "
+                      "e.g. \"100 s\".");
+  command->add_option("--elements-per-decade", options.elements_per_decade,
+                      "piezo-creep kelvin-voigt: log-spaced time constants per decade (default 2).");
+  command->add_option("--step-amplitude", options.step_amplitude,
+                      "piezo-creep kelvin-voigt: the input step, a voltage (gains in m/V) or a length "
+                      "(dimensionless gains, the stage's form), e.g. \"10 V\"; default: gains in m.");
   command->add_option("--out", options.out_path, "Write the CSV table (one row per file) here.");
   command->add_flag("--json", options.json, "Print JSON on stdout (an object, or an array for several files).");
   command->add_option("--plot", options.plot_path, "Draw the data, the fit and the residuals as a PNG.");
@@ -456,6 +474,19 @@ SeriesIdentifyOptions MakeSeriesOptions(const IdentifyCommandOptions& options, c
   series.max_threshold_V = ParseOptional(options.max_threshold, common::dimensions::kVoltage, "--max-threshold");
   series.step_time_s = ParseOr(options.step_time, common::dimensions::kTime, "--step-time", 0.0);
   series.reference_time_s = ParseOr(options.reference_time, common::dimensions::kTime, "--reference-time", 0.1);
+  series.kelvin_voigt = options.creep_law == "kelvin-voigt";
+  series.tau_min_s = ParseOptional(options.tau_min, common::dimensions::kTime, "--tau-min");
+  series.tau_max_s = ParseOptional(options.tau_max, common::dimensions::kTime, "--tau-max");
+  if (options.elements_per_decade != 0) series.elements_per_decade = options.elements_per_decade;
+  if (!options.step_amplitude.empty()) {
+    const common::Quantity step = common::ParseQuantity(options.step_amplitude);
+    series.input_step_is_voltage = step.dimension == common::dimensions::kVoltage;
+    if (!series.input_step_is_voltage && step.dimension != common::dimensions::kLength) {
+      throw common::ValidationError("--step-amplitude: \"" + options.step_amplitude +
+                                    "\" must be a voltage (e.g. \"10 V\") or a length (e.g. \"1 um\")");
+    }
+    series.input_step = step.value;
+  }
   series.sample_rate_Hz = ParseOptional(options.sample_rate, common::dimensions::kFrequency, "--sample-rate");
   series.temperature_K = ParseOptional(options.temperature, common::dimensions::kTemperature, "--temperature");
   series.segment_length = options.segment_length;
@@ -494,6 +525,20 @@ void RefuseForeignOptions(const IdentifyCommandOptions& options, ModelKind kind)
                 "--play-operators/--max-threshold", "piezo-prandtl-ishlinskii");
   refuse_unless(options.model == "piezo-creep", !options.step_time.empty() || !options.reference_time.empty(),
                 "--step-time/--reference-time", "piezo-creep");
+  refuse_unless(options.model == "piezo-creep", !options.creep_law.empty(), "--creep-law", "piezo-creep");
+  const bool kelvin_voigt_options = !options.tau_min.empty() || !options.tau_max.empty() ||
+                                    options.elements_per_decade != 0 || !options.step_amplitude.empty();
+  refuse_unless(options.model == "piezo-creep", kelvin_voigt_options,
+                "--tau-min/--tau-max/--elements-per-decade/--step-amplitude", "piezo-creep --creep-law kelvin-voigt");
+  if (options.model == "piezo-creep" && options.creep_law != "kelvin-voigt" && kelvin_voigt_options) {
+    throw common::ValidationError(
+        "--tau-min/--tau-max/--elements-per-decade/--step-amplitude apply to piezo-creep --creep-law kelvin-voigt, "
+        "not to the log law (--creep-law log, the default)");
+  }
+  if (options.creep_law == "kelvin-voigt" && !options.reference_time.empty()) {
+    throw common::ValidationError("--reference-time applies to the log law of piezo-creep, not to --creep-law "
+                                  "kelvin-voigt");
+  }
   refuse_unless(thermal,
                 !options.sader_width.empty() || !options.sader_length.empty() || !options.fluid_density.empty() ||
                     !options.fluid_viscosity.empty() || !options.sample_rate.empty() || !options.temperature.empty() ||
@@ -523,7 +568,9 @@ int RunIdentifyScenarioModel(const IdentifyCommandOptions& options) {
                        !options.sader_length.empty() || !options.fluid_density.empty() ||
                        !options.fluid_viscosity.empty() || options.warmup_samples != 0 ||
                        options.play_operators != 16 || !options.max_threshold.empty() || !options.step_time.empty() ||
-                       !options.reference_time.empty() || !options.out_path.empty();
+                       !options.reference_time.empty() || !options.creep_law.empty() || !options.tau_min.empty() ||
+                       !options.tau_max.empty() || options.elements_per_decade != 0 ||
+                       !options.step_amplitude.empty() || !options.out_path.empty();
   if (foreign) {
     throw common::ValidationError(
         "scenario takes --scenario, --set, --free, --match, --match-by, --match-range, --segment, "

@@ -241,6 +241,133 @@ void RefuseTooFew(const std::string& name, const std::string& model, std::size_t
                                               "; need at least " + std::to_string(need) + " " + what);
 }
 
+// piezo-creep --creep-law kelvin-voigt on a read log (time t in s, displacement x in m, level before the step
+// `offset` in m): the τ grid from the options or the log, NNLS, units and derived quantities, the plotted series.
+IdentifyOutcome IdentifyKelvinVoigtCreep(const std::string& name, const std::vector<double>& t,
+                                         const std::vector<double>& x, double offset,
+                                         const SeriesIdentifyOptions& options) {
+  using namespace identification;
+  const std::string model = "piezo-creep --creep-law kelvin-voigt";
+  std::size_t after = 0;
+  double first_positive = std::numeric_limits<double>::infinity(), last = 0.0, mean_change = 0.0;
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    const double elapsed = t[i] - options.step_time_s;
+    if (elapsed < 0.0) continue;
+    ++after;
+    mean_change += x[i] - offset;
+    if (elapsed > 0.0) first_positive = std::min(first_positive, elapsed);
+    last = std::max(last, elapsed);
+  }
+  constexpr int kMinSamples = 3;  // one element + g0 + one degree of freedom
+  if (after < static_cast<std::size_t>(kMinSamples) || !(last > first_positive)) {
+    RefuseTooFew(name, model, after, kMinSamples, "at or after --step-time (check --step-time and the time unit)");
+  }
+  KelvinVoigtStepFitOptions fit;
+  fit.step_time = options.step_time_s;
+  fit.offset = offset;
+  fit.elements_per_decade = options.elements_per_decade;
+  fit.min_time_constant = options.tau_min_s.value_or(first_positive);
+  fit.max_time_constant = options.tau_max_s.value_or(last);
+  if (!(fit.max_time_constant > fit.min_time_constant)) {
+    Refuse("--tau-max (" + common::FormatQuantity(fit.max_time_constant, "s") +
+           (options.tau_max_s ? "" : ", the log's last time since the step") + ") must be > --tau-min (" +
+           common::FormatQuantity(fit.min_time_constant, "s") +
+           (options.tau_min_s ? "" : ", the log's first time after the step") + ")");
+  }
+  const int n = fit.elements_per_decade;
+  if (fit.ElementCount() > actuators::kMaxCreepElements) {
+    // A defaulted end of the range gives way; two given ends are the user's choice and are refused.
+    const double span = std::pow(10.0, static_cast<double>(actuators::kMaxCreepElements - 1) / n);
+    if (!options.tau_min_s) {
+      fit.min_time_constant = fit.max_time_constant / span;
+    } else if (!options.tau_max_s) {
+      fit.max_time_constant = fit.min_time_constant * span;
+    } else {
+      Refuse("--tau-min/--tau-max/--elements-per-decade give " + std::to_string(fit.ElementCount()) +
+             " chain elements; at most " + std::to_string(actuators::kMaxCreepElements) +
+             " (narrow the range or lower --elements-per-decade)");
+    }
+  }
+  const int elements = fit.ElementCount();
+  if (after < static_cast<std::size_t>(elements + 2)) {
+    const std::string what = "at or after --step-time (the chain has " + std::to_string(elements) +
+                             " elements; narrow --tau-min/--tau-max or lower --elements-per-decade)";
+    RefuseTooFew(name, model, after, elements + 2, what.c_str());
+  }
+  fit.step_amplitude = options.input_step.value_or(1.0);
+  if (mean_change * fit.step_amplitude <= 0.0) {
+    ThrowAfmDataError(name, options.input_step
+                                ? "the displacement moves against the sign of --step-amplitude"
+                                : "the displacement does not rise after the step; give the step with its sign, "
+                                  "e.g. --step-amplitude \"-10 V\"");
+  }
+  IdentifyOutcome outcome;
+  outcome.fit = FitKelvinVoigtStepResponse(t, x, fit).result;
+  FitResult& result = outcome.fit;
+  result.model = options.model;
+  // Gains per unit of Δu: m/V for a voltage step, dimensionless for a length step (the stage's form), and the
+  // displacement amplitudes of this step (m) when no --step-amplitude is given (Δu = 1).
+  const std::string gain_unit = !options.input_step ? "m" : (options.input_step_is_voltage ? "m/V" : "1");
+  const std::string step_unit = !options.input_step ? "1" : (options.input_step_is_voltage ? "V" : "m");
+  for (FittedParameter& p : result.parameters) {
+    if (p.name == "instantaneous_gain" || p.name.rfind("compliance_", 0) == 0) p.unit = gain_unit;
+    if (p.name == "input_step") p.unit = step_unit;
+    if (p.name == "offset") p.unit = "m";
+  }
+  Rename(&result, "offset", "displacement_offset");
+  // Settled gain g0 + ΣC_i = r(∞), with its standard error from the free parameters' covariance
+  // (stderr_i·stderr_j·ρ_ij; fixed parameters contribute 0).
+  double settled = 0.0, variance = 0.0;
+  std::vector<double> free_stderr;
+  for (const FittedParameter& p : result.parameters) {
+    const bool gain = p.name == "instantaneous_gain" || p.name.rfind("compliance_", 0) == 0;
+    if (gain) settled += p.value;
+    if (!p.fixed) free_stderr.push_back(gain ? p.stderr_ : 0.0);
+  }
+  const auto m = static_cast<Eigen::Index>(free_stderr.size());
+  if (result.correlation.rows() == m) {
+    for (Eigen::Index r = 0; r < m; ++r) {
+      for (Eigen::Index c = 0; c < m; ++c) {
+        variance += free_stderr[static_cast<std::size_t>(r)] * free_stderr[static_cast<std::size_t>(c)] *
+                    result.correlation(r, c);
+      }
+    }
+  }
+  result.derived.push_back(FittedParameter{"settled_gain", settled, std::sqrt(std::max(0.0, variance)), gain_unit,
+                                           false, 0.0, std::numeric_limits<double>::infinity()});
+  // The chain in the form of actuators::KelvinVoigtCreepParams for each free element: stiffness k_i = 1/C_i and
+  // damping c_i = τ_i/C_i from the compliance C_i, stderr by first-order propagation (σ_C/C², τ_i·σ_C/C²).
+  const std::string stiffness_unit = !options.input_step ? "1/m" : (options.input_step_is_voltage ? "V/m" : "1");
+  const std::string damping_unit = !options.input_step ? "s/m" : (options.input_step_is_voltage ? "V*s/m" : "s");
+  int active = 0;
+  std::vector<FittedParameter> chain;
+  for (const FittedParameter& p : result.parameters) {
+    if (p.name.rfind("compliance_", 0) != 0 || p.fixed) continue;
+    ++active;
+    const std::string index = p.name.substr(std::string("compliance_").size());
+    const double tau = result.Value("time_constant_" + index), c = p.value;
+    const double inf = std::numeric_limits<double>::infinity();
+    chain.push_back(FittedParameter{"stiffness_" + index, 1.0 / c, p.stderr_ / (c * c), stiffness_unit, false, 0.0, inf});
+    chain.push_back(
+        FittedParameter{"damping_" + index, tau / c, tau * p.stderr_ / (c * c), damping_unit, false, 0.0, inf});
+  }
+  result.derived.insert(result.derived.end(), chain.begin(), chain.end());
+  result.derived.push_back(FittedParameter{"active_elements", static_cast<double>(active), 0.0, "1", true, 0.0,
+                                           static_cast<double>(elements)});
+  AddResidualRms(&result);
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    const double elapsed = t[i] - options.step_time_s;
+    if (elapsed < 0.0) continue;
+    const double model_x = x[i] + result.residuals[k++];
+    if (elapsed <= 0.0) continue;  // the plot's time axis is logarithmic
+    outcome.series_x.push_back(elapsed);
+    outcome.series_data.push_back(x[i]);
+    outcome.series_model.push_back(model_x);
+  }
+  return outcome;
+}
+
 }  // namespace
 
 bool IsPiezoModel(const std::string& model) {
@@ -258,6 +385,23 @@ void ValidateSeriesOptions(const SeriesIdentifyOptions& options) {
   if (options.max_threshold_V && !(*options.max_threshold_V > 0.0)) Refuse("--max-threshold must be > 0");
   if (!std::isfinite(options.step_time_s)) Refuse("--step-time must be finite");
   if (!(options.reference_time_s > 0.0)) Refuse("--reference-time must be > 0");
+  if (options.tau_min_s && !(*options.tau_min_s > 0.0)) {
+    Refuse("--tau-min (" + common::FormatQuantity(*options.tau_min_s, "s") + ") must be > 0");
+  }
+  if (options.tau_max_s && !(*options.tau_max_s > 0.0)) {
+    Refuse("--tau-max (" + common::FormatQuantity(*options.tau_max_s, "s") + ") must be > 0");
+  }
+  if (options.tau_min_s && options.tau_max_s && !(*options.tau_max_s > *options.tau_min_s)) {
+    Refuse("--tau-max (" + common::FormatQuantity(*options.tau_max_s, "s") + ") must be > --tau-min (" +
+           common::FormatQuantity(*options.tau_min_s, "s") + ")");
+  }
+  if (options.elements_per_decade < 1 || options.elements_per_decade > actuators::kMaxCreepElements) {
+    Refuse("--elements-per-decade (" + std::to_string(options.elements_per_decade) + ") must be in [1, " +
+           std::to_string(actuators::kMaxCreepElements) + "]");
+  }
+  if (options.input_step && !(std::isfinite(*options.input_step) && *options.input_step != 0.0)) {
+    Refuse("--step-amplitude must be finite and != 0");
+  }
   if (options.sample_rate_Hz && !(*options.sample_rate_Hz > 0.0)) Refuse("--sample-rate must be > 0");
   if (options.temperature_K && !(*options.temperature_K > 0.0)) Refuse("--temperature must be > 0");
   if (options.sensitivity_m_per_V && !(*options.sensitivity_m_per_V > 0.0)) Refuse("--sensitivity must be > 0");
@@ -301,6 +445,11 @@ IdentifyOutcome IdentifyPiezo(const std::string& path, const SeriesIdentifyOptio
       }
     }
     if (before > 0) offset /= static_cast<double>(before);
+    if (options.kelvin_voigt) {
+      outcome = IdentifyKelvinVoigtCreep(name, t, x, offset, options);
+      outcome.file = path;
+      return outcome;
+    }
     if (after_t0 < static_cast<std::size_t>(kMinCreepSamples)) {
       RefuseTooFew(name, options.model, after_t0, kMinCreepSamples,
                    "at least --reference-time after --step-time (check --step-time and the time unit)");

@@ -81,6 +81,13 @@ struct SeriesIdentifyOptions {
   // Creep (log law).
   double step_time_s = 0.0;               ///< t_s, time of the voltage step (--step-time)
   double reference_time_s = 0.1;          ///< t0 of the log law (--reference-time)
+  // Creep (Kelvin–Voigt chain, --creep-law kelvin-voigt; identification::FitKelvinVoigtStepResponse).
+  bool kelvin_voigt = false;              ///< --creep-law kelvin-voigt (else the log law)
+  std::optional<double> tau_min_s;        ///< --tau-min, default the first sample time after the step
+  std::optional<double> tau_max_s;        ///< --tau-max, default the last sample time after the step
+  int elements_per_decade = 2;            ///< --elements-per-decade, 1..kMaxCreepElements
+  std::optional<double> input_step;       ///< --step-amplitude Δu, SI: V (gains in m/V) or m (dimensionless)
+  bool input_step_is_voltage = false;     ///< the unit of input_step: V (true) or m
   // Thermal.
   std::optional<double> sample_rate_Hz;   ///< else from the time column
   std::optional<double> temperature_K;

@@ -313,10 +313,15 @@ void KelvinVoigtStepFitOptions::ValidateOrThrow() const {
   check.Positive("min_time_constant", min_time_constant, "s");
   check.GreaterThan("max_time_constant", max_time_constant, "s", min_time_constant, "min_time_constant");
   check.Require(elements_per_decade >= 1, "elements_per_decade", elements_per_decade, "", ">= 1");
-  const int count =
-      static_cast<int>(std::floor(std::log10(max_time_constant / min_time_constant) * elements_per_decade + 1e-9)) + 1;
+  const int count = ElementCount();
   check.Require(count <= actuators::kMaxCreepElements, "elements", count, "",
                 "<= " + std::to_string(actuators::kMaxCreepElements));
+}
+
+int KelvinVoigtStepFitOptions::ElementCount() const {
+  // 1e-9 keeps a τ_max that is an exact grid point (e.g. 0.1 s … 1000 s) on the grid despite rounding of log10.
+  return static_cast<int>(std::floor(std::log10(max_time_constant / min_time_constant) * elements_per_decade + 1e-9)) +
+         1;
 }
 
 KelvinVoigtIdentification FitKelvinVoigtStepResponse(std::span<const double> time_s,
@@ -324,10 +329,7 @@ KelvinVoigtIdentification FitKelvinVoigtStepResponse(std::span<const double> tim
                                                      const KelvinVoigtStepFitOptions& options) {
   options.ValidateOrThrow();
   CheckSeries(time_s, displacement, 3, "kelvin_voigt_fit", "time_s", "s", "displacement");
-  const int count = static_cast<int>(std::floor(
-                        std::log10(options.max_time_constant / options.min_time_constant) * options.elements_per_decade +
-                        1e-9)) +
-                    1;
+  const int count = options.ElementCount();
   std::vector<double> tau(static_cast<size_t>(count));
   for (int i = 0; i < count; ++i) {
     tau[static_cast<size_t>(i)] =
@@ -381,6 +383,10 @@ KelvinVoigtIdentification FitKelvinVoigtStepResponse(std::span<const double> tim
     result.parameters.push_back(FittedParameter{"time_constant_" + std::to_string(j), tau[static_cast<size_t>(j)], 0.0,
                                                 "s", true, tau[static_cast<size_t>(j)], tau[static_cast<size_t>(j)]});
   }
+  result.parameters.push_back(FittedParameter{"input_step", du, 0.0, "", true, du, du});
+  result.parameters.push_back(
+      FittedParameter{"step_time", options.step_time, 0.0, "s", true, options.step_time, options.step_time});
+  result.parameters.push_back(FittedParameter{"offset", options.offset, 0.0, "", true, options.offset, options.offset});
   return out;
 }
 

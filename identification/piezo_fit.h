@@ -17,8 +17,15 @@
 ///   given the model is linear in (ΔL(t0), ΔL(t0)·γ); solved exactly by linear least squares, stderr of γ by
 ///   first-order propagation. t0 is a convention, not a fit parameter: ΔL(t0) and γ absorb any change of it
 ///   (a + b·log10 t has two identifiable coefficients). Points with t − t_s < t0 are ignored.
-/// `piezo-creep` (Kelvin–Voigt chain): g0 and compliances 1/k_i >= 0 for log-spaced τ_i, fitted by NNLS directly
-///   to a measured step response (actuators::FitKelvinVoigtCreep fits the log law instead).
+/// `piezo-creep` (Kelvin–Voigt chain, actuators/piezo_creep.h): the response to an input step Δu at t_s,
+///     y(t) = y0 + Δu·[g0 + Σ_i C_i·(1 − e^{−(t − t_s)/τ_i})]   for t >= t_s,   C_i = 1/k_i (compliance),
+///   with τ_i = τ_min·10^{i/n} (n per decade, i = 0 … while τ_i <= τ_max) fixed and g0, C_i >= 0 fitted by
+///   non-negative least squares (Lawson–Hanson) directly to the measured step response
+///   (actuators::FitKelvinVoigtCreep fits the log law instead). Standard errors: the active-set covariance,
+///   s²·(A_FᵀA_F)⁻¹ over the free (positive) columns F with s² = Σr²/(N − |F|) — exact for the free set when it
+///   is the set of the truth; an element at its bound 0 is reported fixed with stderr 0 (none: its one-sided
+///   uncertainty is not a Gaussian stderr). Units: g0 and C_i in unit of y per unit of Δu (1 when both are m,
+///   the stage's form); y0 (`offset`) fixed, the level before the step. Validity: a single step from rest.
 /// Units: input u in V (any unit works), output x in m. Refusals (common::ValidationError): non-finite samples,
 ///   size mismatch, too few samples, bad options.
 
@@ -86,11 +93,15 @@ struct KelvinVoigtStepFitOptions {
   int elements_per_decade = 2;   ///< total <= actuators::kMaxCreepElements.
 
   void ValidateOrThrow() const;
+  /// Number of chain elements of the τ grid: floor(n·log10(τ_max/τ_min)) + 1 (τ range not validated here).
+  int ElementCount() const;
 };
 
 struct KelvinVoigtIdentification {
   actuators::KelvinVoigtCreepParams params;
-  FitResult result;  ///< instantaneous_gain, compliance_<i> (1/k_i), time_constant_<i> (fixed).
+  /// instantaneous_gain g0, compliance_<i> (1/k_i), then fixed: time_constant_<i> (s), input_step Δu,
+  /// step_time (s), offset y0. Residuals model − data per sample at or after the step.
+  FitResult result;
 };
 
 KelvinVoigtIdentification FitKelvinVoigtStepResponse(std::span<const double> time_s,

@@ -11,3 +11,6 @@ nanoteleop_add_test(apps_identify_scenario_cli_test SOURCES identify_scenario_cl
                     LIBS nanoteleop::common nlohmann_json::nlohmann_json LABELS apps)
 target_compile_definitions(apps_identify_scenario_cli_test PRIVATE NANOTELEOP_CLI="$<TARGET_FILE:nanoteleop>")
 add_dependencies(apps_identify_scenario_cli_test nanoteleop)
+nanoteleop_add_test(apps_identify_creep_cli_test SOURCES identify_creep_cli_test.cc LIBS nanoteleop::actuators LABELS apps)
+target_compile_definitions(apps_identify_creep_cli_test PRIVATE NANOTELEOP_CLI="$<TARGET_FILE:nanoteleop>")
+add_dependencies(apps_identify_creep_cli_test nanoteleop)

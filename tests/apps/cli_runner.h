@@ -5,6 +5,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -32,6 +33,24 @@ inline std::string UniqueTempPath(const std::string& prefix, const std::string& 
   static int counter = 0;
   return ::testing::TempDir() + "/" + prefix + "_" + std::to_string(::getpid()) + "_" + std::to_string(counter++) +
          "_" + stem;
+}
+
+/// Lines in `text` (its '\n' characters).
+inline int CountLines(const std::string& text) {
+  int lines = 0;
+  for (char c : text) lines += c == '\n';
+  return lines;
+}
+
+/// The number after `"key": ` in a JSON dump (NaN when absent or null).
+inline double JsonNumber(const std::string& json, const std::string& key) {
+  const std::string needle = "\"" + key + "\": ";
+  const auto at = json.find(needle);
+  if (at == std::string::npos) return std::nan("");
+  const char* begin = json.c_str() + at + needle.size();
+  char* end = nullptr;
+  const double value = std::strtod(begin, &end);
+  return end == begin ? std::nan("") : value;
 }
 
 /// `nanoteleop ARGUMENTS </dev/null`; the capture files are removed afterwards.

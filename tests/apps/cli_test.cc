@@ -25,11 +25,7 @@ using Result = nanoteleop::testing::CliResult;
 using nanoteleop::testing::ReadFile;
 using nanoteleop::testing::RunCli;
 
-int CountLines(const std::string& text) {
-  int lines = 0;
-  for (char c : text) lines += c == '\n';
-  return lines;
-}
+using nanoteleop::testing::CountLines;
 
 std::vector<std::string> Fields(const std::string& line) {
   std::vector<std::string> fields;
@@ -321,29 +317,18 @@ const std::string kJpk = kAfmDir + "/fmt-jpk-fd_single-modified_2023.jpk-force";
 
 bool HaveAfmData() { return std::ifstream(kIbw).good() && std::ifstream(kJpk).good(); }
 
-// The number after `"key": ` in a JSON dump (NaN when absent or null).
-double IdentifyJsonNumber(const std::string& json, const std::string& key) {
-  const std::string needle = "\"" + key + "\": ";
-  const auto at = json.find(needle);
-  if (at == std::string::npos) return std::nan("");
-  const char* begin = json.c_str() + at + needle.size();
-  char* end = nullptr;
-  const double value = std::strtod(begin, &end);
-  return end == begin ? std::nan("") : value;
-}
-
 TEST(CliTest, IdentifyHertzOnTheRealIbwFile) {
   if (!HaveAfmData()) GTEST_SKIP() << kAfmDir << " absent";
   const Result r = RunCli("identify hertz-paraboloid " + kIbw + " --tip-radius \"20 nm\" --json -q");
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  const double e = IdentifyJsonNumber(r.out, "youngs_modulus_Pa");
-  const double e_stderr = IdentifyJsonNumber(r.out, "youngs_modulus_Pa_stderr");
+  const double e = nanoteleop::testing::JsonNumber(r.out, "youngs_modulus_Pa");
+  const double e_stderr = nanoteleop::testing::JsonNumber(r.out, "youngs_modulus_Pa_stderr");
   EXPECT_TRUE(std::isfinite(e) && e > 0.0) << r.out;
   EXPECT_TRUE(std::isfinite(e_stderr) && e_stderr > 0.0) << r.out;
-  EXPECT_TRUE(std::isfinite(IdentifyJsonNumber(r.out, "contact_point_m"))) << r.out;
-  EXPECT_TRUE(std::isfinite(IdentifyJsonNumber(r.out, "contact_point_m_stderr"))) << r.out;
-  EXPECT_TRUE(std::isfinite(IdentifyJsonNumber(r.out, "reduced_chi_square"))) << r.out;
-  EXPECT_GT(IdentifyJsonNumber(r.out, "num_points"), 10.0);
+  EXPECT_TRUE(std::isfinite(nanoteleop::testing::JsonNumber(r.out, "contact_point_m"))) << r.out;
+  EXPECT_TRUE(std::isfinite(nanoteleop::testing::JsonNumber(r.out, "contact_point_m_stderr"))) << r.out;
+  EXPECT_TRUE(std::isfinite(nanoteleop::testing::JsonNumber(r.out, "reduced_chi_square"))) << r.out;
+  EXPECT_GT(nanoteleop::testing::JsonNumber(r.out, "num_points"), 10.0);
   EXPECT_THAT(r.out, HasSubstr("\"correlation\""));
   EXPECT_THAT(r.out, HasSubstr("\"converged\": true"));
 }
@@ -417,13 +402,13 @@ TEST(CliTest, IdentifyRecoversASimulatedHertzCurve) {
                           " --column height=z_nm:nm --column deflection=d_nm:nm --column segment=segment"
                           " --spring-constant \"0.1 N/m\" --tip-radius \"1 um\" --json -q");
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  const double e = IdentifyJsonNumber(r.out, "youngs_modulus_Pa");
-  const double e_stderr = IdentifyJsonNumber(r.out, "youngs_modulus_Pa_stderr");
+  const double e = nanoteleop::testing::JsonNumber(r.out, "youngs_modulus_Pa");
+  const double e_stderr = nanoteleop::testing::JsonNumber(r.out, "youngs_modulus_Pa_stderr");
   ASSERT_TRUE(std::isfinite(e) && std::isfinite(e_stderr) && e_stderr > 0.0) << r.out;
   EXPECT_LT(e_stderr, 0.05 * E) << "the data determine E to a few percent";
   EXPECT_NEAR(e, E, 3.0 * e_stderr) << r.out;
-  const double cp = IdentifyJsonNumber(r.out, "contact_point_m");
-  const double cp_stderr = IdentifyJsonNumber(r.out, "contact_point_m_stderr");
+  const double cp = nanoteleop::testing::JsonNumber(r.out, "contact_point_m");
+  const double cp_stderr = nanoteleop::testing::JsonNumber(r.out, "contact_point_m_stderr");
   EXPECT_NEAR(cp, 0.0, 3.0 * cp_stderr + 1e-12) << r.out;
   std::remove(csv.c_str());
 }
@@ -455,12 +440,12 @@ TEST(CliTest, IdentifyCantileverThermalRecoversTheResonance) {
   const Result r = RunCli("identify cantilever-thermal " + csv +
                           " --column deflection=d_nm:nm --sample-rate \"200 kHz\" --json -q");
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  const double f = IdentifyJsonNumber(r.out, "resonance_frequency_Hz");
-  const double f_stderr = IdentifyJsonNumber(r.out, "resonance_frequency_Hz_stderr");
+  const double f = nanoteleop::testing::JsonNumber(r.out, "resonance_frequency_Hz");
+  const double f_stderr = nanoteleop::testing::JsonNumber(r.out, "resonance_frequency_Hz_stderr");
   ASSERT_TRUE(std::isfinite(f_stderr) && f_stderr > 0.0) << r.out;
   EXPECT_NEAR(f, f0, 3.0 * f_stderr) << r.out;
-  EXPECT_TRUE(std::isfinite(IdentifyJsonNumber(r.out, "spring_constant_N_per_m"))) << r.out;
-  EXPECT_TRUE(std::isfinite(IdentifyJsonNumber(r.out, "spring_constant_N_per_m_stderr"))) << r.out;
+  EXPECT_TRUE(std::isfinite(nanoteleop::testing::JsonNumber(r.out, "spring_constant_N_per_m"))) << r.out;
+  EXPECT_TRUE(std::isfinite(nanoteleop::testing::JsonNumber(r.out, "spring_constant_N_per_m_stderr"))) << r.out;
   ExpectOneLineError("identify cantilever-thermal " + csv + " --column deflection=d_nm:nm --sample-rate 200000",
                      "--sample-rate: \"200000\" has no unit");
   std::remove(csv.c_str());

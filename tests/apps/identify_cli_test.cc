@@ -33,22 +33,8 @@ using testing::RunCli;
 
 std::string TempPath(const std::string& stem) { return testing::UniqueTempPath("identify_cli", stem); }
 
-int CountLines(const std::string& text) {
-  int lines = 0;
-  for (char c : text) lines += c == '\n';
-  return lines;
-}
-
-// The number after `"key": ` in a JSON dump (NaN when absent or null).
-double JsonNumber(const std::string& json, const std::string& key) {
-  const std::string needle = "\"" + key + "\": ";
-  const auto at = json.find(needle);
-  if (at == std::string::npos) return std::nan("");
-  const char* begin = json.c_str() + at + needle.size();
-  char* end = nullptr;
-  const double value = std::strtod(begin, &end);
-  return end == begin ? std::nan("") : value;
-}
+using testing::CountLines;
+using testing::JsonNumber;
 
 void ExpectWithin3Sigma(const std::string& json, const std::string& key, double truth) {
   const double value = JsonNumber(json, key), stderr_ = JsonNumber(json, key + "_stderr");

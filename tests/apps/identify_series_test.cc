@@ -169,6 +169,92 @@ TEST(IdentifySeriesTest, LogCreepFromATimeDisplacementCsv) {
   EXPECT_GE(o.series_x.front(), law.reference_time);
 }
 
+// A Kelvin–Voigt chain (τ = 0.1, 1, 10, 100 s; g0 = 0.1 µm/V, C_i = 3, 2, 2, 3 nm/V) answering a 50 V step at
+// t = 1 s from a 2 µm level, simulated with the actuators' exact ZOH stepper and logged every 10 ms for 101 s with
+// 2 nm noise, time in ms and displacement in µm. Fitted on the same τ grid (--tau-min 100 ms --tau-max 100 s
+// --elements-per-decade 1 --step-amplitude "50 V"): the gains come out in m/V, each within 3σ.
+TEST(IdentifySeriesTest, KelvinVoigtCreepFromATimeDisplacementCsv) {
+  const double step_time = 1.0, step_V = 50.0, level = 2e-6, dt = 0.01;
+  const double compliance[4] = {3e-9, 2e-9, 2e-9, 3e-9};
+  actuators::KelvinVoigtCreepParams truth;
+  truth.instantaneous_gain = 0.1e-6;
+  truth.element_count = 4;
+  for (int i = 0; i < 4; ++i) {
+    truth.stiffness[static_cast<std::size_t>(i)] = 1.0 / compliance[i];
+    truth.damping[static_cast<std::size_t>(i)] = 0.1 * std::pow(10.0, i) / compliance[i];
+  }
+  const actuators::KelvinVoigtCreepStepper stepper(truth, dt);
+  const std::string path = TempPath("kv_creep.csv");
+  {
+    std::ofstream out(path);
+    out << "t_ms,z_um\n";
+    std::mt19937 rng(17);
+    std::normal_distribution<double> gauss(0.0, 2e-9);
+    actuators::KelvinVoigtCreepState state;
+    char line[96];
+    for (int k = 0; k <= 10100; ++k) {
+      const double t = k * dt;
+      double y = 0.0;
+      if (k == 100) y = actuators::CalcKelvinVoigtCreepOutput(truth, state, step_V);  // the step sample
+      if (k > 100) {
+        ASSERT_EQ(stepper.Step(step_V, &state, &y), actuators::PiezoStatus::kOk);
+      }
+      std::snprintf(line, sizeof line, "%.17g,%.17g\n", t * 1e3, (level + y + gauss(rng)) * 1e6);
+      out << line;
+    }
+  }
+  SeriesIdentifyOptions options;
+  options.model = "piezo-creep";
+  options.columns = {identification::MakeCsvColumn("time", "t_ms", "ms"),
+                     identification::MakeCsvColumn("displacement", "z_um", "um")};
+  options.step_time_s = step_time;
+  options.kelvin_voigt = true;
+  options.tau_min_s = 0.1;
+  options.tau_max_s = 100.0;
+  options.elements_per_decade = 1;
+  options.input_step = step_V;
+  options.input_step_is_voltage = true;
+  const IdentifyOutcome o = IdentifyPiezo(path, options);
+  ExpectWithin3Sigma(o.fit, "instantaneous_gain", truth.instantaneous_gain);
+  double settled = truth.instantaneous_gain;
+  for (int i = 0; i < 4; ++i) {
+    const std::string index = std::to_string(i);
+    ExpectWithin3Sigma(o.fit, "compliance_" + index, compliance[i]);
+    EXPECT_EQ(o.fit.Get("compliance_" + index).unit, "m/V");
+    EXPECT_DOUBLE_EQ(o.fit.Value("stiffness_" + index), 1.0 / o.fit.Value("compliance_" + index));
+    EXPECT_EQ(o.fit.Get("stiffness_" + index).unit, "V/m");
+    EXPECT_DOUBLE_EQ(o.fit.Value("damping_" + index),
+                     o.fit.Value("time_constant_" + index) / o.fit.Value("compliance_" + index));
+    settled += compliance[i];
+  }
+  ExpectWithin3Sigma(o.fit, "settled_gain", settled);
+  EXPECT_EQ(o.fit.Value("active_elements"), 4.0);
+  EXPECT_EQ(o.fit.Value("input_step"), step_V);
+  // The level is the mean of the 100 samples before the step: σ/√100 = 0.2 nm, so 1 nm is a 5σ band.
+  EXPECT_NEAR(o.fit.Value("displacement_offset"), level, 1e-9);
+  // The residual rms estimates the 2 nm noise; relative spread √(2/N) ≈ 1.4 % for N ≈ 10⁴, so ±10 % is > 3σ.
+  EXPECT_NEAR(o.fit.Value("residual_rms"), 2e-9, 0.2e-9);
+  ASSERT_FALSE(o.series_x.empty());
+  EXPECT_GT(o.series_x.front(), 0.0);  // the step sample (elapsed 0) is fitted but not plotted on the log axis
+  EXPECT_EQ(o.series_x.size(), 10000u);
+
+  // Defaults: without --step-amplitude the gains are this step's displacement amplitudes (m), and the τ grid runs
+  // from the first sample after the step (10 ms) at 2 per decade up to the log's 100 s.
+  SeriesIdentifyOptions defaults = options;
+  defaults.tau_min_s.reset();
+  defaults.tau_max_s.reset();
+  defaults.elements_per_decade = 2;
+  defaults.input_step.reset();
+  const IdentifyOutcome d = IdentifyPiezo(path, defaults);
+  std::remove(path.c_str());
+  EXPECT_EQ(d.fit.Get("instantaneous_gain").unit, "m");
+  EXPECT_NEAR(d.fit.Value("time_constant_0"), dt, 1e-12);
+  EXPECT_TRUE(d.fit.Has("time_constant_8"));  // 10 ms · 10^{8/2} = 100 s
+  EXPECT_FALSE(d.fit.Has("time_constant_9"));
+  // g0·Δu is the jump at the step whatever the grid: 5 µm against the m/V fit's 50 V × g0.
+  EXPECT_NEAR(d.fit.Value("instantaneous_gain"), step_V * truth.instantaneous_gain, 0.02e-6);
+}
+
 // One-line refusals of the series reader and of the piezo pipeline, each naming what to fix.
 TEST(IdentifySeriesTest, RefusesBadLogs) {
   const auto write = [](const std::string& text) {
@@ -222,7 +308,29 @@ TEST(IdentifySeriesTest, RefusesBadLogs) {
   SeriesIdentifyOptions pi = LoopOptions("piezo-prandtl-ishlinskii");
   pi.play_operators = 40;
   expect_refusal([&] { IdentifyPiezo(good, pi); }, "--play-operators (40) must be in [1, 32]");
-  for (const auto& p : {good, nan, few, flat, backwards, short_creep}) std::remove(p.c_str());
+  SeriesIdentifyOptions kv = creep;
+  kv.kelvin_voigt = true;
+  kv.tau_min_s = 0.1;
+  kv.tau_max_s = 100.0;
+  kv.elements_per_decade = 1;
+  const std::string five = write("t,z\n0,1\n1,1.1\n2,1.2\n3,1.25\n4,1.3\n");
+  expect_refusal([&] { IdentifyPiezo(five, kv); },
+                 "too few samples (5) for piezo-creep --creep-law kelvin-voigt; need at least 6 at or after "
+                 "--step-time (the chain has 4 elements");
+  SeriesIdentifyOptions reversed = kv;
+  reversed.tau_max_s = 0.01;
+  expect_refusal([&] { IdentifyPiezo(five, reversed); }, "--tau-max (10 ms) must be > --tau-min (100 ms)");
+  SeriesIdentifyOptions too_many = kv;
+  too_many.tau_min_s = 1e-6;
+  too_many.tau_max_s = 1e6;
+  too_many.elements_per_decade = 2;
+  expect_refusal([&] { IdentifyPiezo(five, too_many); }, "give 25 chain elements; at most 24");
+  SeriesIdentifyOptions falling = kv;
+  falling.tau_max_s = 1.0;
+  falling.input_step = -10.0;
+  falling.input_step_is_voltage = true;
+  expect_refusal([&] { IdentifyPiezo(five, falling); }, "the displacement moves against the sign of --step-amplitude");
+  for (const auto& p : {good, nan, few, flat, backwards, short_creep, five}) std::remove(p.c_str());
 }
 
 // Sader next to equipartition: the pipeline reports spring_constant_sader with the fitted f0 and Q put through

@@ -6,11 +6,14 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
 
 #include "tests/identification/monte_carlo_stats.h"
+
+#include "actuators/piezo_creep.h"
 
 #include "common/physical_constants.h"
 #include "common/random.h"
@@ -181,6 +184,129 @@ TEST(PiezoFitTest, KelvinVoigtChainFollowsLogCreepStep) {
   for (size_t i = 0; i < t.size(); i += 10) {
     EXPECT_NEAR(2e-6 * actuators::CalcKelvinVoigtStepResponse(id.params, t[i]), x[i], 1e-3 * 2e-6) << t[i];
   }
+}
+
+// A Kelvin–Voigt chain on the fit's own τ grid (0.1, 1, 10, 100 s): the step response simulated with the
+// actuators' exact ZOH stepper (an independent algorithm from the fit's closed-form columns) for a 5 µm length
+// step at t = 0 from a 1 µm level, logged every 50 ms for 200 s with 2 nm noise. Every compliance is far from its
+// bound (≥ 100 nm of creep against stderrs of a few nm), so the NNLS active set is the full set in every trial and
+// the linear covariance is exact: the Monte-Carlo acceptance of the file comment applies to g0 and each C_i.
+TEST(PiezoFitTest, KelvinVoigtStepResponseRecoversChainMonteCarlo) {
+  const double step = 5e-6, level = 1e-6, noise = 2e-9, dt = 0.05;
+  actuators::KelvinVoigtCreepParams truth;
+  truth.instantaneous_gain = 0.9;
+  truth.element_count = 4;
+  const double compliance[4] = {0.03, 0.02, 0.02, 0.03};
+  for (int i = 0; i < 4; ++i) {
+    const double tau = 0.1 * std::pow(10.0, i);
+    truth.stiffness[static_cast<size_t>(i)] = 1.0 / compliance[i];
+    truth.damping[static_cast<size_t>(i)] = tau / compliance[i];
+  }
+  const actuators::KelvinVoigtCreepStepper stepper(truth, dt);
+  std::vector<double> t, clean;
+  actuators::KelvinVoigtCreepState state;
+  t.push_back(0.0);
+  clean.push_back(level + actuators::CalcKelvinVoigtCreepOutput(truth, state, step));
+  for (int k = 1; k <= 4000; ++k) {
+    double y = 0.0;
+    ASSERT_EQ(stepper.Step(step, &state, &y), actuators::PiezoStatus::kOk);
+    t.push_back(k * dt);
+    clean.push_back(level + y);
+  }
+  KelvinVoigtStepFitOptions options;
+  options.step_amplitude = step;
+  options.offset = level;
+  options.min_time_constant = 0.1;
+  options.max_time_constant = 100.0;
+  options.elements_per_decade = 1;
+  ASSERT_EQ(options.ElementCount(), 4);
+  Stats g0{{}, {}, truth.instantaneous_gain};
+  std::vector<Stats> c;
+  for (double v : compliance) c.push_back(Stats{{}, {}, v});
+  common::RandomGenerator root(61);
+  for (int trial = 0; trial < kTrials; ++trial) {
+    common::RandomGenerator rng = root.Split(static_cast<std::uint64_t>(trial));
+    std::vector<double> x = clean;
+    for (double& v : x) v += noise * rng.Normal();
+    const KelvinVoigtIdentification id = FitKelvinVoigtStepResponse(t, x, options);
+    ASSERT_TRUE(id.result.converged) << id.result.termination;
+    ASSERT_EQ(id.params.element_count, 4) << "an element reached its bound; the test's premise fails";
+    g0.est.push_back(id.result.Value("instantaneous_gain"));
+    g0.err.push_back(id.result.StdErr("instantaneous_gain"));
+    for (int i = 0; i < 4; ++i) {
+      const std::string name = "compliance_" + std::to_string(i);
+      c[static_cast<size_t>(i)].est.push_back(id.result.Value(name));
+      c[static_cast<size_t>(i)].err.push_back(id.result.StdErr(name));
+    }
+    if (trial == 0) {
+      std::printf("%s", id.result.Format().c_str());
+      EXPECT_EQ(id.result.num_free, 5);
+      EXPECT_EQ(id.result.num_points, 4001);
+      EXPECT_EQ(id.result.Value("time_constant_2"), 10.0);
+      EXPECT_TRUE(id.result.Get("offset").fixed);
+    }
+  }
+  ExpectCalibrated(g0, "kelvin-voigt g0");
+  for (int i = 0; i < 4; ++i) ExpectCalibrated(c[static_cast<size_t>(i)], ("kelvin-voigt C_" + std::to_string(i)).c_str());
+}
+
+// An element the data do not need sits at its bound 0: reported fixed with stderr 0 and no correlation row, and
+// the chain handed to actuators drops it.
+TEST(PiezoFitTest, KelvinVoigtElementAtBoundHasNoStderr) {
+  actuators::KelvinVoigtCreepParams truth;
+  truth.instantaneous_gain = 1.0;
+  truth.element_count = 1;
+  truth.stiffness[0] = 1.0 / 0.05;
+  truth.damping[0] = 1.0 / 0.05;  // τ = 1 s
+  std::vector<double> t, x;
+  common::RandomGenerator rng(62);
+  for (int k = 0; k <= 2000; ++k) {
+    t.push_back(0.01 * k);
+    x.push_back(actuators::CalcKelvinVoigtStepResponse(truth, t.back()) + 1e-4 * rng.Normal());
+  }
+  KelvinVoigtStepFitOptions options;
+  options.min_time_constant = 1.0;
+  options.max_time_constant = 1000.0;  // 1, 10, 100, 1000 s: only τ = 1 s is in the data
+  options.elements_per_decade = 1;
+  const KelvinVoigtIdentification id = FitKelvinVoigtStepResponse(t, x, options);
+  int at_bound = 0;
+  for (int i = 0; i < 4; ++i) {
+    const FittedParameter& p = id.result.Get("compliance_" + std::to_string(i));
+    if (p.at_bound) {
+      ++at_bound;
+      EXPECT_TRUE(p.fixed);
+      EXPECT_EQ(p.value, 0.0);
+      EXPECT_EQ(p.stderr_, 0.0);
+    } else {
+      EXPECT_GT(p.stderr_, 0.0);
+    }
+  }
+  EXPECT_GE(at_bound, 1);
+  EXPECT_EQ(id.params.element_count, 4 - at_bound);
+  EXPECT_EQ(id.result.correlation.rows(), id.result.num_free);
+  // τ = 1 s carries the creep: 0.05 to 3 of its stderr.
+  EXPECT_NEAR(id.result.Value("compliance_0"), 0.05, 3.0 * id.result.StdErr("compliance_0"));
+}
+
+TEST(PiezoFitTest, KelvinVoigtRefusals) {
+  std::vector<double> t, x;
+  for (int k = 0; k < 5; ++k) {
+    t.push_back(k);
+    x.push_back(1.0);
+  }
+  KelvinVoigtStepFitOptions options;
+  options.min_time_constant = 1.0;
+  options.max_time_constant = 100.0;  // 5 elements need > 6 samples
+  EXPECT_THROW(FitKelvinVoigtStepResponse(t, x, options), common::ValidationError);
+  KelvinVoigtStepFitOptions reversed;
+  reversed.min_time_constant = 10.0;
+  reversed.max_time_constant = 1.0;
+  EXPECT_THROW(reversed.ValidateOrThrow(), common::ValidationError);
+  KelvinVoigtStepFitOptions too_many;
+  too_many.min_time_constant = 1e-6;
+  too_many.max_time_constant = 1e6;  // 12 decades × 2 + 1 = 25 > 24
+  EXPECT_EQ(too_many.ElementCount(), 25);
+  EXPECT_THROW(too_many.ValidateOrThrow(), common::ValidationError);
 }
 
 }  // namespace
