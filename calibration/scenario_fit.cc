@@ -376,9 +376,17 @@ class Matcher {
     };
     const std::vector<double> sim_steps = Steps(ys);
     const double sim_threshold = JumpThreshold(ys, sim_steps);
+    // Partner candidates: steps above the simulation's own threshold, or at least half as large as a data jump of
+    // the slot — the simulated range, and so its threshold, changes with the keys (a teleoperated press scaled up
+    // would otherwise hide the snap-in the data show). Only steps above the threshold count as unpaired jumps.
+    double smallest_data_jump = std::numeric_limits<double>::infinity();
+    for (const DataJump& jump : data_jumps_) {
+      if (jump.slot == slot) smallest_data_jump = std::min(smallest_data_jump, std::abs(jump.step));
+    }
+    const double partner_threshold = std::min(sim_threshold, kDataJumpFraction * smallest_data_jump);
     std::vector<std::size_t> sim_jumps;
     for (std::size_t i = 0; i < sim_steps.size(); ++i) {
-      if (std::abs(sim_steps[i]) > sim_threshold) sim_jumps.push_back(i);
+      if (std::abs(sim_steps[i]) > partner_threshold) sim_jumps.push_back(i);
     }
     std::vector<double> sim_spacing;
     for (std::size_t i = 0; i + 1 < xs.size(); ++i) sim_spacing.push_back(xs[i + 1] - xs[i]);
@@ -416,7 +424,7 @@ class Matcher {
     // Simulated jumps without a data jump above the threshold (a small jump-in in noisy data): mask between it and
     // the nearest data step of the same sign at least half as large, else the rest of the segment.
     for (std::size_t j = 0; j < sim_jumps.size(); ++j) {
-      if (sim_paired[j]) continue;
+      if (sim_paired[j] || !(std::abs(sim_steps[sim_jumps[j]]) > sim_threshold)) continue;
       const std::size_t i = sim_jumps[j];
       const double at = 0.5 * (xs[i] + xs[i + 1]);
       double nearest = std::numeric_limits<double>::infinity();

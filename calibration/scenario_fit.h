@@ -25,22 +25,40 @@
 /// discontinuous in θ where a jump position crosses a data point. Three rules keep the problem workable for
 /// Levenberg–Marquardt (`mask_jumps`, default on, enables 1 and 3):
 ///   1. masking: a jump is a single step of a curve (sorted by abscissa within its segment) larger than
-///      max(20 × its median step, 5 % of its range). Each data jump is paired with the nearest simulated jump of
-///      the same sign (any size, so a far-off fit is still pulled back); each remaining simulated jump with the
-///      nearest data step of the same sign at least half its size. Data points between two paired jumps (both
-///      steps included) are on different branches in data and simulation and get residual 0 — their gradient
-///      would only mislead. A jump without a partner (e.g. the simulated tip has not pulled off by the end of
+///      max(20 × its median step, 5 % of its range). Each data jump is paired with the nearest simulated step of
+///      the same sign that is a jump or at least half the data jump's size (the simulated range, and so its
+///      threshold, changes with the keys: a teleoperated press scaled up would otherwise hide the snap-in the data
+///      show); each remaining simulated jump with the nearest data step of the same sign at least half its size.
+///      Data points between two paired jumps (both steps included) are on different branches in data and
+///      simulation and get residual 0 — their gradient would only mislead. A jump without a partner (e.g. the simulated tip has not pulled off by the end of
 ///      the retract) masks the rest of its segment, in time order;
 ///   2. one-sided differences: when a residual's forward and backward differences disagree by more than half
 ///      their size, a jump lies inside the step and the smaller one-sided difference is used;
 ///   3. jump positions: masking alone would let a fit hide a wrong pull-off, and the jump positions carry the
-///      adhesion. Each data jump adds one residual (x_jump,sim − x_jump,data)/σ_J, σ_J = √(Δx_sim² + Δx_data²)/√12
-///      (both positions are known to their sample interval, uniformly), with x_jump,sim its partner's position,
-///      or one sample past the segment's end when the simulation has not jumped there (then a warning is
-///      returned). The position is piecewise constant in θ, so its derivative is a central difference with the
-///      coarse step 0.05 in θ (the jump moves ~10 samples; 4p + 1 simulations per Jacobian when the data jump).
+///      adhesion. Each data jump adds one residual (x_jump,sim − x_jump,data)/σ_J, σ_J = √(Δx_sim² + Δx_data²)/√12,
+///      with x_jump,sim its partner's position (the midpoint of its step, as for the data), or one sample past the
+///      segment's end when the simulation has not jumped there (then a warning is returned). Why this σ_J: the
+///      data's jump lies somewhere inside its sample interval, and where is unknown (the lab's grid phase is
+///      arbitrary): a uniform error of SD Δx_data/√12. The simulated position is a deterministic step function of
+///      θ with plateaus Δx_sim wide; because the data grid's phase relative to the simulation's grid is
+///      arbitrary too, the plateau the fit settles on is offset from the true jump by a second, independent
+///      uniform error (SD Δx_sim/√12). The seeded Monte-Carlo with the grid phase drawn per trial
+///      (calibration/scenario_fit_monte_carlo.h) confirms both terms: the Hamaker constant's reported σ over its
+///      spread is 0.94 with the simulation on the data's interval and 1.08 with 4× finer simulated sampling
+///      (σ 25 % smaller); a study on one fixed grid never draws the quantisation and shows 1.5 (docs/identify.md).
+///      Sampling the simulation finer than the data (force_curve.output_interval) therefore buys precision at a
+///      higher simulation cost (≈ 7× per run for 4× finer, measured). The position is piecewise constant in θ, so its derivative is a central
+///      difference with the coarse step 0.05 in θ (the jump moves ~10 samples; 4p + 1 simulations per Jacobian
+///      when the data jump).
 /// χ² and N include the jump residuals. Restricting the data (`segment`, `match_range`: e.g. the approach before
 /// jump-in) and a robust loss are the user's further levers.
+///
+/// Teleoperation logs (matched by time): the master's Coulomb friction and encoder quantisation make the closed
+/// loop, and so every logged channel, step where a key change moves the handle out of sticking or across an
+/// encoder quantum; a central difference of 1e-4 in θ then sees those steps. A noiseless fit of the shortened
+/// reference touch stalls with them (scaling.force alone 0.2 % off; with the Hamaker constant too, 50 % off and
+/// not converged) and recovers both to ~1e-10 with an ideal device (measured, tests/calibration); in lab data
+/// they are real.
 ///
 /// Simulations: runner::RunExperiment into a private temporary directory (created by mkdtemp, removed on every
 /// exit path), the scenario's run.seed fixed, so every evaluation is deterministic. A failing simulation makes
