@@ -17,3 +17,12 @@ target_compile_definitions(nanoteleop PRIVATE NANOTELEOP_VERSION="${PROJECT_VERS
                            NANOTELEOP_PLOT_SCRIPTS_DIR="${PROJECT_SOURCE_DIR}/scripts/plots")
 nanoteleop_set_warnings(nanoteleop)
 
+
+# Benchmark (not ctest): identify batch throughput over --jobs.
+if(NANOTELEOP_BUILD_TESTS)
+  add_executable(identify_batch_benchmarks benchmarks/identify_batch_benchmark.cc)
+  target_link_libraries(identify_batch_benchmarks PRIVATE nanoteleop::forces_table benchmark::benchmark)
+  target_include_directories(identify_batch_benchmarks PRIVATE ${PROJECT_SOURCE_DIR})
+  target_compile_definitions(identify_batch_benchmarks PRIVATE NANOTELEOP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  nanoteleop_set_warnings(identify_batch_benchmarks)
+endif()

@@ -2,12 +2,10 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
-#include <mutex>
 #include <optional>
 #include <stdexcept>
 #include <nlohmann/json.hpp>
@@ -61,24 +59,7 @@ std::string UnitSuffix(const std::string& unit) {
 std::string ColumnName(const FittedParameter& p) { return p.name + UnitSuffix(p.unit); }
 
 // Messages from the solver can span lines: the CLI reports one line.
-std::string OneLine(const std::string& text) {
-  std::string out;
-  for (char c : text) {
-    const char d = (c == '\n' || c == '\r' || c == '\t') ? ' ' : c;
-    if (d == ' ' && (out.empty() || out.back() == ' ')) continue;
-    out += d;
-  }
-  while (!out.empty() && out.back() == ' ') out.pop_back();
-  return out;
-}
-
 // One file's outcome in the batch.
-struct FileOutcome {
-  std::string file;
-  std::optional<IdentifyOutcome> outcome;
-  std::string error;
-};
-
 std::vector<const FittedParameter*> ReportedParameters(const FitResult& fit) {
   std::vector<const FittedParameter*> out;
   for (const auto& p : fit.parameters) out.push_back(&p);
@@ -677,33 +658,13 @@ int RunIdentifyCommand(const IdentifyCommandOptions& options) {
   };
 
   const bool batch = options.data.size() > 1;
-  std::vector<FileOutcome> files(options.data.size());
-  std::atomic<std::size_t> next{0};
-  std::atomic<std::size_t> done{0};
-  std::mutex progress_mutex;
   ProgressBar progress("identify", batch && !options.quiet && ::isatty(STDERR_FILENO));
-  const auto worker = [&]() {
-    for (std::size_t i = next++; i < files.size(); i = next++) {
-      files[i].file = options.data[i];
-      try {
-        files[i].outcome = identify_one(options.data[i]);
-      } catch (const std::exception& error) {
-        files[i].error = OneLine(error.what());
-      }
-      const std::size_t finished = ++done;
-      std::lock_guard<std::mutex> lock(progress_mutex);
-      progress.Update(static_cast<double>(finished) / static_cast<double>(files.size()));
-    }
-  };
-  unsigned jobs = options.jobs > 0 ? static_cast<unsigned>(options.jobs) : std::max(1u, std::thread::hardware_concurrency());
-  jobs = std::min<unsigned>(jobs, static_cast<unsigned>(files.size()));
-  if (jobs <= 1) {
-    worker();
-  } else {
-    std::vector<std::thread> threads;
-    for (unsigned t = 0; t < jobs; ++t) threads.emplace_back(worker);
-    for (auto& thread : threads) thread.join();
-  }
+  const unsigned jobs =
+      options.jobs > 0 ? static_cast<unsigned>(options.jobs) : std::max(1u, std::thread::hardware_concurrency());
+  const std::vector<FileOutcome> files =
+      IdentifyFiles(options.data, jobs, identify_one, [&](std::size_t finished, std::size_t total) {
+        progress.Update(static_cast<double>(finished) / static_cast<double>(total));
+      });
   progress.Finish();
 
   // A single file: its error is the command's one-line error.

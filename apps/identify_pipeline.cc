@@ -2,9 +2,12 @@
 #include "apps/identify_pipeline.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <limits>
+#include <mutex>
 #include <span>
+#include <thread>
 #include <tuple>
 
 #include "common/physical_constants.h"
@@ -564,6 +567,52 @@ IdentifyOutcome IdentifyThermal(const std::string& path, const SeriesIdentifyOpt
     outcome.series_model.push_back(white + level * f0 * f0 * f0 * f0 / (detune * detune + (f * f0 / q) * (f * f0 / q)));
   }
   return outcome;
+}
+
+namespace {
+
+std::string OneLine(const std::string& text) {
+  std::string out;
+  for (char c : text) {
+    const char d = (c == '\n' || c == '\r' || c == '\t') ? ' ' : c;
+    if (d == ' ' && (out.empty() || out.back() == ' ')) continue;
+    out += d;
+  }
+  while (!out.empty() && out.back() == ' ') out.pop_back();
+  return out;
+}
+
+}  // namespace
+
+std::vector<FileOutcome> IdentifyFiles(const std::vector<std::string>& paths, unsigned jobs,
+                                       const std::function<IdentifyOutcome(const std::string&)>& identify_one,
+                                       const std::function<void(std::size_t, std::size_t)>& on_done) {
+  std::vector<FileOutcome> files(paths.size());
+  std::atomic<std::size_t> next{0};
+  std::size_t done = 0;
+  std::mutex done_mutex;
+  const auto worker = [&]() {
+    for (std::size_t i = next++; i < files.size(); i = next++) {
+      files[i].file = paths[i];
+      try {
+        files[i].outcome = identify_one(paths[i]);
+      } catch (const std::exception& error) {
+        files[i].error = OneLine(error.what());
+      }
+      const std::lock_guard<std::mutex> lock(done_mutex);
+      ++done;
+      if (on_done) on_done(done, files.size());
+    }
+  };
+  const unsigned threads_wanted = std::min<unsigned>(std::max(jobs, 1u), static_cast<unsigned>(files.size()));
+  if (threads_wanted <= 1) {
+    worker();
+  } else {
+    std::vector<std::thread> threads;
+    for (unsigned t = 0; t < threads_wanted; ++t) threads.emplace_back(worker);
+    for (auto& thread : threads) thread.join();
+  }
+  return files;
 }
 
 }  // namespace nanoteleop::apps

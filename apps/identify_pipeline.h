@@ -3,6 +3,8 @@
 /// read an AFM file → preprocess (baseline) → contact point → segment and fit range → fit the model.
 /// All quantities SI. Errors are thrown as one-line exceptions (AfmDataError / common::ValidationError).
 
+#include <cstddef>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -52,6 +54,20 @@ struct IdentifyOutcome {
   std::vector<double> series_data;
   std::vector<double> series_model;
 };
+
+/// One file of a batch: its outcome, or the one-line error that refused it.
+struct FileOutcome {
+  std::string file;
+  std::optional<IdentifyOutcome> outcome;
+  std::string error;  ///< the exception's message on one line (newlines and tabs collapsed)
+};
+
+/// Fits every file of `paths` with `identify_one` on min(jobs, files) threads (jobs >= 1): each free thread takes
+/// the next file, results come back in input order, a file's exception becomes its `error` and the others go on.
+/// `on_done(finished, total)`, if given, is called after each file, one call at a time.
+std::vector<FileOutcome> IdentifyFiles(const std::vector<std::string>& paths, unsigned jobs,
+                                       const std::function<IdentifyOutcome(const std::string&)>& identify_one,
+                                       const std::function<void(std::size_t, std::size_t)>& on_done = {});
 
 /// Validates the model-specific options (throws common::ValidationError naming the missing option).
 void ValidateIdentifyOptions(const IdentifyOptions& options);

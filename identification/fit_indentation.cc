@@ -417,7 +417,7 @@ FitResult FitIndentation(std::span<const double> indentation_m, std::span<const 
       const double f = force_N[i] - baseline0;
       if (f >= threshold) {
         x.push_back(indentation_m[i]);
-        y.push_back(std::pow(f, 1.0 / n_exp));
+        y.push_back(n_exp == 2.0 ? std::sqrt(f) : std::cbrt(f * f));  // f^{1/n}, n = 2 or 3/2
       }
     }
     const Line line = FitLine(x, y);
