@@ -50,12 +50,20 @@ struct TwoRegionFitter {
     prefix_min_z.resize(n);
     prefix_f.assign(n + 1, 0.0);
     prefix_ff.assign(n + 1, 0.0);
+    // Running values in locals (same sums, same order): reading back the previous prefix entry would chain
+    // every step through a store and a load.
     double running = std::numeric_limits<double>::infinity();
+    double sum_f = 0.0;
+    double sum_ff = 0.0;
     for (std::size_t i = 0; i < n; ++i) {
-      running = std::min(running, z[begin + i]);
+      const double zi = z[begin + i];
+      const double fi = f[begin + i];
+      running = zi < running ? zi : running;
       prefix_min_z[i] = running;
-      prefix_f[i + 1] = prefix_f[i] + f[begin + i];
-      prefix_ff[i + 1] = prefix_ff[i] + f[begin + i] * f[begin + i];
+      sum_f += fi;
+      sum_ff += fi * fi;
+      prefix_f[i + 1] = sum_f;
+      prefix_ff[i + 1] = sum_ff;
     }
   }
 

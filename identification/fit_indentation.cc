@@ -230,20 +230,26 @@ class LumpedElasticCost final : public ceres::CostFunction {
   LumpedElasticCost(const IndentationData& data, std::span<const double> indentation, std::span<const double> force,
                     double lump_limit, bool* lump_violated)
       : data_(data), shape_(data.model, data.geometry), lump_violated_(lump_violated) {
+    // Locals, not members, in the loops: the compiler keeps them in registers.
     double sum = 0.0;
     int lumped = 0;
-    lump_max_indentation_ = -kInf;
+    double lump_max = -kInf;
     for (size_t i = 0; i < indentation.size(); ++i) {
-      if (indentation[i] <= lump_limit) {
-        sum += force[i];
-        ++lumped;
-        lump_max_indentation_ = std::max(lump_max_indentation_, indentation[i]);
-      } else {
-        indentation_.push_back(indentation[i]);
-        force_.push_back(force[i]);
-      }
+      const bool far = indentation[i] <= lump_limit;
+      sum += far ? force[i] : 0.0;
+      lumped += far ? 1 : 0;
+      lump_max = far ? std::max(lump_max, indentation[i]) : lump_max;
+    }
+    indentation_.resize(indentation.size() - static_cast<size_t>(lumped));
+    force_.resize(indentation_.size());
+    for (size_t i = 0, k = 0; i < indentation.size(); ++i) {
+      if (indentation[i] <= lump_limit) continue;
+      indentation_[k] = indentation[i];
+      force_[k] = force[i];
+      ++k;
     }
     lumped_ = lumped;
+    lump_max_indentation_ = lump_max;
     if (lumped > 0) {
       lump_mean_ = sum / lumped;
       double spread = 0.0;
@@ -301,11 +307,25 @@ class LumpedElasticCost final : public ceres::CostFunction {
     const int n = static_cast<int>(indentation_.size());
     ElasticShape shape = shape_;
     shape.kind = kKind;
+    const double k = shape.coefficient;
     for (int i = 0; i < n; ++i) {
       const double delta = indentation_[i] - contact;
       double phi = 0.0;
       double dphi = 0.0;
-      if (delta > 0.0) shape.Evaluate(delta, &phi, &dphi);
+      if constexpr (kKind == ElasticShape::Kind::kSneddonSphere) {
+        if (delta > 0.0) shape.Evaluate(delta, &phi, &dphi);
+      } else {
+        // Branch-free (φ(0) = φ'(0) = 0), so the loop vectorises; the same expressions as ElasticShape::Evaluate.
+        const double depth = std::max(delta, 0.0);
+        if constexpr (kKind == ElasticShape::Kind::kThreeHalves) {
+          const double root = std::sqrt(depth);
+          phi = k * depth * root;
+          dphi = 1.5 * k * root;
+        } else {
+          phi = k * depth * depth;
+          dphi = 2.0 * k * depth;
+        }
+      }
       residuals[i + 2] = (base + reduced * phi - force_[i]) * u;
       if (je != nullptr) je[i + 2] = d.modulus_factor * phi * d.e_scale * u;
       if (jc != nullptr) jc[i + 2] = -reduced * dphi * d.c_scale * u;
@@ -398,12 +418,10 @@ FitResult FitIndentation(std::span<const double> indentation_m, std::span<const 
   }
   const double baseline0 = std::isfinite(options.baseline.value) ? options.baseline.value : Median(far_forces);
   const double noise0 = RobustSigma(far_forces);
-  double rise = -kInf;
-  double lowest = kInf;
-  for (size_t i = 0; i < n; ++i) {
-    rise = std::max(rise, force_N[i] - baseline0);
-    lowest = std::min(lowest, force_N[i] - baseline0);
-  }
+  // max/min(F_i − b) = max/min(F_i) − b exactly (rounding is monotone).
+  const auto [force_min, force_max] = std::minmax_element(force_N.begin(), force_N.end());
+  const double rise = *force_max - baseline0;
+  const double lowest = *force_min - baseline0;
   check.Require(rise > 5.0 * noise0 && rise > 0.0, "force_rise", rise, "N",
                 "> 5 x baseline noise (" + common::FormatQuantity(5.0 * noise0, "N") +
                     "): no contact found in the curve");
@@ -426,12 +444,9 @@ FitResult FitIndentation(std::span<const double> indentation_m, std::span<const 
     contact0 = -line.intercept / line.slope;
     kappa = std::pow(line.slope, n_exp);
   }
-  int contact_points = 0;
-  double deepest = -kInf;
-  for (size_t i = 0; i < n; ++i) {
-    if (indentation_m[i] > contact0) ++contact_points;
-    deepest = std::max(deepest, indentation_m[i] - contact0);
-  }
+  const auto contact_points = static_cast<int>(
+      std::count_if(indentation_m.begin(), indentation_m.end(), [&](double x) { return x > contact0; }));
+  const double deepest = *std::max_element(indentation_m.begin(), indentation_m.end()) - contact0;
   check.Require(contact_points >= options.min_contact_points, "contact_points", contact_points, "",
                 ">= " + std::to_string(options.min_contact_points) +
                     ": no contact (every indentation <= contact point " + common::FormatQuantity(contact0, "m") +
@@ -441,7 +456,7 @@ FitResult FitIndentation(std::span<const double> indentation_m, std::span<const 
     for (size_t i = 0; i < n; ++i) {
       const double delta = indentation_m[i] - contact0;
       if (delta <= 0.0) continue;
-      const double g = std::pow(delta, n_exp);
+      const double g = n_exp == 2.0 ? delta * delta : delta * std::sqrt(delta);  // δ^n, n = 2 or 3/2
       sfg += (force_N[i] - baseline0) * g;
       sgg += g * g;
     }

@@ -44,12 +44,9 @@ Baseline CalcBaseline(const AfmSegment& approach, const BaselineOptions& options
   if (h.size() != n || n == 0) {
     ThrowAfmDataError(SourceOr(source), "approach has no height or force samples; the curve cannot be used");
   }
-  double h_min = h[0];
-  double h_max = h[0];
-  for (const double v : h) {
-    h_min = std::min(h_min, v);
-    h_max = std::max(h_max, v);
-  }
+  const auto [h_min_at, h_max_at] = std::minmax_element(h.begin(), h.end());
+  const double h_min = *h_min_at;
+  const double h_max = *h_max_at;
   const double h_cut = h_max - options.far_fraction * (h_max - h_min);
   std::vector<double> x;
   std::vector<double> y;
@@ -175,11 +172,13 @@ const AfmSegment& SelectSegment(const AfmCurve& curve, SegmentKind kind) {
 
 PreprocessedCurve Preprocess(AfmCurve curve, const PreprocessOptions& options) {
   options.ValidateOrThrow();
-  curve.ValidateOrThrow(2);
+  const bool split = curve.segments.size() == 1 && curve.segments[0].kind == SegmentKind::kUnknown;
+  // Only the segments kept are checked (the readers have checked all of them once); splitting needs a checked
+  // curve first, and an empty one is refused by the check.
+  const bool check_after_selection = !split && !options.keep_other_segments && !curve.segments.empty();
+  if (!check_after_selection) curve.ValidateOrThrow(2);
   const std::string source = curve.SourceName();
-  if (curve.segments.size() == 1 && curve.segments[0].kind == SegmentKind::kUnknown) {
-    curve.segments = SplitApproachRetract(curve.segments[0]);
-  }
+  if (split) curve.segments = SplitApproachRetract(curve.segments[0]);
   std::size_t approach_index = curve.segments.size();
   for (std::size_t s = 0; s < curve.segments.size(); ++s) {
     if (curve.segments[s].kind == SegmentKind::kApproach) {
@@ -194,6 +193,7 @@ PreprocessedCurve Preprocess(AfmCurve curve, const PreprocessOptions& options) {
     curve.segments.push_back(std::move(approach));
     approach_index = 0;
   }
+  if (check_after_selection) curve.ValidateOrThrow(2);
   const AfmSegment& approach = curve.segments[approach_index];
   if (approach.size() < options.min_points) {
     ThrowAfmDataError(source, "approach has " + std::to_string(approach.size()) + " points; at least " +
