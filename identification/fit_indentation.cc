@@ -238,7 +238,8 @@ class LumpedElasticCost final : public ceres::CostFunction {
       const bool far = indentation[i] <= lump_limit;
       sum += far ? force[i] : 0.0;
       lumped += far ? 1 : 0;
-      lump_max = far ? std::max(lump_max, indentation[i]) : lump_max;
+      lump_max = far && indentation[i] > lump_max ? indentation[i] : lump_max;  // not std::max: its reference
+                                                                                 // result keeps lump_max in memory
     }
     indentation_.resize(indentation.size() - static_cast<size_t>(lumped));
     force_.resize(indentation_.size());

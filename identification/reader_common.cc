@@ -16,7 +16,7 @@
 
 namespace nanoteleop::identification::reader_detail {
 
-std::string ReadFileBytes(const std::string& path) {
+FileBytes ReadFileBytes(const std::string& path) {
   const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
   if (fd < 0) {
     ThrowAfmDataError(FileNameOf(path), std::string("cannot open the file (") + std::strerror(errno) +
@@ -29,7 +29,7 @@ std::string ReadFileBytes(const std::string& path) {
   }
   // One read() into a heap buffer: mapping the file instead costs page faults and, at unmap, a TLB shootdown
   // on every core — more than copying a force curve's few hundred kB (docs/performance.md).
-  std::string bytes(static_cast<std::size_t>(info.st_size), '\0');
+  FileBytes bytes(static_cast<std::size_t>(info.st_size));
   std::size_t done = 0;
   while (done < bytes.size()) {
     const ssize_t got = ::read(fd, bytes.data() + done, bytes.size() - done);

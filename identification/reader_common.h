@@ -2,7 +2,9 @@
 /// Internal helpers shared by the AFM readers (reader_*.cc): text scanning, number parsing, Java .properties,
 /// flat JSON objects, file loading. Not part of the public API of nanoteleop::identification.
 
+#include <cstddef>
 #include <map>
+#include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -13,8 +15,21 @@
 
 namespace nanoteleop::identification::reader_detail {
 
+/// A whole file's bytes in an uninitialised heap buffer (a std::string would zero it first).
+class FileBytes {
+ public:
+  explicit FileBytes(std::size_t size) : data_(new char[size]), size_(size) {}
+  char* data() { return data_.get(); }
+  std::size_t size() const { return size_; }
+  std::string_view view() const { return {data_.get(), size_}; }
+
+ private:
+  std::unique_ptr<char[]> data_;
+  std::size_t size_;
+};
+
 /// Whole file as bytes. Throws AfmDataError("<name>: cannot open the file (<reason>)").
-std::string ReadFileBytes(const std::string& path);
+FileBytes ReadFileBytes(const std::string& path);
 
 std::string_view Trim(std::string_view text);
 std::string ToLower(std::string_view text);

@@ -40,8 +40,8 @@ AfmFileFormat DetectAfmFileFormat(std::string_view path, std::string_view leadin
 
 AfmCurve ReadAfmCurve(const std::string& path, const ReaderOptions& options) {
   options.ValidateOrThrow();
-  const std::string file = reader_detail::ReadFileBytes(path);
-  const std::string_view bytes = file;
+  const reader_detail::FileBytes file = reader_detail::ReadFileBytes(path);
+  const std::string_view bytes = file.view();
   switch (DetectAfmFileFormat(path, bytes.substr(0, 64))) {
     case AfmFileFormat::kJpkForce: return ParseJpkForce(bytes, path, options);
     case AfmFileFormat::kIgorIbw: return ParseIgorIbw(bytes, path, options);
