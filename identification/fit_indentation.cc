@@ -22,9 +22,10 @@ using internal::ScaledParameter;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr int kPointsPerBlock = 256;
 /// Margin before the initial contact point, in indentation depths, beyond which LumpedElasticCost lumps the points.
-/// Any margin gives the same fit (a contact point found below it repeats the fit unlumped); 0.25 keeps the
-/// repeats rare (the linearised initial guess is within a few % of the depth) and the rows few.
-constexpr double kLumpMarginDepths = 0.25;
+/// Any margin gives the same fit (a contact point found below it repeats the fit unlumped); 0.1 keeps the repeats
+/// rare — initial contact points from the estimators of contact_point.h or the linearised guess are within a few %
+/// of the depth (2.5 % on the real .ibw curve of the benchmarks) — and the rows few.
+constexpr double kLumpMarginDepths = 0.1;
 
 void CheckCurve(std::span<const double> x, std::span<const double> force, int min_points,
                 std::string_view struct_name, std::string_view x_name) {

@@ -26,7 +26,7 @@
 ///   (pull-off: −(3/2)πRW for jkr, −2πRW for dmt and maugis-dugdale); λ = 1.
 /// Solver: Levenberg–Marquardt, DENSE_NORMAL_CHOLESKY. The elastic models without a robust loss (the common case)
 ///   use one cost function with analytic derivatives (F = E*·φ(δ) is linear in E*; dφ/dδ = n·φ/δ for the power
-///   laws, a Jet for the exact sphere) in which the points far before contact (more than 0.25 indentation depths
+///   laws, a Jet for the exact sphere) in which the points far before contact (more than 0.1 indentation depths
 ///   before the initial contact point) are lumped into two residuals with the same cost, gradient and JᵀJ as
 ///   theirs (exact while the contact point stays after them; otherwise the fit is repeated unlumped), so a long
 ///   approach costs little. With a robust loss (which acts per point) and for the adhesive models: autodiff

@@ -347,8 +347,8 @@ TEST(FitIndentationTest, LumpedAnalyticFitEqualsPointwiseAndAutodiffFits) {
 }
 
 TEST(FitIndentationTest, ContactPointFoundBeforeTheLumpedPointsRepeatsTheFitUnlumped) {
-  // The initial contact point is given 150 nm late (true 30 nm), so the lumped region starts at 180 − 0.25·150 =
-  // 142.5 nm, after the true contact: the solver must leave it, and the fit is repeated with every point.
+  // The initial contact point is given 150 nm late (true 30 nm), so the lumped region starts at 180 − 0.1·150 =
+  // 165 nm, after the true contact: the solver must leave it, and the fit is repeated with every point.
   IndentationFitOptions options;
   options.geometry.tip_radius = 1e-6;
   common::RandomGenerator rng(78);
@@ -358,7 +358,7 @@ TEST(FitIndentationTest, ContactPointFoundBeforeTheLumpedPointsRepeatsTheFitUnlu
   options.lump_far_baseline = false;
   const FitResult pointwise = FitIndentation(c.indentation, c.force, options);
   ASSERT_TRUE(lumped.converged);
-  EXPECT_LT(lumped.Value("contact_point"), 142.5e-9);
+  EXPECT_LT(lumped.Value("contact_point"), 165e-9);
   EXPECT_NEAR(lumped.Value("contact_point"), 30e-9, 5.0 * lumped.StdErr("contact_point"));
   ExpectSameFit(lumped, pointwise, "late initial contact point");
 }
