@@ -7,10 +7,13 @@
 /// Models (name in scenario/CLI files → formula):
 ///   hertz-paraboloid  F = (4/3)·E*·√R·δ^{3/2}                         [Hertz 1882; Johnson, Contact Mechanics §4.2]
 ///   hertz-cone        F = (2/π)·E*·tan α·δ²,  α = half-opening angle  [Sneddon, Int. J. Eng. Sci. 3, 47 (1965)]
-///   hertz-pyramid4    F = (1/√2)·E*·tan α·δ², α = face angle (face to axis), regular four-sided pyramid
+///   hertz-pyramid4    F = 0.7453·E*·tan α·δ², α = face angle (face to axis), regular four-sided pyramid
 ///                                                                     [Bilodeau, J. Appl. Mech. 59, 519 (1992)]
-///                     Open question: the numerical check below gives 0.738·tan α for this geometry, 4 % above
-///                     1/√2 (and 1 % below the 0.7453 also quoted for Bilodeau's four-sided result).
+///                     Two coefficients are quoted for Bilodeau's four-sided result: 0.7453 and 1/√2 = 0.7071
+///                     (some AFM software). The boundary-element check below gives 0.741 (cells 0.1·δ·tan α; 0.738
+///                     on finer cells): 0.5–1 % below 0.7453, as
+///                     for the three-sided pyramid it is 0.7 % below 0.8887 — and 4 % above 1/√2. So 0.7453 is
+///                     used (moduli 5 % below those of the 1/√2 form; multiply by 1.054 to compare with it).
 ///   hertz-pyramid     F = 0.8887·E*·tan θ·δ², θ = face angle, regular three-sided pyramid. The coefficient
 ///                     is the one attributed to Bilodeau (1992) in AFM analysis software (written 0.887 in some
 ///                     of it, so the primary source likely prints three digits). Independent check (not a copy
@@ -69,8 +72,8 @@ bool IsConical(IndentationModel model);
 
 /// 0.8887, three-sided pyramid (checked to 0.7 % numerically, see the file comment).
 inline constexpr double kThreeSidedPyramidCoefficient = 0.8887;
-/// 1/√2, four-sided pyramid (Bilodeau 1992).
-inline constexpr double kFourSidedPyramidCoefficient = 0.70710678118654752440;
+/// 0.7453, four-sided pyramid (Bilodeau 1992; checked to 1 % numerically, see the file comment).
+inline constexpr double kFourSidedPyramidCoefficient = 0.7453;
 /// 2/π, cone (Sneddon 1965).
 inline constexpr double kConeCoefficient = 2.0 / common::kPi;
 

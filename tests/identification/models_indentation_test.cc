@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <functional>
 #include <vector>
 
@@ -40,12 +41,12 @@ TEST(ModelsIndentationTest, ClosedForms) {
 TEST(ModelsIndentationTest, PyramidCoefficientsAgainstAreaEquivalentCone) {
   // A regular n-sided pyramid with face angle θ has inradius δ·tanθ and cross-section area n·tan(π/n)·(δ tanθ)².
   // The cone with the same area has tan α = √(n·tan(π/n)/π)·tanθ and force (2/π)·tan α. Bilodeau's four-sided
-  // coefficient 1/√2 is within 1.5 % of that; the three-sided 0.8887 is 8.5 % above it: the equivalent-area cone
-  // is not a good approximation for a triangle (the boundary-element test below is the check of 0.8887).
+  // coefficient 0.7453 is 3.8 % above that; the three-sided 0.8887 is 8.5 % above it: the equivalent-area cone
+  // underestimates pyramids (the boundary-element test below is the check of both coefficients).
   auto equivalent = [](int n) { return 2.0 / common::kPi * std::sqrt(n * std::tan(common::kPi / n) / common::kPi); };
   EXPECT_NEAR(equivalent(4), 0.7183, 1e-4);
   EXPECT_NEAR(equivalent(3), 0.8187, 1e-4);
-  EXPECT_NEAR(kFourSidedPyramidCoefficient / equivalent(4), 0.9844, 1e-3);
+  EXPECT_NEAR(kFourSidedPyramidCoefficient / equivalent(4), 1.0376, 1e-3);
   EXPECT_NEAR(kThreeSidedPyramidCoefficient / equivalent(3), 1.0855, 1e-3);
 }
 
@@ -126,7 +127,7 @@ double CalcPunchForceByBoundaryElements(const std::function<double(double, doubl
   return pressure.sum() * kCell * kCell;
 }
 
-TEST(ModelsIndentationTest, ConeAndThreeSidedPyramidAgainstBoundaryElements) {
+TEST(ModelsIndentationTest, ConeAndPyramidsAgainstBoundaryElements) {
   const double cone = CalcPunchForceByBoundaryElements([](double x, double y) { return std::hypot(x, y); }, 1.05);
   EXPECT_NEAR(cone / kConeCoefficient, 1.0, 1e-3);
   const auto three_sided = [](double x, double y) {
@@ -139,6 +140,15 @@ TEST(ModelsIndentationTest, ConeAndThreeSidedPyramidAgainstBoundaryElements) {
   };
   const double pyramid = CalcPunchForceByBoundaryElements(three_sided, 2.05) / (cone / kConeCoefficient);
   EXPECT_NEAR(pyramid / kThreeSidedPyramidCoefficient, 1.0, 0.01);
+  // Four-sided: height max(|x|, |y|) for tan θ = 1 (corners at √2). The solution is ≈ 0.738 (header), 1 % below
+  // 0.7453 as the three-sided one is 0.7 % below 0.8887 — and 4 % above the 1/√2 also quoted, which this rules
+  // out: tolerance 1.5 % (the 1 % plus discretisation).
+  const auto four_sided = [](double x, double y) { return std::max(std::abs(x), std::abs(y)); };
+  const double square = CalcPunchForceByBoundaryElements(four_sided, 1.45) / (cone / kConeCoefficient);
+  std::printf("  boundary elements: cone %.5f (2/pi %.5f), three-sided %.5f, four-sided %.5f\n", cone,
+              kConeCoefficient, pyramid, square);
+  EXPECT_NEAR(square / kFourSidedPyramidCoefficient, 1.0, 0.015);
+  EXPECT_GT(std::abs(square / (1.0 / std::sqrt(2.0)) - 1.0), 0.03);
 }
 
 TEST(ModelsIndentationTest, SneddonSphereLimitsAndStiffness) {
