@@ -44,6 +44,17 @@ double RobustSigma(const std::vector<double>& force) {
   return 1.4826 * median(v);
 }
 
+// Root mean square of the residuals (in `unit`: m for the piezo models, N for force curves) as a derived quantity:
+// the reduced χ² of a fit with unknown noise is in solver units, the rms is what a user compares with the sensor
+// noise.
+void AddResidualRms(identification::FitResult* fit, const char* unit = "m") {
+  double sum = 0.0;
+  for (double r : fit->residuals) sum += r * r;
+  const double rms = fit->residuals.empty() ? 0.0 : std::sqrt(sum / static_cast<double>(fit->residuals.size()));
+  fit->derived.push_back(identification::FittedParameter{"residual_rms", rms, 0.0, unit, true, 0.0,
+                                                         std::numeric_limits<double>::infinity()});
+}
+
 }  // namespace
 
 bool IsForceCurveModel(const std::string& model) {
@@ -200,6 +211,10 @@ IdentifyOutcome IdentifyForceCurve(identification::AfmCurve curve, const std::st
   const double sigma = pre.baseline.noise_N > 0.0 ? pre.baseline.noise_N : RobustSigma(outcome.force_N);
   if (options.loss != RobustLoss::kNone) fit.loss.scale = 2.5 * std::max(sigma, 1e-300);
   outcome.fit = FitIndentation(outcome.x_m, outcome.force_N, fit);
+  // The residuals against the baseline's own noise: a misfit of the contact law shows as rms ≫ noise.
+  AddResidualRms(&outcome.fit, "N");
+  outcome.fit.derived.push_back(identification::FittedParameter{
+      "baseline_noise", pre.baseline.noise_N, 0.0, "N", true, 0.0, std::numeric_limits<double>::infinity()});
   // δ = ι − c with ι = z_c − z_tip: contact at tip position z_c − c.
   const double c = outcome.fit.Value("contact_point");
   outcome.contact_point_m = contact.tip_position_m - c;
@@ -229,15 +244,6 @@ void Rename(identification::FitResult* fit, const std::string& from, const std::
   }
 }
 
-// Root mean square of the residuals (m) as a derived quantity: the reduced χ² of a fit with unknown noise is in
-// solver units, the rms is what a user compares with the sensor noise.
-void AddResidualRms(identification::FitResult* fit) {
-  double sum = 0.0;
-  for (double r : fit->residuals) sum += r * r;
-  const double rms = fit->residuals.empty() ? 0.0 : std::sqrt(sum / static_cast<double>(fit->residuals.size()));
-  fit->derived.push_back(identification::FittedParameter{"residual_rms", rms, 0.0, "m", true, 0.0,
-                                                         std::numeric_limits<double>::infinity()});
-}
 
 void RefuseTooFew(const std::string& name, const std::string& model, std::size_t have, int need, const char* what) {
   identification::ThrowAfmDataError(name, "too few samples (" + std::to_string(have) + ") for " + model +
@@ -312,10 +318,11 @@ IdentifyOutcome IdentifyKelvinVoigtCreep(const std::string& name, const std::vec
   // displacement amplitudes of this step (m) when no --step-amplitude is given (Δu = 1).
   const std::string gain_unit = !options.input_step ? "m" : (options.input_step_is_voltage ? "m/V" : "1");
   const std::string step_unit = !options.input_step ? "1" : (options.input_step_is_voltage ? "V" : "m");
+  const std::string offset_unit = "m";  // a named string: assigning the literal trips GCC 12's -Wrestrict
   for (FittedParameter& p : result.parameters) {
     if (p.name == "instantaneous_gain" || p.name.rfind("compliance_", 0) == 0) p.unit = gain_unit;
     if (p.name == "input_step") p.unit = step_unit;
-    if (p.name == "offset") p.unit = "m";
+    if (p.name == "offset") p.unit = offset_unit;
   }
   Rename(&result, "offset", "displacement_offset");
   // Settled gain g0 + ΣC_i = r(∞), with its standard error from the free parameters' covariance

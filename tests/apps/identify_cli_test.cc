@@ -233,6 +233,13 @@ TEST(IdentifyCliTest, AbsoluteAndForceFitRanges) {
     ASSERT_EQ(r->exit_code, 0) << r->err;
     ExpectWithin3Sigma(r->out, "youngs_modulus_Pa", 1e6);
   }
+  // The deflection noise 0.2 nm is force noise σ_F = k_c·0.2 nm = 20 pN, which the baseline's robust σ estimates
+  // (1.4826·MAD over ~700 points: ±4 %; band 5σ). It also moves the tip position (height + deflection), so in
+  // contact the residuals carry the indentation noise times the contact stiffness too (up to
+  // 1.5·(4/3)E*√R·√δ_max = 2.3 N/m at 0.6 µm: ≤ 0.47 nN): the rms lies between σ_F and that.
+  EXPECT_NEAR(JsonNumber(all.out, "baseline_noise_N"), 20e-12, 4e-12) << all.out;
+  EXPECT_GT(JsonNumber(all.out, "residual_rms_N"), 20e-12) << all.out;
+  EXPECT_LT(JsonNumber(all.out, "residual_rms_N"), 0.47e-9) << all.out;
   EXPECT_LT(JsonNumber(absolute.out, "num_points"), JsonNumber(all.out, "num_points"));
   EXPECT_LT(JsonNumber(force.out, "num_points"), JsonNumber(all.out, "num_points"));
   ExpectOneLineError("identify hertz-paraboloid " + curve + kHertzColumns + " --fit-range \"-1 um:0 um\"" +
