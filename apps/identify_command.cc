@@ -10,7 +10,9 @@
 #include <stdexcept>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <string>
 #include <thread>
+#include <vector>
 
 #include "apps/commands.h"
 #include "apps/identify_pipeline.h"
@@ -124,7 +126,37 @@ nlohmann::json ToJson(const FileOutcome& f, const std::string& model) {
     matrix.push_back(row);
   }
   j["correlation"] = {{"parameters", names}, {"matrix", matrix}};
+  if (!o.scenario_keys.empty()) {
+    nlohmann::json keys = nlohmann::json::object();
+    for (const auto& [key, value] : o.scenario_keys) keys[key] = value;
+    j["scenario_keys"] = keys;
+    if (!o.scenario_keys_refusal.empty()) j["scenario_keys_refused"] = o.scenario_keys_refusal;
+  }
   return j;
+}
+
+// The scenario keys as a YAML snippet to paste into a scenario ("piezo.z.bouc_wen_a" → piezo: z: bouc_wen_a:),
+// under the line "scenario keys:"; a stage refusal becomes a comment line. "" when there are none.
+std::string FormatScenarioKeys(const IdentifyOutcome& o) {
+  if (o.scenario_keys.empty()) return "";
+  std::ostringstream out;
+  out << "scenario keys:\n";
+  if (!o.scenario_keys_refusal.empty()) out << "# refused by the piezo_tracking stage: " << o.scenario_keys_refusal << "\n";
+  std::vector<std::string> open;  // the parent path components already written
+  for (const auto& [key, value] : o.scenario_keys) {
+    std::vector<std::string> parts;
+    std::stringstream stream(key);
+    for (std::string part; std::getline(stream, part, '.');) parts.push_back(part);
+    std::size_t depth = 0;
+    while (depth < open.size() && depth + 1 < parts.size() && open[depth] == parts[depth]) ++depth;
+    open.resize(depth);
+    for (; depth + 1 < parts.size(); ++depth) {
+      out << std::string(2 * depth, ' ') << parts[depth] << ":\n";
+      open.push_back(parts[depth]);
+    }
+    out << std::string(2 * depth, ' ') << parts.back() << ": " << value << "\n";
+  }
+  return out.str();
 }
 
 std::string CsvField(const std::string& text) {
@@ -697,7 +729,7 @@ int RunIdentifyCommand(const IdentifyCommandOptions& options) {
         std::cout << "contact point (tip position): " << Format(o.contact_point_m) << " ± "
                   << Format(o.contact_point_stderr_m) << " m\n";
       }
-      std::cout << FormatCorrelation(o.fit);
+      std::cout << FormatCorrelation(o.fit) << FormatScenarioKeys(o);
     }
   }
   std::size_t failed = 0;

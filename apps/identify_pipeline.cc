@@ -4,12 +4,15 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <mutex>
 #include <span>
 #include <thread>
 #include <tuple>
 
+#include "actuators/piezo_creep.h"
+#include "actuators/piezo_hysteresis.h"
 #include "common/physical_constants.h"
 #include "common/validation.h"
 #include "identification/afm_curve.h"
@@ -245,6 +248,41 @@ void Rename(identification::FitResult* fit, const std::string& from, const std::
 }
 
 
+// A value as the scenario parser reads it: 10 significant digits and the SI unit ("" for a dimensionless one).
+std::string ScenarioQuantity(double value, const std::string& unit) {
+  char number[32];
+  std::snprintf(number, sizeof number, "%.10g", value);
+  return unit.empty() ? std::string(number) : std::string(number) + " " + unit;
+}
+
+// The piezo.z.* keys (config/scenario_schema.cc) of a Bouc–Wen fit, and whether the stage takes them.
+void AddBoucWenScenarioKeys(IdentifyOutcome* outcome) {
+  const identification::FitResult& fit = outcome->fit;
+  const actuators::BoucWenParams params{fit.Value("piezo_coefficient"), fit.Value("bouc_wen_a"),
+                                        fit.Value("bouc_wen_b"), fit.Value("bouc_wen_gamma")};
+  outcome->scenario_keys = {{"piezo.z.piezo_coefficient", ScenarioQuantity(params.piezo_gain, "m/V")},
+                            {"piezo.z.bouc_wen_a", ScenarioQuantity(params.a, "")},
+                            {"piezo.z.bouc_wen_b", ScenarioQuantity(params.b, "1/V")},
+                            {"piezo.z.bouc_wen_gamma", ScenarioQuantity(params.gamma, "1/V")}};
+  try {
+    params.ValidateOrThrow();
+  } catch (const common::ValidationError& error) {
+    outcome->scenario_keys_refusal = error.what();
+  }
+}
+
+// The piezo.z.* creep keys of a log-law fit: γ and the t0 it was fitted with (γ is only meaningful with its t0).
+void AddLogCreepScenarioKeys(IdentifyOutcome* outcome, double reference_time_s) {
+  const actuators::LogCreepParams law{outcome->fit.Value("creep_coefficient"), reference_time_s};
+  outcome->scenario_keys = {{"piezo.z.creep_factor", ScenarioQuantity(law.creep_factor, "")},
+                            {"piezo.z.creep_reference_time", ScenarioQuantity(law.reference_time, "s")}};
+  try {
+    (void)actuators::FitKelvinVoigtCreep(law);  // what the stage does with it: validates γ, t0 and the fit window
+  } catch (const common::ValidationError& error) {
+    outcome->scenario_keys_refusal = error.what();
+  }
+}
+
 void RefuseTooFew(const std::string& name, const std::string& model, std::size_t have, int need, const char* what) {
   identification::ThrowAfmDataError(name, "too few samples (" + std::to_string(have) + ") for " + model +
                                               "; need at least " + std::to_string(need) + " " + what);
@@ -474,6 +512,7 @@ IdentifyOutcome IdentifyPiezo(const std::string& path, const SeriesIdentifyOptio
     Rename(&outcome.fit, "creep_factor", "creep_coefficient");
     Rename(&outcome.fit, "offset", "displacement_offset");
     AddResidualRms(&outcome.fit);
+    AddLogCreepScenarioKeys(&outcome, options.reference_time_s);
     std::size_t k = 0;
     for (std::size_t i = 0; i < t.size(); ++i) {
       if (t[i] - options.step_time_s < options.reference_time_s) continue;
@@ -510,6 +549,7 @@ IdentifyOutcome IdentifyPiezo(const std::string& path, const SeriesIdentifyOptio
     Rename(&outcome.fit, "b", "bouc_wen_b");
     Rename(&outcome.fit, "gamma", "bouc_wen_gamma");
     Rename(&outcome.fit, "offset", "displacement_offset");
+    AddBoucWenScenarioKeys(&outcome);
   } else {
     actuators::PrandtlIshlinskiiFitOptions fit;
     fit.operator_count = options.play_operators;

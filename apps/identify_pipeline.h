@@ -7,6 +7,7 @@
 #include <functional>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "identification/contact_point.h"
@@ -53,6 +54,13 @@ struct IdentifyOutcome {
   std::vector<double> series_x;
   std::vector<double> series_data;
   std::vector<double> series_model;
+  /// piezo-bouc-wen and piezo-creep (log law): the scenario keys of the piezo_tracking z stage the fit maps to
+  /// (runner/piezo_tracking.h), as (key, value) with the value a quantity the scenario parser accepts
+  /// ("1.2e-07 m/V", 10 significant digits), in schema order. Empty for the other models: the stage takes
+  /// Bouc–Wen and the log creep law only, so the Kelvin–Voigt chain and Prandtl–Ishlinskii have no scenario form.
+  std::vector<std::pair<std::string, std::string>> scenario_keys;
+  /// The stage's own refusal of these values (e.g. Γ > B, γ > 0.1), one line; empty when it takes them.
+  std::string scenario_keys_refusal;
 };
 
 /// One file of a batch: its outcome, or the one-line error that refused it.

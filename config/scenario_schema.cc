@@ -215,6 +215,23 @@ std::vector<KeySpec> MakeSchema() {
                "Closed-loop bandwidth f_n of the z stage (second order)."),
       Quantity("piezo.z.damping_ratio", d::kDimensionless, ValueRule::kPositive, "0.7",
                "Damping ratio ζ of the z stage."),
+      // The z axis of the piezo stage of experiment.kind = piezo_tracking (actuators/piezo_stage.h); defaults =
+      // actuators::MakeDefaultZAxisParams(). `identify piezo-bouc-wen` / `piezo-creep` print these keys.
+      Quantity("piezo.z.piezo_coefficient", d::kLength / d::kVoltage, ValueRule::kPositive, "0.1 um/V",
+               "Bouc–Wen piezo coefficient d_p of the piezo_tracking z stage, x = d_p·u − h (the slave plant's "
+               "simplified stage ignores it)."),
+      Quantity("piezo.z.bouc_wen_a", d::kDimensionless, ValueRule::kNonNegative, "0.3",
+               "Bouc–Wen A of the piezo_tracking z stage, ḣ = A·d_p·u̇ − B·abs(u̇)·h − Γ·u̇·abs(h)."),
+      Quantity("piezo.z.bouc_wen_b", d::kVoltage.Inverse(), ValueRule::kAny, "0.02 1/V",
+               "Bouc–Wen B of the piezo_tracking z stage; B must be >= abs(Γ) (bounded, dissipative loops)."),
+      Quantity("piezo.z.bouc_wen_gamma", d::kVoltage.Inverse(), ValueRule::kAny, "0.01 1/V",
+               "Bouc–Wen Γ of the piezo_tracking z stage."),
+      Quantity("piezo.z.creep_factor", d::kDimensionless, ValueRule::kNonNegative, "0.015",
+               "Log creep γ of the piezo_tracking z stage, 1 + γ·log10(t/t0) per decade, in [0, 0.1]; 0 disables "
+               "creep."),
+      Quantity("piezo.z.creep_reference_time", d::kTime, ValueRule::kPositive, "0.1 s",
+               "Reference time t0 of the log creep law of the piezo_tracking z stage (< 1000 s, the end of the "
+               "stage's Kelvin–Voigt fit window)."),
       // --- master device ---
       Quantity("master.mass", d::kMass, ValueRule::kPositive, "0.1 kg", "Moving mass m_m of the haptic device."),
       Quantity("master.damping", d::kDamping, ValueRule::kNonNegative, "0.5 N*s/m",

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "actuators/piezo_stage.h"
@@ -20,6 +21,12 @@ namespace nanoteleop::runner {
 namespace {
 
 constexpr int kBins = 100;
+constexpr const char* kPiezoCoefficientKey = "piezo.z.piezo_coefficient";
+constexpr const char* kBoucWenAKey = "piezo.z.bouc_wen_a";
+constexpr const char* kBoucWenBKey = "piezo.z.bouc_wen_b";
+constexpr const char* kBoucWenGammaKey = "piezo.z.bouc_wen_gamma";
+constexpr const char* kCreepFactorKey = "piezo.z.creep_factor";
+constexpr const char* kCreepReferenceTimeKey = "piezo.z.creep_reference_time";
 constexpr const char* kModes[] = {"open_loop", "inverse_compensated", "closed_loop"};
 
 struct TrackingSetup {
@@ -59,33 +66,92 @@ TrackingSetup ReadSetup(const config::Scenario& scenario) {
   return setup;
 }
 
-actuators::PiezoStageParams StageParams(int mode) {
+actuators::PiezoStageParams StageParams(const actuators::PiezoAxisParams& z_axis, int mode) {
   actuators::PiezoStageParams params;
   auto& z = params.axes[2];
+  z = z_axis;
   z.mode = mode == 2 ? actuators::PiezoAxisMode::kClosedLoop : actuators::PiezoAxisMode::kOpenLoop;
   z.inverse_feedforward = mode == 1;
   return params;
 }
 
+// Which scenario key a stage validation message is about, by the "<struct>.<field> (" it starts with.
+struct MessageKey {
+  const char* field;
+  const char* key;
+};
+constexpr MessageKey kMessageKeys[] = {
+    {"bouc_wen.piezo_gain", kPiezoCoefficientKey},
+    {"bouc_wen.a", kBoucWenAKey},
+    {"bouc_wen.b", kBoucWenBKey},
+    {"bouc_wen.gamma", kBoucWenGammaKey},
+    {"log_creep.creep_factor", kCreepFactorKey},
+    {"log_creep.reference_time", kCreepReferenceTimeKey},
+    {"kelvin_voigt_fit.fit_end", kCreepReferenceTimeKey},  // t0 beyond the stage's creep-chain fit window
+};
+
+// A stage validation message names a struct field ("bouc_wen.b (…) must be …"): fail on the piezo.z.* key it is
+// about (source, key, value as written, then the stage's own message). Returns when no key matches.
+void FailOnTheKeyOf(const config::Scenario& scenario, std::string_view message) {
+  for (const MessageKey& entry : kMessageKeys) {
+    const std::string prefix = std::string(entry.field) + " (";
+    if (message.substr(0, prefix.size()) != prefix) continue;
+    // B >= |Γ| ties two keys: name Γ when only Γ was given.
+    const bool gamma_instead = std::string_view(entry.key) == kBoucWenBKey && scenario.IsDefault(kBoucWenBKey) &&
+                               !scenario.IsDefault(kBoucWenGammaKey);
+    scenario.Fail(gamma_instead ? kBoucWenGammaKey : entry.key, message);
+  }
+}
+
+// The open, inverse-compensated and closed-loop stages of the scenario's z axis.
+std::vector<actuators::PiezoStage> BuildStages(const config::Scenario& scenario, const TrackingSetup& setup) {
+  const actuators::PiezoAxisParams z = ReadZAxisParams(scenario);
+  const double peak_voltage = (setup.offset + setup.amplitude) / z.hysteresis.piezo_gain;
+  if (z.hysteresis.piezo_gain > 0.0 && peak_voltage > z.voltage_max) {
+    // The open loop would clip at the amplifier limit and the loop would not be the model's.
+    scenario.Fail(scenario.IsDefault(kPiezoCoefficientKey) ? "piezo_tracking.amplitude" : kPiezoCoefficientKey,
+                  "the open-loop voltage (offset + amplitude)/d_p (" + common::FormatQuantity(peak_voltage, "V") +
+                      ") must stay within the stage's voltage limit (" +
+                      common::FormatQuantity(z.voltage_max, "V") + ")");
+  }
+  return AsScenarioError(scenario, [&] {
+    try {
+      std::vector<actuators::PiezoStage> stages;
+      for (int mode = 0; mode < 3; ++mode) stages.emplace_back(StageParams(z, mode), setup.dt);
+      return stages;
+    } catch (const common::ValidationError& error) {
+      FailOnTheKeyOf(scenario, error.what());
+      throw;
+    }
+  });
+}
+
 }  // namespace
+
+actuators::PiezoAxisParams ReadZAxisParams(const config::Scenario& scenario) {
+  actuators::PiezoAxisParams z = actuators::MakeDefaultZAxisParams();
+  z.hysteresis.piezo_gain = scenario.GetQuantity(kPiezoCoefficientKey);
+  z.hysteresis.a = scenario.GetQuantity(kBoucWenAKey);
+  z.hysteresis.b = scenario.GetQuantity(kBoucWenBKey);
+  z.hysteresis.gamma = scenario.GetQuantity(kBoucWenGammaKey);
+  z.creep.creep_factor = scenario.GetQuantity(kCreepFactorKey);
+  z.creep.reference_time = scenario.GetQuantity(kCreepReferenceTimeKey);
+  return z;
+}
 
 void ValidatePiezoTracking(const config::Scenario& scenario) {
   const TrackingSetup setup = ReadSetup(scenario);
-  AsScenarioError(scenario, [&] {
-    for (int mode = 0; mode < 3; ++mode) actuators::PiezoStage(StageParams(mode), setup.dt);
-    return 0;
-  });
+  (void)BuildStages(scenario, setup);
 }
 
 RunResult RunPiezoTrackingExperiment(const config::Scenario& scenario, const RunOptions& options,
                                      nlohmann::json& summary) {
   const TrackingSetup setup = ReadSetup(scenario);
-  std::vector<actuators::PiezoStage> stages;
-  for (int mode = 0; mode < 3; ++mode) stages.emplace_back(StageParams(mode), setup.dt);
+  const std::vector<actuators::PiezoStage> stages = BuildStages(scenario, setup);
   std::array<actuators::PiezoStageState, 3> states{};
   const long every = scenario.GetInteger("logging.every");
   LogWriter log((std::filesystem::path(options.out_dir) / "log.csv").string(),
-                "sequence,time_s,command_m,open_loop_m,inverse_compensated_m,closed_loop_m",
+                "sequence,time_s,command_m,open_loop_m,inverse_compensated_m,closed_loop_m,open_loop_voltage_V",
                 scenario.GetInteger("logging.block_rows"));
 
   const double period = 1.0 / setup.frequency;
@@ -112,14 +178,16 @@ RunResult RunPiezoTrackingExperiment(const config::Scenario& scenario, const Run
     actuators::StageCommand command;
     command.position.z() = setup.offset + setup.amplitude * shape;
     std::array<double, 3> x{};
+    double open_loop_voltage = 0.0;
     for (int mode = 0; mode < 3; ++mode) {
       actuators::StageOutput output;
       stages[static_cast<std::size_t>(mode)].Step(command, &states[static_cast<std::size_t>(mode)], &output);
       x[static_cast<std::size_t>(mode)] = output.position.z();
+      if (mode == 0) open_loop_voltage = output.voltage.z();
     }
     if (tick % every == 0) {
-      const int n = std::snprintf(line, sizeof line, "%ld,%.12g,%.12g,%.12g,%.12g,%.12g\n", tick, t,
-                                  command.position.z(), x[0], x[1], x[2]);
+      const int n = std::snprintf(line, sizeof line, "%ld,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g\n", tick, t,
+                                  command.position.z(), x[0], x[1], x[2], open_loop_voltage);
       log.Append(std::string_view(line, static_cast<std::size_t>(std::max(n, 0))));
     }
     if (tick >= last_period_start && tick < last_period_start + period_ticks) {

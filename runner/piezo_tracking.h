@@ -3,7 +3,14 @@
 /// wave between piezo_tracking.offset and offset + amplitude in three modes side by side — open loop (p/d_p),
 /// inverse-compensated (fitted inverse Prandtl–Ishlinskii feed-forward, open loop) and closed loop (sensor + PI).
 ///
-/// log.csv: sequence,time_s,command_m,open_loop_m,inverse_compensated_m,closed_loop_m.
+/// The z axis is actuators::MakeDefaultZAxisParams() with the scenario's Bouc–Wen and creep keys
+/// (piezo.z.piezo_coefficient, bouc_wen_a, bouc_wen_b, bouc_wen_gamma, creep_factor, creep_reference_time, SI;
+/// `identify piezo-bouc-wen` and `piezo-creep` print them); a stage validation error is a ScenarioError naming
+/// the key, and so is an open-loop voltage (offset + amplitude)/d_p above the stage's voltage_max.
+///
+/// log.csv: sequence,time_s,command_m,open_loop_m,inverse_compensated_m,closed_loop_m,open_loop_voltage_V
+/// (positions: stage z at the end of the tick, m; open_loop_voltage_V: the open-loop stage's voltage over the tick,
+/// StageOutput::voltage.z(), so the log is a voltage–displacement record for `identify piezo-bouc-wen`).
 /// Summary, over the last complete period (the first one starts from the virgin hysteresis state):
 ///   hysteresis_<mode>_percent   max over command levels of |x_ascending − x_descending| / amplitude · 100, the
 ///                               branches compared on 100 bins of the command (each bin's mean), i.e. the loop's
@@ -14,10 +21,14 @@
 #include <functional>
 #include <nlohmann/json_fwd.hpp>
 
+#include "actuators/piezo_stage.h"
 #include "config/scenario.h"
 #include "runner/runner.h"
 
 namespace nanoteleop::runner {
+
+/// The z axis of the piezo_tracking stages (mode and feed-forward are set per stage). Not validated.
+actuators::PiezoAxisParams ReadZAxisParams(const config::Scenario& scenario);
 
 /// Throws config::ScenarioError for inconsistent piezo_tracking.* / run.duration values.
 void ValidatePiezoTracking(const config::Scenario& scenario);

@@ -14,3 +14,7 @@ add_dependencies(apps_identify_scenario_cli_test nanoteleop)
 nanoteleop_add_test(apps_identify_creep_cli_test SOURCES identify_creep_cli_test.cc LIBS nanoteleop::actuators LABELS apps)
 target_compile_definitions(apps_identify_creep_cli_test PRIVATE NANOTELEOP_CLI="$<TARGET_FILE:nanoteleop>")
 add_dependencies(apps_identify_creep_cli_test nanoteleop)
+nanoteleop_add_test(apps_identify_piezo_loop_test SOURCES identify_piezo_loop_test.cc
+                    LIBS nanoteleop::actuators nlohmann_json::nlohmann_json LABELS apps)
+target_compile_definitions(apps_identify_piezo_loop_test PRIVATE NANOTELEOP_CLI="$<TARGET_FILE:nanoteleop>")
+add_dependencies(apps_identify_piezo_loop_test nanoteleop)

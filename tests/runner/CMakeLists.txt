@@ -5,3 +5,4 @@ nanoteleop_add_test(runner_experiments_test SOURCES experiments_test.cc LIBS nan
 nanoteleop_add_test(runner_particle_pushing_test SOURCES particle_pushing_test.cc
                     LIBS nanoteleop::runner nanoteleop::contact LABELS runner)
 nanoteleop_add_test(runner_stability_map_test SOURCES stability_map_test.cc LIBS nanoteleop::runner LABELS runner)
+nanoteleop_add_test(runner_piezo_tracking_test SOURCES piezo_tracking_test.cc LIBS nanoteleop::runner LABELS runner)

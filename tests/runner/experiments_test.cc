@@ -18,6 +18,7 @@
 #include "runner/runner.h"
 #include "runner/sweep.h"
 #include "runner/teleoperation.h"
+#include "tests/runner/run_directory_test.h"
 
 namespace nanoteleop::runner {
 namespace {
@@ -32,30 +33,8 @@ config::Scenario Experiment(const std::string& name) {
   return scenario;
 }
 
-class ExperimentsTest : public ::testing::Test {
- protected:
-  void SetUp() override {
-    root_ = fs::path(::testing::TempDir()) /
-            ("experiments_" + std::to_string(::getpid()) + "_" +
-             ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(root_);
-  }
-  void TearDown() override { fs::remove_all(root_); }
-  nlohmann::json Run(const config::Scenario& scenario, const std::string& name) {
-    RunOptions options;
-    options.out_dir = (root_ / name).string();
-    const RunResult result = RunExperiment(scenario, options);
-    EXPECT_TRUE(result.ok) << result.message;
-    std::ifstream in(fs::path(options.out_dir) / "summary.json");
-    return nlohmann::json::parse(in);
-  }
-  fs::path root_;
-};
-
-double Value(const nlohmann::json& summary, const char* key) {
-  EXPECT_TRUE(summary.contains(key) && summary[key].is_number()) << key;
-  return summary.value(key, std::nan(""));
-}
+class ExperimentsTest : public test_support::RunDirectoryTest {};
+using test_support::Value;
 
 // Pull-off of a DMT contact with a meniscus: 2πRW + 4πRγcosθ (models.md §8), W = A/(12π a0²).
 TEST_F(ExperimentsTest, ApproachRetractPullOffWithinTwoPercentOfTheClosedForm) {

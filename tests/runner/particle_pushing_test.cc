@@ -17,6 +17,7 @@
 #include "runner/particle_pushing.h"
 #include "runner/runner.h"
 #include "runner/teleoperation.h"
+#include "tests/runner/run_directory_test.h"
 
 namespace nanoteleop::runner {
 namespace {
@@ -45,24 +46,11 @@ contact::PushingThresholds ModelThresholds(const config::Scenario& scenario) {
                                         scenario.GetQuantity("pushing.tip_height"));
 }
 
-class ParticlePushingExperimentTest : public ::testing::Test {
+class ParticlePushingExperimentTest : public test_support::RunDirectoryTest {
  protected:
   void SetUp() override {
     if (!TeleoperationAvailable()) GTEST_SKIP() << "session/ is not part of this build";
-    root_ = fs::path(::testing::TempDir()) /
-            ("pushing_" + std::to_string(::getpid()) + "_" +
-             ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(root_);
-  }
-  void TearDown() override { fs::remove_all(root_); }
-  nlohmann::json Run(const config::Scenario& scenario, const std::string& name) {
-    RunOptions options;
-    options.out_dir = (root_ / name).string();
-    const RunResult result = RunExperiment(scenario, options);
-    EXPECT_TRUE(result.ok) << result.message;
-    EXPECT_FALSE(result.interrupted);
-    std::ifstream in(fs::path(options.out_dir) / "summary.json");
-    return nlohmann::json::parse(in);
+    RunDirectoryTest::SetUp();
   }
   std::string ReadHeader(const std::string& name) {
     std::ifstream in(root_ / name / "log.csv");
@@ -70,7 +58,6 @@ class ParticlePushingExperimentTest : public ::testing::Test {
     std::getline(in, header);
     return header;
   }
-  fs::path root_;
 };
 
 // The reference run slides on both segments, as the model predicts at h = 3 nm with the 40 % RH meniscus

@@ -1,0 +1,186 @@
+// experiment.kind = piezo_tracking with the z stage's Bouc–Wen and creep keys (runner/piezo_tracking.h): the keys
+// parse with their units into the stage's fields, bad values are refused naming the key, the keys reach the stage
+// (the Bouc–Wen loop width is exactly proportional to A), the defaults reproduce the summary of the build before
+// the keys existed, and the new log column is the open-loop voltage p/d_p.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "actuators/piezo_stage.h"
+#include "config/scenario_schema.h"
+#include "runner/piezo_tracking.h"
+#include "runner/runner.h"
+#include "tests/runner/run_directory_test.h"
+
+namespace nanoteleop::runner {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr const char* kTracking = "experiment:\n  kind: piezo_tracking\n";
+
+config::Scenario Load(const std::string& yaml) {
+  config::Scenario scenario(config::ScenarioSchema());
+  scenario.LoadYamlText(yaml, "s.yaml");
+  return scenario;
+}
+
+std::string RefusalOf(const std::string& yaml) {
+  try {
+    ValidateExperiment(Load(yaml));
+  } catch (const config::ScenarioError& error) {
+    return error.what();
+  }
+  return "";
+}
+
+class PiezoTrackingTest : public test_support::RunDirectoryTest {};
+using test_support::Value;
+
+TEST(PiezoTrackingKeys, DefaultsAreTheStageDefaults) {
+  const actuators::PiezoAxisParams expected = actuators::MakeDefaultZAxisParams();
+  const actuators::PiezoAxisParams z = ReadZAxisParams(Load(kTracking));
+  // The defaults are written in decimal ("0.1 um/V"); parsing them is exact to 1 ulp.
+  EXPECT_DOUBLE_EQ(z.hysteresis.piezo_gain, expected.hysteresis.piezo_gain);
+  EXPECT_DOUBLE_EQ(z.hysteresis.a, expected.hysteresis.a);
+  EXPECT_DOUBLE_EQ(z.hysteresis.b, expected.hysteresis.b);
+  EXPECT_DOUBLE_EQ(z.hysteresis.gamma, expected.hysteresis.gamma);
+  EXPECT_DOUBLE_EQ(z.creep.creep_factor, expected.creep.creep_factor);
+  EXPECT_DOUBLE_EQ(z.creep.reference_time, expected.creep.reference_time);
+  EXPECT_EQ(z.range_max, expected.range_max);
+  EXPECT_EQ(z.dynamics.natural_frequency, expected.dynamics.natural_frequency);
+}
+
+TEST(PiezoTrackingKeys, KeysParseWithTheirUnitsIntoTheStageFields) {
+  const actuators::PiezoAxisParams z = ReadZAxisParams(Load(std::string(kTracking) +
+                                                            "piezo:\n  z:\n"
+                                                            "    piezo_coefficient: 120 nm/V\n"
+                                                            "    bouc_wen_a: 0.25\n"
+                                                            "    bouc_wen_b: 30 1/kV\n"
+                                                            "    bouc_wen_gamma: -0.004 1/V\n"
+                                                            "    creep_factor: 2 %\n"
+                                                            "    creep_reference_time: 50 ms\n"));
+  // Unit conversions by powers of ten: a few ulps.
+  EXPECT_DOUBLE_EQ(z.hysteresis.piezo_gain, 1.2e-7);
+  EXPECT_DOUBLE_EQ(z.hysteresis.a, 0.25);
+  EXPECT_DOUBLE_EQ(z.hysteresis.b, 0.03);
+  EXPECT_DOUBLE_EQ(z.hysteresis.gamma, -0.004);
+  EXPECT_DOUBLE_EQ(z.creep.creep_factor, 0.02);
+  EXPECT_DOUBLE_EQ(z.creep.reference_time, 0.05);
+}
+
+TEST(PiezoTrackingKeys, LoaderRefusesValuesOutsideTheKeyRules) {
+  const std::string head = std::string(kTracking) + "piezo:\n  z:\n";
+  EXPECT_EQ(RefusalOf(head + "    piezo_coefficient: 0 m/V\n"), "s.yaml:5: piezo.z.piezo_coefficient: 0 m/V: must be > 0");
+  EXPECT_EQ(RefusalOf(head + "    bouc_wen_a: -0.1\n"), "s.yaml:5: piezo.z.bouc_wen_a: -0.1: must be >= 0");
+  EXPECT_EQ(RefusalOf(head + "    creep_factor: -0.01\n"), "s.yaml:5: piezo.z.creep_factor: -0.01: must be >= 0");
+  EXPECT_EQ(RefusalOf(head + "    creep_reference_time: 0 s\n"),
+            "s.yaml:5: piezo.z.creep_reference_time: 0 s: must be > 0");
+  EXPECT_THAT(RefusalOf(head + "    bouc_wen_b: 0.02 V\n"),
+              ::testing::HasSubstr("s.yaml:5: piezo.z.bouc_wen_b: 0.02 V: is a voltage (V); expected a per volt (1/V)"));
+  EXPECT_THAT(RefusalOf(head + "    piezo_coefficient: 0.1 um\n"),
+              ::testing::HasSubstr("s.yaml:5: piezo.z.piezo_coefficient: 0.1 um: is a length (m); expected a length "
+                                   "per volt (m/V)"));
+}
+
+TEST(PiezoTrackingKeys, StageRefusalsNameTheKey) {
+  const std::string head = std::string(kTracking) + "piezo:\n  z:\n";
+  EXPECT_EQ(RefusalOf(head + "    bouc_wen_b: 0.001 1/V\n"),
+            "s.yaml:5: piezo.z.bouc_wen_b: 0.001 1/V: bouc_wen.b (0.001 1/V) must be >= gamma (0.01 1/V)");
+  // B >= Γ ties two keys: the one the user gave is named.
+  EXPECT_EQ(RefusalOf(head + "    bouc_wen_gamma: 0.05 1/V\n"),
+            "s.yaml:5: piezo.z.bouc_wen_gamma: 0.05 1/V: bouc_wen.b (0.02 1/V) must be >= gamma (0.05 1/V)");
+  EXPECT_EQ(RefusalOf(head + "    bouc_wen_gamma: -0.03 1/V\n"),
+            "s.yaml:5: piezo.z.bouc_wen_gamma: -0.03 1/V: bouc_wen.b (0.02 1/V) must be > -gamma (0.03 1/V)");
+  EXPECT_EQ(RefusalOf(head + "    creep_factor: 0.2\n"),
+            "s.yaml:5: piezo.z.creep_factor: 0.2: log_creep.creep_factor (0.2) must be in [0, 0.1]");
+  EXPECT_THAT(RefusalOf(head + "    creep_reference_time: 2000 s\n"),
+              ::testing::StartsWith("s.yaml:5: piezo.z.creep_reference_time: 2000 s: kelvin_voigt_fit.fit_end"));
+  // 9 µm at 0.05 µm/V needs 180 V, beyond the amplifier's 120 V.
+  EXPECT_EQ(RefusalOf(head + "    piezo_coefficient: 0.05 um/V\n"),
+            "s.yaml:5: piezo.z.piezo_coefficient: 0.05 um/V: the open-loop voltage (offset + amplitude)/d_p (180 V) "
+            "must stay within the stage's voltage limit (120 V)");
+  config::Scenario set = Load(kTracking);
+  set.ApplySet("piezo.z.bouc_wen_b=0.001 1/V");
+  try {
+    ValidateExperiment(set);
+    ADD_FAILURE() << "B < Γ must be refused";
+  } catch (const config::ScenarioError& error) {
+    EXPECT_THAT(error.what(), ::testing::StartsWith("--set: piezo.z.bouc_wen_b: 0.001 1/V: bouc_wen.b"));
+  }
+}
+
+// Values of the summary printed (16 digits) by the build before the piezo.z.* Bouc–Wen and creep keys existed, for
+// the default scenario with experiment.kind = piezo_tracking. The code path is unchanged, so they agree to
+// round-off; 1e-12 relative allows for a different floating-point contraction between builds.
+TEST_F(PiezoTrackingTest, DefaultKeysGiveTheSummaryOfTheStageDefaults) {
+  const nlohmann::json summary = Run(Load(kTracking), "default");
+  const std::vector<std::pair<const char*, double>> before = {
+      {"hysteresis_open_loop_percent", 10.300014381012984},
+      {"hysteresis_inverse_compensated_percent", 0.8258994368308666},
+      {"hysteresis_closed_loop_percent", 0.03740727912001323},
+      {"tracking_rms_error_open_loop_m", 5.539139587108736e-07},
+      {"tracking_rms_error_inverse_compensated_m", 9.439923515789077e-08},
+      {"tracking_rms_error_closed_loop_m", 1.2383375750169263e-09}};
+  for (const auto& [key, value] : before) EXPECT_NEAR(Value(summary, key), value, 1e-12 * value) << key;
+  // The six keys given explicitly at their defaults: the same stage, bit for bit.
+  const nlohmann::json given = Run(Load(std::string(kTracking) +
+                                        "piezo:\n  z:\n    piezo_coefficient: 0.1 um/V\n    bouc_wen_a: 0.3\n"
+                                        "    bouc_wen_b: 0.02 1/V\n    bouc_wen_gamma: 0.01 1/V\n"
+                                        "    creep_factor: 0.015\n    creep_reference_time: 0.1 s\n"),
+                                   "given");
+  for (const auto& [key, value] : before) EXPECT_EQ(Value(given, key), Value(summary, key)) << key;
+}
+
+// dh/du = A·d_p − (s·B + Γ·sgn h)·h is linear in h with source A·d_p, so h (and with it the opening
+// x_desc − x_asc = h_asc − h_desc of the open loop) is exactly proportional to A; creep off, the rest of the stage
+// is linear. The 2 kHz mechanics' lag (2ζ/ω_n = 111 µs) adds an opening ≈ 2·(2ζ/ω_n)·2f = 0.04 % of the stroke
+// that does not scale with A: ≲ 1 % of the halved loop (≈ 4.8 %), so the ratio is 0.5 within 0.01 (measured
+// 0.5008).
+TEST_F(PiezoTrackingTest, BoucWenAReachesTheStage) {
+  const std::string head = std::string(kTracking) + "piezo:\n  z:\n    creep_factor: 0\n";
+  const double full = Value(Run(Load(head), "full"), "hysteresis_open_loop_percent");
+  const double half = Value(Run(Load(head + "    bouc_wen_a: 0.15\n"), "half"), "hysteresis_open_loop_percent");
+  EXPECT_GT(full, 5.0);
+  EXPECT_NEAR(half / full, 0.5, 0.01);
+  // With creep on (the default), a changed A still changes the loop by far more than round-off.
+  const double default_a = Value(Run(Load(kTracking), "default"), "hysteresis_open_loop_percent");
+  const double other_a =
+      Value(Run(Load(std::string(kTracking) + "piezo:\n  z:\n    bouc_wen_a: 0.2\n"), "other"),
+            "hysteresis_open_loop_percent");
+  EXPECT_GT(std::abs(other_a - default_a), 1.0);
+}
+
+// open_loop_voltage_V is the open-loop stage's voltage u = p/d_p (no clamping inside 0–9 µm at 0.12 µm/V); the log
+// prints 12 significant digits, so the columns agree to 1e-11 relative.
+TEST_F(PiezoTrackingTest, LogEndsWithTheOpenLoopVoltage) {
+  (void)Run(Load(std::string(kTracking) + "piezo:\n  z:\n    piezo_coefficient: 0.12 um/V\nlogging:\n  every: 997\n"),
+            "log");
+  std::ifstream in(root_ / "log" / "log.csv");
+  std::string line;
+  std::getline(in, line);
+  EXPECT_EQ(line, "sequence,time_s,command_m,open_loop_m,inverse_compensated_m,closed_loop_m,open_loop_voltage_V");
+  int rows = 0;
+  while (std::getline(in, line)) {
+    std::vector<double> fields;
+    std::stringstream stream(line);
+    for (std::string field; std::getline(stream, field, ',');) fields.push_back(std::stod(field));
+    ASSERT_EQ(fields.size(), 7u) << line;
+    const double command = fields[2], voltage = fields[6];
+    EXPECT_NEAR(voltage, command / 0.12e-6, 1e-11 * std::abs(voltage)) << line;
+    ++rows;
+  }
+  EXPECT_EQ(rows, 21);  // 20000 ticks, every 997th from 0
+}
+
+}  // namespace
+}  // namespace nanoteleop::runner
