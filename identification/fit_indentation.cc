@@ -191,7 +191,7 @@ struct ElasticShape {
       : kind(model == IndentationModel::kSneddonSphere ? Kind::kSneddonSphere
              : IsConical(model)                         ? Kind::kSquare
                                                         : Kind::kThreeHalves),
-        coefficient(CalcIndentationForce(model, geometry, 1.0, 0.0, 1.0)),
+        coefficient(kind == Kind::kSneddonSphere ? 0.0 : CalcIndentationForce(model, geometry, 1.0, 0.0, 1.0)),
         tip_radius(geometry.tip_radius) {}
 
   void Evaluate(double delta, double* phi, double* dphi_ddelta) const {
