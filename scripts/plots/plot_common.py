@@ -45,3 +45,26 @@ def pyplot():
 def read_rows(path):
     with open(path, newline="") as handle:
         return list(csv.DictReader(handle))
+
+
+def start_run_plot(doc, argv, argument_counts=(3,)):
+    """The start of a `LOG.csv OUT.png` script: (pyplot, rows), or the exit status to return — 2 with the usage
+    for a wrong argument count, MISSING_MATPLOTLIB, or 1 for a log without rows."""
+    if len(argv) not in argument_counts:
+        print(doc, file=sys.stderr)
+        return 2
+    plt = pyplot()
+    if plt is None:
+        return MISSING_MATPLOTLIB
+    rows = read_rows(argv[1])
+    if not rows:
+        print(f"{argv[1]}: no rows", file=sys.stderr)
+        return 1
+    return plt, rows
+
+
+def column_reader(rows):
+    """col(name, scale=1.0): the column `name` of `rows` as floats times `scale`."""
+    def col(name, scale=1.0):
+        return [float(r[name]) * scale for r in rows]
+    return col

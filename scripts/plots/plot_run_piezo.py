@@ -5,24 +5,16 @@ open-loop, inverse-compensated and closed-loop modes (the hysteresis loops), and
 Usage: plot_run_piezo.py LOG.csv OUT.png
 Exit status 3 when matplotlib is missing (the caller reports it as a warning).
 """
-import csv
 import sys
 
 import plot_common
 
 
 def main() -> int:
-    if len(sys.argv) != 3:
-        print(__doc__, file=sys.stderr)
-        return 2
-    plt = plot_common.pyplot()
-    if plt is None:
-        return plot_common.MISSING_MATPLOTLIB
-    with open(sys.argv[1], newline="") as handle:
-        rows = list(csv.DictReader(handle))
-    if not rows:
-        print(f"{sys.argv[1]}: no rows", file=sys.stderr)
-        return 1
+    started = plot_common.start_run_plot(__doc__, sys.argv)
+    if isinstance(started, int):
+        return started
+    plt, rows = started
     t = [float(r["time_s"]) for r in rows]
     p = [float(r["command_m"]) * 1e6 for r in rows]
     fig, (ax_loop, ax_err) = plt.subplots(1, 2, figsize=(11, 4.5), dpi=110)

@@ -14,19 +14,11 @@ MODES = ["none", "sliding", "rolling", "sticking"]
 
 
 def main() -> int:
-    if len(sys.argv) != 3:
-        print(__doc__, file=sys.stderr)
-        return 2
-    plt = plot_common.pyplot()
-    if plt is None:
-        return plot_common.MISSING_MATPLOTLIB
-    rows = plot_common.read_rows(sys.argv[1])
-    if not rows:
-        print(f"{sys.argv[1]}: no rows", file=sys.stderr)
-        return 1
-
-    def col(name, scale=1.0):
-        return [float(r[name]) * scale for r in rows]
+    started = plot_common.start_run_plot(__doc__, sys.argv)
+    if isinstance(started, int):
+        return started
+    plt, rows = started
+    col = plot_common.column_reader(rows)
 
     t = col("time_s")
     fig, axes = plt.subplots(2, 2, figsize=(11, 8), dpi=110)

@@ -24,16 +24,10 @@ STYLES = {
 
 
 def main() -> int:
-    if len(sys.argv) != 3:
-        print(__doc__, file=sys.stderr)
-        return 2
-    plt = plot_common.pyplot()
-    if plt is None:
-        return plot_common.MISSING_MATPLOTLIB
-    rows = plot_common.read_rows(sys.argv[1])
-    if not rows:
-        print(f"{sys.argv[1]}: no rows", file=sys.stderr)
-        return 1
+    started = plot_common.start_run_plot(__doc__, sys.argv)
+    if isinstance(started, int):
+        return started
+    plt, rows = started
     controllers = []
     for row in rows:
         if row["controller"] not in controllers:

@@ -6,28 +6,18 @@ and the observed energy of the passivity observer.
 Usage: plot_run_teleop.py LOG.csv OUT.png [FORCE_SCALE]
 Exit status 3 when matplotlib is missing (the caller reports it as a warning).
 """
-import csv
 import sys
 
 import plot_common
 
 
 def main() -> int:
-    if len(sys.argv) not in (3, 4):
-        print(__doc__, file=sys.stderr)
-        return 2
+    started = plot_common.start_run_plot(__doc__, sys.argv, (3, 4))
+    if isinstance(started, int):
+        return started
+    plt, rows = started
     force_scale = float(sys.argv[3]) if len(sys.argv) == 4 else 1e8
-    plt = plot_common.pyplot()
-    if plt is None:
-        return plot_common.MISSING_MATPLOTLIB
-    with open(sys.argv[1], newline="") as handle:
-        rows = list(csv.DictReader(handle))
-    if not rows:
-        print(f"{sys.argv[1]}: no rows", file=sys.stderr)
-        return 1
-
-    def col(name, scale=1.0):
-        return [float(r[name]) * scale for r in rows]
+    col = plot_common.column_reader(rows)
 
     t = col("time_s")
     fig, axes = plt.subplots(2, 2, figsize=(11, 7.5), dpi=110)

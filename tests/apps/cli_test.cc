@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "tests/apps/cli_runner.h"
+#include "tests/apps/simulated_thermal_log.h"
 
 namespace {
 
@@ -418,25 +419,9 @@ TEST(CliTest, IdentifyRecoversASimulatedHertzCurve) {
 // Maruyama with 20 substeps, seeded): f0 is recovered within 3 reported standard errors (3σ band), and a
 // unitless --sample-rate is refused.
 TEST(CliTest, IdentifyCantileverThermalRecoversTheResonance) {
-  const double fs = 200e3, f0 = 20e3, q = 50.0, k = 0.1, kbt = 1.380649e-23 * 298.15;
-  const double w0 = 2.0 * M_PI * f0, gamma = w0 / q, mass = k / (w0 * w0);
-  const int substeps = 20;
-  const double h = 1.0 / fs / substeps, drive = std::sqrt(2.0 * gamma * kbt / mass * h);
-  std::mt19937 rng(7);
-  std::normal_distribution<double> gauss(0.0, 1.0);
+  const double f0 = 20e3;
   const std::string csv = ::testing::TempDir() + "/identify_thermal_" + std::to_string(::getpid()) + ".csv";
-  {
-    std::ofstream out(csv);
-    out << "d_nm\n";
-    double x = 0.0, v = 0.0;
-    for (int i = 0; i < 65536; ++i) {
-      for (int j = 0; j < substeps; ++j) {
-        v += (-w0 * w0 * x - gamma * v) * h + drive * gauss(rng);
-        x += v * h;
-      }
-      out << x * 1e9 << "\n";
-    }
-  }
+  nanoteleop::testing::WriteThermalDeflectionLog(csv, 65536, 7);
   const Result r = RunCli("identify cantilever-thermal " + csv +
                           " --column deflection=d_nm:nm --sample-rate \"200 kHz\" --json -q");
   ASSERT_EQ(r.exit_code, 0) << r.err;

@@ -20,6 +20,7 @@
 #include "actuators/piezo_hysteresis.h"
 #include "common/physical_constants.h"
 #include "tests/apps/cli_runner.h"
+#include "tests/apps/simulated_thermal_log.h"
 
 namespace nanoteleop {
 namespace {
@@ -152,25 +153,9 @@ TEST(IdentifyCliTest, PiezoCreepRecoversTheCreepCoefficient) {
 // Simulated SHO thermal noise (f0 = 20 kHz, Q = 50, as in cli_test.cc): Sader is reported next to equipartition
 // and the PSD plot is drawn; half a Sader geometry is refused.
 TEST(IdentifyCliTest, ThermalSaderAndPlot) {
-  const double fs = 200e3, f0 = 20e3, q = 50.0, k = 0.1, kbt = common::kBoltzmann * 298.15;
-  const double w0 = 2.0 * common::kPi * f0, gamma = w0 / q, mass = k / (w0 * w0);
-  const int substeps = 20;
-  const double h = 1.0 / fs / substeps, drive = std::sqrt(2.0 * gamma * kbt / mass * h);
-  std::mt19937 rng(11);
-  std::normal_distribution<double> gauss(0.0, 1.0);
+  const double k = 0.1;
   const std::string log = TempPath("thermal.csv");
-  {
-    std::ofstream out(log);
-    out << "d_nm\n";
-    double x = 0.0, v = 0.0;
-    for (int i = 0; i < 32768; ++i) {
-      for (int j = 0; j < substeps; ++j) {
-        v += (-w0 * w0 * x - gamma * v) * h + drive * gauss(rng);
-        x += v * h;
-      }
-      out << x * 1e9 << "\n";
-    }
-  }
+  testing::WriteThermalDeflectionLog(log, 32768, 11);
   const std::string base = "identify cantilever-thermal " + log + " --column deflection=d_nm:nm --sample-rate \"200 kHz\"";
   const std::string plot = TempPath("thermal.png");
   const Result r = RunCli(base + " --sader-width \"30 um\" --sader-length \"125 um\" --json -q --plot " + plot);

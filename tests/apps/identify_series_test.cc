@@ -20,6 +20,7 @@
 #include "common/physical_constants.h"
 #include "common/validation.h"
 #include "identification/thermal_fit.h"
+#include "tests/apps/simulated_thermal_log.h"
 
 namespace nanoteleop::apps {
 namespace {
@@ -337,25 +338,9 @@ TEST(IdentifySeriesTest, RefusesBadLogs) {
 // identification::CalcSaderSpringConstant (tested against its own references in thermal_fit_test.cc), and a
 // propagated standard error. Simulated SHO thermal noise as in cli_test.cc (f0 = 20 kHz, Q = 50).
 TEST(IdentifySeriesTest, ThermalReportsSaderNextToEquipartition) {
-  const double fs = 200e3, f0 = 20e3, q = 50.0, k = 0.1, kbt = common::kBoltzmann * 298.15;
-  const double w0 = 2.0 * common::kPi * f0, gamma = w0 / q, mass = k / (w0 * w0);
-  const int substeps = 20;
-  const double h = 1.0 / fs / substeps, drive = std::sqrt(2.0 * gamma * kbt / mass * h);
-  std::mt19937 rng(7);
-  std::normal_distribution<double> gauss(0.0, 1.0);
+  const double fs = 200e3, f0 = 20e3;
   const std::string path = TempPath("thermal.csv");
-  {
-    std::ofstream out(path);
-    out << "d_nm\n";
-    double x = 0.0, v = 0.0;
-    for (int i = 0; i < 65536; ++i) {
-      for (int j = 0; j < substeps; ++j) {
-        v += (-w0 * w0 * x - gamma * v) * h + drive * gauss(rng);
-        x += v * h;
-      }
-      out << x * 1e9 << "\n";
-    }
-  }
+  nanoteleop::testing::WriteThermalDeflectionLog(path, 65536, 7);
   SeriesIdentifyOptions options;
   options.model = "cantilever-thermal";
   options.columns = {identification::MakeCsvColumn("deflection", "d_nm", "nm")};
