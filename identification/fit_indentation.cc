@@ -184,7 +184,7 @@ struct MaugisCost {
 struct ElasticShape {
   enum class Kind { kThreeHalves, kSquare, kSneddonSphere };
   Kind kind = Kind::kThreeHalves;
-  double coefficient = 0.0;  ///< K (power laws), SI
+  double coefficient = 0.0;  ///< K of the power laws, m^{2−n} (√m·4/3·... for n = 3/2, 1 for n = 2); 0 for the sphere
   double tip_radius = 0.0;   ///< R (sphere), m
 
   ElasticShape(IndentationModel model, const IndenterGeometry& geometry)

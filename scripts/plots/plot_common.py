@@ -53,12 +53,17 @@ def start_run_plot(doc, argv, argument_counts=(3,)):
     if len(argv) not in argument_counts:
         print(doc, file=sys.stderr)
         return 2
+    return pyplot_and_rows(argv[1])
+
+
+def pyplot_and_rows(path):
+    """(pyplot, the rows of the CSV at `path`), or the exit status: MISSING_MATPLOTLIB, or 1 without rows."""
     plt = pyplot()
     if plt is None:
         return MISSING_MATPLOTLIB
-    rows = read_rows(argv[1])
+    rows = read_rows(path)
     if not rows:
-        print(f"{argv[1]}: no rows", file=sys.stderr)
+        print(f"{path}: no rows", file=sys.stderr)
         return 1
     return plt, rows
 

@@ -12,13 +12,10 @@ import plot_common
 
 def main() -> int:
     args = plot_common.parse_args(__doc__, "fit", "Fit", [("--xlabel", {"default": "indentation (nm)"})])
-    plt = plot_common.pyplot()
-    if plt is None:
-        return plot_common.MISSING_MATPLOTLIB
-    rows = plot_common.read_rows(args.fit)
-    if not rows:
-        print(f"{args.fit}: no rows", file=sys.stderr)
-        return 1
+    started = plot_common.pyplot_and_rows(args.fit)
+    if isinstance(started, int):
+        return started
+    plt, rows = started
     x = [plot_common.number(r["x_m"]) * 1e9 for r in rows]
     force = [plot_common.number(r["force_N"]) * 1e9 for r in rows]
     model = [plot_common.number(r["model_N"]) * 1e9 for r in rows]

@@ -14,13 +14,10 @@ import plot_common
 def main() -> int:
     args = plot_common.parse_args(__doc__, "fit", "Piezo fit",
                                   [("--kind", {"choices": ["loop", "creep"], "default": "loop"})])
-    plt = plot_common.pyplot()
-    if plt is None:
-        return plot_common.MISSING_MATPLOTLIB
-    rows = plot_common.read_rows(args.fit)
-    if not rows:
-        print(f"{args.fit}: no rows", file=sys.stderr)
-        return 1
+    started = plot_common.pyplot_and_rows(args.fit)
+    if isinstance(started, int):
+        return started
+    plt, rows = started
     x = [plot_common.number(r["x"]) for r in rows]
     data = [plot_common.number(r["data"]) * 1e6 for r in rows]
     model = [plot_common.number(r["model"]) * 1e6 for r in rows]

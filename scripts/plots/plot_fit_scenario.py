@@ -25,13 +25,10 @@ def display(column):
 
 def main() -> int:
     args = plot_common.parse_args(__doc__, "series", "Scenario fit", [("--xlabel", {"default": "time_s"})])
-    plt = plot_common.pyplot()
-    if plt is None:
-        return plot_common.MISSING_MATPLOTLIB
-    rows = plot_common.read_rows(args.series)
-    if not rows:
-        print(f"{args.series}: no rows", file=sys.stderr)
-        return 1
+    started = plot_common.pyplot_and_rows(args.series)
+    if isinstance(started, int):
+        return started
+    plt, rows = started
     matches = list(dict.fromkeys(r["match"] for r in rows))
     x_factor, x_unit = display(args.xlabel)
     fig, axes = plt.subplots(2 * len(matches), 1, figsize=(7.5, 4.0 + 3.0 * len(matches)), dpi=120, sharex=True,
