@@ -85,6 +85,8 @@ InteractionSetup BuildInteractionSetup(const config::Scenario& scenario) {
   capillary.relative_humidity = scenario.GetQuantity("environment.relative_humidity");
   capillary.rupture_distance = scenario.GetQuantityOrAuto("interaction.capillary.rupture_distance").value_or(0.0);
   capillary.distance_law = nanophysics::ParseCapillaryDistanceLaw(scenario.GetChoice("interaction.capillary.distance_law"));
+  capillary.asperity_radius = scenario.GetQuantityOrAuto("interaction.capillary.asperity_radius").value_or(0.0);
+  capillary.asperity_height = scenario.GetQuantity("interaction.capillary.asperity_height");
 
   interaction.electrostatic_enabled = scenario.GetBoolean("interaction.electrostatic.enabled");
   auto& electrostatic = interaction.electrostatic;
@@ -199,6 +201,10 @@ std::string DescribeInteraction(const InteractionSetup& setup, const contact::Ti
       text << ", neck forms below " << FormatQuantity(capillary->formation_gap(), "m") << ", ruptures at "
            << FormatQuantity(capillary->rupture_distance(), "m") << ", meniscus force at contact "
            << FormatQuantity(capillary->contact_force(), "N");
+      if (capillary->params().has_asperity()) {
+        text << " (rough tip: " << FormatQuantity(capillary->params().asperity_radius, "m") << " asperity protruding "
+             << FormatQuantity(capillary->params().asperity_height, "m") << ")";
+      }
     } else {
       text << ", no attractive neck (contact angles too large)";
     }

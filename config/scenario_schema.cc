@@ -185,6 +185,12 @@ std::vector<KeySpec> MakeSchema() {
       Choice("interaction.capillary.distance_law", {"linear", "circular_meniscus"},
              "How the meniscus force decays with the gap: linear to zero at rupture (pyDAMPF) or the "
              "circular-meniscus (Laplace–Kelvin) law."),
+      Auto("interaction.capillary.asperity_radius", d::kLength, ValueRule::kPositive,
+           "Radius r of one hemispherical asperity on the tip apex (rough-tip meniscus: pull-off rises with RH "
+           "from 2πrγΣ towards 2πRγΣ, docs/models.md); auto = smooth sphere, no asperity."),
+      Quantity("interaction.capillary.asperity_height", d::kLength, ValueRule::kNonNegative, "0 nm",
+               "Height h by which the asperity apex protrudes beyond the sphere (with asperity_radius; must "
+               "stay 0 without it)."),
       // --- electrostatic ---
       Boolean("interaction.electrostatic.enabled", false, "Include the tip–sample electrostatic force."),
       Quantity("interaction.electrostatic.bias", d::kVoltage, ValueRule::kAny, "0 V", "Tip–sample bias voltage."),

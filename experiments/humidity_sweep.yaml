@@ -17,6 +17,10 @@ interaction:
   capillary:
     enabled: true
     contact_angle: 20 deg
+    # Rough tip: one 5 nm asperity protruding 0.5 nm (docs/models.md "Capillary"), so pull-off depends on RH.
+    asperity_radius: 5 nm
+    asperity_height: 0.5 nm
+    distance_law: circular_meniscus
 cantilever:
   stiffness: 0.2 N/m
 force_curve:

@@ -46,6 +46,17 @@ double CalcMeniscusContactForce(double tip_radius, double surface_tension, doubl
          (std::cos(tip_contact_angle) + std::cos(sample_contact_angle));
 }
 
+double CalcCapillaryContactForce(const CapillaryParams& p) {
+  const double smooth =
+      CalcMeniscusContactForce(p.tip_radius, p.surface_tension, p.tip_contact_angle, p.sample_contact_angle);
+  if (!p.has_asperity() || !CanFormNeck(p)) return smooth;
+  // Wetted area at contact: the asperity alone (2πr·h_m) or the sphere beyond it (2πR·(h_m − h)), the larger.
+  const double sum_cos = SumOfCosines(p);
+  const double asperity_only = p.asperity_radius * sum_cos;
+  const double sphere_wetted = p.tip_radius * (sum_cos - p.asperity_height / CalcKelvinRadius(p));
+  return 2.0 * common::kPi * p.surface_tension * (asperity_only > sphere_wetted ? asperity_only : sphere_wetted);
+}
+
 double CalcNeckFormationGap(const CapillaryParams& p) {
   if (!CanFormNeck(p)) return 0.0;
   return CalcKelvinRadius(p) * SumOfCosines(p);
@@ -75,6 +86,15 @@ void CapillaryParams::ValidateOrThrow() const {
   v.InHalfOpenRange("relative_humidity", relative_humidity, "", 0.0, 1.0);
   v.Positive("tip_radius", tip_radius, "m");
   v.Positive("contact_distance", contact_distance, "m");
+  v.NonNegative("asperity_radius", asperity_radius, "m");
+  v.NonNegative("asperity_height", asperity_height, "m");
+  if (has_asperity()) {
+    v.Require(asperity_radius < tip_radius, "asperity_radius", asperity_radius, "m",
+              "< tip_radius (" + common::FormatQuantity(tip_radius, "m") + ")");
+  } else {
+    v.Require(asperity_height == 0.0, "asperity_height", asperity_height, "m",
+              "0 without an asperity (asperity_radius = 0 m)");
+  }
   v.Finite("rupture_distance", rupture_distance, "m");
   if (rupture_distance > 0.0) {
     const double formation = CalcNeckFormationGap(*this);
@@ -92,8 +112,7 @@ CapillaryModel::CapillaryModel(const CapillaryParams& params) : params_(params) 
   can_form_neck_ = CanFormNeck(params_);
   formation_gap_ = CalcNeckFormationGap(params_);
   rupture_distance_ = CalcRuptureDistance(params_);
-  const double f0 = CalcMeniscusContactForce(params_.tip_radius, params_.surface_tension,
-                                             params_.tip_contact_angle, params_.sample_contact_angle);
+  const double f0 = CalcCapillaryContactForce(params_);
   contact_force_ = f0 > 0.0 ? f0 : 0.0;
 }
 

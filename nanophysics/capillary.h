@@ -1,35 +1,59 @@
 #pragma once
-/// Capillary (water meniscus) force between a spherical tip apex and a flat sample, with neck hysteresis.
+/// Capillary (water meniscus) force between the tip apex and a flat sample, with neck hysteresis. The tip is a
+/// smooth sphere of radius R (default) or a sphere carrying one hemispherical asperity at its apex (rough tip).
 ///
 /// Equations [models.md §2.2]:
 ///   Kelvin radius          r_K = γ·V_m/(R_g·T·|ln RH|)                          (m; 0.78 nm at 50 % RH, 20 °C)
-///   contact force          F0  = 2πRγ(cosθ1 + cosθ2)                            (N; 4πRγcosθ for equal angles)
-///   neck formation gap     g_f = r_K·(cosθ1 + cosθ2)                            (≈ 2r_K·cosθ)
+///   meniscus height        h_m = r_K·(cosθ1 + cosθ2) = r_K·Σ                     (= neck formation gap g_f)
+///   contact force, smooth  F0  = 2πRγΣ                                          (N; 4πRγcosθ for equal angles)
+///   contact force, rough   F0  = 2πγ·max(r·Σ, R·(Σ − h/r_K))                    (see "Rough tip" below)
 ///   rupture distance       D_rup: user value, or by default
 ///                            kLinear:            max(13.8·a0, g_f)   (13.8·a0 = 2.277 nm is pyDAMPF's D_c)
-///                            kCircularMeniscus:  a0 + r_K(cosθ1 + cosθ2)   (where the Laplace force reaches 0)
+///                            kCircularMeniscus:  a0 + h_m            (where the Laplace force reaches 0)
 ///   distance laws, neck formed (d = gap):
 ///     kLinear (default, pyDAMPF/dForce `capilar` shape, continuous at rupture):
 ///        F = −F0                            for d ≤ a0
 ///        F = −F0·(D_rup − d)/(D_rup − a0)   for a0 < d < D_rup,   ∂F/∂d = F0/(D_rup − a0)
 ///        F = 0                              for d ≥ D_rup
-///     kCircularMeniscus (Laplace pressure of a meniscus of curvature radius r_K):
-///        F = −2πRγ[(cosθ1 + cosθ2) − (d − a0)/r_K], clipped at 0 (F never repulsive), −F0 for d ≤ a0,
+///     kCircularMeniscus (Laplace pressure γ/r_K of a meniscus of curvature radius r_K times the wetted area):
+///        smooth: F = −2πRγ[Σ − (d − a0)/r_K], clipped at 0 (F never repulsive), −F0 for d ≤ a0,
 ///        ∂F/∂d = 2πRγ/r_K; 0 for d ≥ D_rup.
+///        rough:  F = −(2πγ/r_K)·max(r·x, R·(x − h)) with x = h_m − (d − a0) > 0, −F0 for d ≤ a0, 0 for x ≤ 0;
+///        ∂F/∂d = 2πγr/r_K on the asperity branch, 2πγR/r_K once the sphere is wetted.
 ///   No neck: F = 0.
+///
+/// Rough tip (sphere with one asperity; geometry of Rabinovich et al. 2002, force law of Butt & Kappl 2009 §3):
+/// a hemispherical asperity of radius r < R sits on the apex of the sphere and protrudes a height h ≥ 0 beyond it;
+/// the gap d is measured at the asperity apex (it touches the sample at d = a0). In the Derjaguin (paraboloid)
+/// approximation the gap under the tip at radial distance ρ is D + min(ρ²/(2r), h + ρ²/(2R)), D = d − a0. The
+/// meniscus (Kelvin radius r_K, azimuthal curvature neglected) fills the region where that gap is ≤ h_m, and the
+/// Laplace pressure γ/r_K acting on it gives F = −(γ/r_K)·πρ_w², ρ_w the wetted radius:
+///   x ≤ z_c = hR/(R − r): only the asperity is wetted, πρ_w² = 2πr·x  → F0 = 2πrγΣ, independent of RH;
+///   x >  z_c:             the meniscus reaches the sphere, πρ_w² = 2πR(x − h) → F0 = 2πRγ(Σ − h/r_K),
+/// the larger of the two being the actual area (they meet at x = z_c). Pull-off therefore rises with RH from the
+/// asperity value 2πrγΣ (small r_K) towards the smooth-sphere value 2πRγΣ (r_K ≫ h), which it reaches at h = 0.
+/// A sphere-plane gap D with a constant-curvature meniscus, F = 2πRγΣ(1 − D/(r_K·Σ)), is Butt & Kappl's form; here
+/// D = h is the asperity height.
 ///
 /// Hysteresis, state owned by the caller (CapillaryNeckState): on approach (gap rate ≤ 0) the neck forms once the
 /// gap is ≤ g_f; it then persists, including on retraction, until the gap reaches D_rup (≥ g_f), where it
 /// ruptures. Approach therefore sees no capillary force until g_f, retraction feels it out to D_rup.
 ///
 /// Sign convention: F ≤ 0 (attractive); ∂F/∂gap ≥ 0.
-/// Units: γ N/m, angles rad, V_m m³/mol, T K, RH fraction in [0, 1), R/a0/D_rup m, F N, gradient N/m.
-/// Validity: R ≫ r_K (the contact force is then humidity independent); non-volatile-free water film, equilibrium
-/// condensation, smooth surfaces (roughness can cut the force by more than 10×). Angles ≥ 90° on both surfaces
-/// make cosθ1 + cosθ2 ≤ 0: no attractive neck exists, the model then never forms one and returns zero force.
-/// RH = 0 (dry gas) is allowed and means no condensation (r_K = 0, no neck). RH = 1 is refused (r_K = ∞).
-/// References: Israelachvili ch. 17; Butt & Kappl, Adv. Colloid Interface Sci. 146 (2009); Kelvin equation
-/// (SklogWiki); pyDAMPF `pyDAMPF.f90` subroutine `capilar` (hysteresis and D_c = 13.8·a0); models.md §2.2, V4, V5.
+/// Units: γ N/m, angles rad, V_m m³/mol, T K, RH fraction in [0, 1), R/r/h/a0/D_rup m, F N, gradient N/m.
+/// Validity: R ≫ r_K (the smooth contact force is then humidity independent); non-volatile-free water film,
+/// equilibrium condensation. Rough tip: h_m and h ≪ r (paraboloid apexes), one asperity dominating the contact
+/// (random multi-asperity roughness is not modelled), r_K not ≫ r for the asperity branch (at 90 % RH,
+/// r_K ≈ 5 nm, a 5 nm asperity is at the edge); van der Waals and contact mechanics still see the sphere R.
+/// Angles ≥ 90° on both surfaces make Σ ≤ 0: no attractive neck exists, the model then never forms one and returns
+/// zero force. RH = 0 (dry gas) is allowed and means no condensation (r_K = 0, no neck). RH = 1 is refused
+/// (r_K = ∞).
+/// References: Israelachvili ch. 17; Butt & Kappl, "Normal capillary forces", Adv. Colloid Interface Sci. 146
+/// (2009) 48 (sphere–plane at distance D, constant Kelvin radius); Rabinovich et al., "Capillary forces between
+/// surfaces with nanoscale roughness", Adv. Colloid Interface Sci. 96 (2002) 213 (sphere with a nanoscale
+/// asperity); Xiao & Qian, Langmuir 16 (2000) 8153 (RH dependence of AFM tip adhesion); Kelvin equation
+/// (SklogWiki); pyDAMPF `pyDAMPF.f90` subroutine `capilar` (hysteresis and D_c = 13.8·a0); docs/models.md
+/// "Capillary"; models.md §2.2, V4, V5.
 
 #include <cmath>
 #include <string_view>
@@ -63,6 +87,12 @@ struct CapillaryParams {
   /// be ≥ the formation gap g_f and > a0.
   double rupture_distance = 0.0;
   CapillaryDistanceLaw distance_law = CapillaryDistanceLaw::kLinear;
+  /// r, m: radius of the apex asperity of the rough tip; 0 (default) = smooth sphere, otherwise 0 < r < R.
+  double asperity_radius = 0.0;
+  /// h, m: how far the asperity apex protrudes beyond the sphere, ≥ 0; must be 0 without an asperity.
+  double asperity_height = 0.0;
+
+  bool has_asperity() const { return asperity_radius > 0.0; }
 
   /// Throws common::ValidationError, struct name "capillary".
   void ValidateOrThrow() const;
@@ -81,6 +111,10 @@ double CalcKelvinRadius(const CapillaryParams& params);
 double CalcMeniscusContactForce(double tip_radius, double surface_tension, double tip_contact_angle,
                                 double sample_contact_angle);
 
+/// F0 of the configured tip, N: 2πRγΣ for the smooth sphere, 2πγ·max(r·Σ, R·(Σ − h/r_K)) with an asperity
+/// (header comment; ≤ 0 means no attractive neck). Arguments are not validated.
+double CalcCapillaryContactForce(const CapillaryParams& params);
+
 /// g_f = r_K·(cosθ1 + cosθ2), m; 0 when no neck can form (RH = 0 or cosθ1 + cosθ2 ≤ 0).
 double CalcNeckFormationGap(const CapillaryParams& params);
 
@@ -98,7 +132,7 @@ class CapillaryModel {
   double kelvin_radius() const { return kelvin_radius_; }        ///< r_K, m
   double formation_gap() const { return formation_gap_; }        ///< g_f, m
   double rupture_distance() const { return rupture_distance_; }  ///< D_rup, m
-  /// F0 = 2πRγ(cosθ1 + cosθ2), N, clipped at 0 (magnitude of the contact force).
+  /// F0, N (CalcCapillaryContactForce), clipped at 0 (magnitude of the contact force).
   double contact_force() const { return contact_force_; }
   /// False when no attractive neck can exist (RH = 0, or cosθ1 + cosθ2 ≤ 0).
   bool can_form_neck() const { return can_form_neck_; }
@@ -125,6 +159,7 @@ class CapillaryModel {
       const double slope = contact_force_ / (rupture_distance_ - a0);
       return {-slope * (rupture_distance_ - gap), T(slope)};
     }
+    if (params_.has_asperity()) return CalcRoughTipLaplaceForce(gap - a0);
     // kCircularMeniscus: F = −F0 + 2πRγ(d − a0)/r_K, clipped at 0.
     const double slope = 2.0 * common::kPi * params_.tip_radius * params_.surface_tension / kelvin_radius_;
     const T force = -contact_force_ + slope * (gap - a0);
@@ -133,6 +168,20 @@ class CapillaryModel {
   }
 
  private:
+  /// Rough-tip circular-meniscus law at D = d − a0 > 0: −(2πγ/r_K)·max(r·x, R·(x − h)), x = h_m − D.
+  template <typename T>
+  common::ForceGradient<T> CalcRoughTipLaplaceForce(const T& separation) const {
+    const T depth = formation_gap_ - separation;
+    if (depth <= 0.0) return {T(0.0), T(0.0)};
+    const double pressure_factor = 2.0 * common::kPi * params_.surface_tension / kelvin_radius_;
+    const double r = params_.asperity_radius;
+    const double R = params_.tip_radius;
+    const T asperity_only = r * depth;
+    const T sphere_wetted = R * (depth - params_.asperity_height);
+    if (asperity_only >= sphere_wetted) return {-pressure_factor * asperity_only, T(pressure_factor * r)};
+    return {-pressure_factor * sphere_wetted, T(pressure_factor * R)};
+  }
+
   CapillaryParams params_;
   double kelvin_radius_ = 0.0;
   double formation_gap_ = 0.0;

@@ -173,6 +173,8 @@ struct TipSampleInteractionParams {
   double lennard_jones_sigma = 0.34e-9;  ///< σ, m (kLennardJones)
 
   bool capillary_enabled = true;
+  /// Smooth sphere by default; a rough tip (capillary.asperity_radius > 0) changes this term only, the other
+  /// terms keep the sphere R.
   CapillaryParams capillary{};
   bool electrostatic_enabled = false;
   ElectrostaticParams electrostatic{};
@@ -181,7 +183,7 @@ struct TipSampleInteractionParams {
   bool viscous_enabled = false;
   ViscousContactParams viscous{};
 
-  /// Sets R in van_der_waals, capillary and electrostatic.
+  /// Sets R in van_der_waals, capillary and electrostatic (not the capillary asperity radius r, which must stay < R).
   void SetTipRadius(double radius);
   /// Sets a0 in van_der_waals (cutoff), capillary (contact distance) and electrostatic (cutoff).
   void SetContactDistance(double contact_distance);

@@ -58,6 +58,7 @@ std::map<std::string, std::string> DescribeDerivedValues(const config::Scenario&
            ? Degrees(capillary.tip_contact_angle)
            : Degrees(capillary.tip_contact_angle) + " (tip), " + Degrees(capillary.sample_contact_angle) +
                  " (sample)");
+  note("interaction.capillary.asperity_radius", "smooth sphere (no asperity)");
   if (setup.slave.tip_sample.interaction.capillary_enabled) {
     const contact::TipSampleContact model(setup.slave.tip_sample);
     if (const nanophysics::CapillaryModel* neck = model.interaction().capillary()) {

@@ -2,8 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "common/validation.h"
@@ -210,6 +212,168 @@ TEST(CapillaryTest, ValidationMessages) {
   p.tip_contact_angle = 200 * kDeg;
   EXPECT_EQ(ValidationMessage(p), "capillary.tip_contact_angle (3.49066 rad) must be in [0 rad, 3.14159 rad]");
   EXPECT_THROW(CapillaryModel{p}, common::ValidationError);
+}
+
+// Rough tip (sphere with one apex asperity), parameters away from every default: R = 35 nm, r = 3 nm,
+// h = 0.8 nm, θ1 = 30°, θ2 = 10°, 20 °C water, a0 = 0.2 nm, circular-meniscus law.
+CapillaryParams RoughTipParams(double relative_humidity) {
+  CapillaryParams p;
+  p.surface_tension = common::kWaterSurfaceTension20C;
+  p.temperature = common::kZeroCelsius + 20.0;
+  p.tip_contact_angle = 30 * kDeg;
+  p.sample_contact_angle = 10 * kDeg;
+  p.tip_radius = 35 * kNm;
+  p.contact_distance = 0.2 * kNm;
+  p.asperity_radius = 3 * kNm;
+  p.asperity_height = 0.8 * kNm;
+  p.relative_humidity = relative_humidity;
+  p.distance_law = CapillaryDistanceLaw::kCircularMeniscus;
+  return p;
+}
+
+double KelvinRadiusByHand(const CapillaryParams& p) {
+  return p.surface_tension * p.molar_volume / (8.314462618 * p.temperature * std::abs(std::log(p.relative_humidity)));
+}
+
+// Independent evaluation of the rough-tip force: the Laplace pressure γ/r_K integrated over the wetted annuli of
+// the paraboloid profile D + min(ρ²/(2r), h + ρ²/(2R)) ≤ r_KΣ, by the midpoint rule on `cells` annuli out to the
+// smooth sphere's wetted radius. Returns {force, error bound}: only the annulus containing the wetted edge can be
+// misclassified (the midpoint rule is exact for the linear integrand 2πρ elsewhere), so the error is at most one
+// annulus, (γ/r_K)·2πρ·Δρ with ρ one step beyond the last wetted midpoint.
+std::pair<double, double> IntegrateLaplacePressure(const CapillaryParams& p, double separation, int cells) {
+  const double r_k = KelvinRadiusByHand(p);
+  const double meniscus_height = r_k * (std::cos(p.tip_contact_angle) + std::cos(p.sample_contact_angle));
+  const double rho_max = std::sqrt(2.0 * p.tip_radius * meniscus_height) * 1.01;
+  const double step = rho_max / cells;
+  const double pressure = p.surface_tension / r_k;
+  double force = 0.0;
+  double last_wetted = 0.0;
+  for (int i = 0; i < cells; ++i) {
+    const double rho = (i + 0.5) * step;
+    const double gap = separation + std::min(rho * rho / (2.0 * p.asperity_radius),
+                                             p.asperity_height + rho * rho / (2.0 * p.tip_radius));
+    if (gap <= meniscus_height) {
+      force -= pressure * 2.0 * common::kPi * rho * step;
+      last_wetted = rho;
+    }
+  }
+  return {force, pressure * 2.0 * common::kPi * (last_wetted + step) * step};
+}
+
+TEST(CapillaryTest, RoughTipAtLowHumidityHoldsOnlyTheAsperity) {
+  // RH 15 %: r_K = 0.284 nm, h_m = r_KΣ = 0.525 nm < z_c = hR/(R − r) = 0.875 nm: only the asperity is wetted and
+  // F0 is the closed form 2πrγ(cosθ1 + cosθ2), whatever the humidity below the crossover. Same operations up to
+  // association → 1e-14 relative.
+  const CapillaryParams p = RoughTipParams(0.15);
+  const double asperity = 2 * common::kPi * 3 * kNm * p.surface_tension * (std::cos(30 * kDeg) + std::cos(10 * kDeg));
+  EXPECT_NEAR(CapillaryModel(p).contact_force(), asperity, 1e-14 * asperity);
+  EXPECT_NEAR(CapillaryModel(RoughTipParams(0.05)).contact_force(), asperity, 1e-14 * asperity);
+  EXPECT_NEAR(CalcCapillaryContactForce(p), asperity, 1e-14 * asperity);
+  // Far below the smooth sphere's 2πRγΣ (r/R = 3/35).
+  EXPECT_LT(CapillaryModel(p).contact_force(), 0.1 * CalcMeniscusContactForce(35 * kNm, p.surface_tension,
+                                                                               30 * kDeg, 10 * kDeg));
+}
+
+TEST(CapillaryTest, RoughTipAtLargeKelvinRadiusApproachesTheSmoothSphere) {
+  // RH 99.99 %: r_K = 5.38 µm ≫ h; F0 = 2πRγ(Σ − h/r_K) lies below the smooth 2πRγΣ by exactly the fraction
+  // h/(r_KΣ) = 8.0e-5 (relative 1e-12 covers the round-off of r_K).
+  const CapillaryParams p = RoughTipParams(0.9999);
+  const double sum_cos = std::cos(30 * kDeg) + std::cos(10 * kDeg);
+  const double smooth = 2 * common::kPi * 35 * kNm * p.surface_tension * sum_cos;
+  const double fraction = 0.8 * kNm / (KelvinRadiusByHand(p) * sum_cos);
+  ASSERT_LT(fraction, 1e-4);
+  EXPECT_NEAR(CapillaryModel(p).contact_force(), smooth * (1 - fraction), 1e-12 * smooth);
+  // h = 0 is the smooth sphere at every humidity and gap (the asperity then never out-wets the sphere); the two
+  // paths use differently ordered arithmetic → 1e-13 relative.
+  for (double rh : {0.2, 0.6, 0.9}) {
+    CapillaryParams flush = RoughTipParams(rh);
+    flush.asperity_height = 0.0;
+    CapillaryParams smooth_params = flush;
+    smooth_params.asperity_radius = 0.0;
+    const CapillaryModel rough(flush);
+    const CapillaryModel sphere(smooth_params);
+    EXPECT_NEAR(rough.contact_force(), sphere.contact_force(), 1e-13 * sphere.contact_force()) << rh;
+    for (double fraction_of_range : {0.1, 0.5, 0.9}) {
+      const double gap = flush.contact_distance + fraction_of_range * sphere.formation_gap();
+      EXPECT_NEAR(rough.CalcForce(true, gap).force, sphere.CalcForce(true, gap).force,
+                  1e-13 * sphere.contact_force())
+          << rh << ", " << gap;
+    }
+  }
+}
+
+TEST(CapillaryTest, RoughTipForceMatchesTheIntegratedLaplacePressure) {
+  // RH 60 %: r_K = 1.053 nm, h_m = 1.949 nm. D = 0 and 0.5 nm wet the sphere, 1.3 nm only the asperity
+  // (x = h_m − D < z_c = 0.875 nm), 1.9 nm a thin ring on the asperity.
+  const CapillaryParams p = RoughTipParams(0.6);
+  const CapillaryModel model(p);
+  for (double separation_nm : {0.0, 0.5, 1.3, 1.9}) {
+    const auto [integrated, bound] = IntegrateLaplacePressure(p, separation_nm * kNm, 200000);
+    const double gap = p.contact_distance + separation_nm * kNm;
+    EXPECT_NEAR(model.CalcForce(true, gap).force, integrated, bound) << separation_nm << " nm";
+    EXPECT_LT(bound, 1e-3 * std::abs(integrated)) << separation_nm << " nm";  // the check is sharp
+  }
+  // Continuous at contact and zero at the natural rupture distance a0 + h_m.
+  EXPECT_NEAR(model.CalcForce(true, p.contact_distance * (1 + 1e-12)).force, -model.contact_force(),
+              1e-10 * model.contact_force());
+  EXPECT_NEAR(model.rupture_distance(), p.contact_distance + model.formation_gap(), 1e-15 * model.rupture_distance());
+  EXPECT_NEAR(model.CalcForce(true, model.rupture_distance() * (1 - 1e-12)).force, 0.0, 1e-10 * model.contact_force());
+  EXPECT_EQ(model.CalcForce(true, model.rupture_distance()).force, 0.0);
+}
+
+TEST(CapillaryTest, RoughTipPullOffRisesWithHumidity) {
+  // Non-decreasing in RH over 1 %…95 %, flat (asperity only) below the crossover r_KΣ = z_c, strictly rising
+  // above it; each 0.5 % step changes F0 by less than 5 % of the smooth value (continuous across the crossover).
+  const double smooth = CalcMeniscusContactForce(35 * kNm, common::kWaterSurfaceTension20C, 30 * kDeg, 10 * kDeg);
+  double previous = CapillaryModel(RoughTipParams(0.01)).contact_force();
+  for (int i = 3; i <= 190; ++i) {
+    const double force = CapillaryModel(RoughTipParams(0.005 * i)).contact_force();
+    EXPECT_GE(force, previous) << 0.005 * i;
+    EXPECT_LT(force - previous, 0.05 * smooth) << 0.005 * i;
+    previous = force;
+  }
+  EXPECT_GT(CapillaryModel(RoughTipParams(0.7)).contact_force(),
+            2 * CapillaryModel(RoughTipParams(0.2)).contact_force());
+}
+
+TEST(CapillaryTest, RoughTipGradientsJetsAndLinearLaw) {
+  const CapillaryParams p = RoughTipParams(0.6);
+  const CapillaryModel model(p);
+  // Both branches are linear in the gap: the central difference is exact up to round-off (1e-8 covers ε/h);
+  // the 1e-3 nm step keeps both points on one branch (the kink is at D = h_m − z_c = 1.074 nm).
+  for (double separation_nm : {0.3, 0.9, 1.3, 1.8}) {
+    const double gap = p.contact_distance + separation_nm * kNm;
+    ExpectGradientMatchesCentralDifference([&](double d) { return model.CalcForce(true, d); }, gap, 1e-3 * kNm);
+    ExpectJetMatchesDouble([&](auto d) { return model.CalcForce(true, d); }, gap);
+  }
+  // ∂F/∂d = 2πγR/r_K on the sphere branch, 2πγr/r_K on the asperity branch (1e-14: a product of three doubles).
+  const double factor = 2 * common::kPi * p.surface_tension / model.kelvin_radius();
+  const double sphere_slope = factor * 35 * kNm;
+  const double asperity_slope = factor * 3 * kNm;
+  EXPECT_NEAR(model.CalcForce(true, p.contact_distance + 0.3 * kNm).gradient, sphere_slope, 1e-14 * sphere_slope);
+  EXPECT_NEAR(model.CalcForce(true, p.contact_distance + 1.3 * kNm).gradient, asperity_slope, 1e-14 * asperity_slope);
+  // The linear law keeps its shape with the rough F0: −F0 at a0, −F0/2 half way to rupture (few ulps).
+  CapillaryParams linear = p;
+  linear.distance_law = CapillaryDistanceLaw::kLinear;
+  const CapillaryModel linear_model(linear);
+  const double f0 = CalcCapillaryContactForce(p);
+  EXPECT_NEAR(linear_model.contact_force(), f0, 1e-15 * f0);
+  EXPECT_NEAR(linear_model.CalcForce(true, 0.5 * (p.contact_distance + linear_model.rupture_distance())).force,
+              -0.5 * f0, 1e-14 * f0);
+}
+
+TEST(CapillaryTest, RoughTipValidation) {
+  CapillaryParams p = RoughTipParams(0.5);
+  EXPECT_EQ(ValidationMessage(p), "no error");
+  p.asperity_radius = 40 * kNm;
+  EXPECT_EQ(ValidationMessage(p), "capillary.asperity_radius (40 nm) must be < tip_radius (35 nm)");
+  p = RoughTipParams(0.5);
+  p.asperity_height = -1 * kNm;
+  EXPECT_EQ(ValidationMessage(p), "capillary.asperity_height (-1 nm) must be >= 0");
+  p = RoughTipParams(0.5);
+  p.asperity_radius = 0.0;
+  EXPECT_EQ(ValidationMessage(p),
+            "capillary.asperity_height (0.8 nm) must be 0 without an asperity (asperity_radius = 0 m)");
 }
 
 TEST(CapillaryTest, DistanceLawNames) {

@@ -5,6 +5,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -77,10 +78,12 @@ TEST_F(ExperimentsTest, ApproachRetractJumpInWithinOneStepWithoutCapillary) {
   EXPECT_NEAR(Value(summary, "pull_off_force_N"), 2 * kPi * 20e-9 * W, 0.02 * 2 * kPi * 20e-9 * W);
 }
 
-// Humidity (three of the nine points of the note): in the R ≫ r_K limit the meniscus force in contact,
-// 4πRγcosθ, is humidity-independent, so pull-off stays within 2 % of the closed form at every RH; the neck forms
-// further out at high RH (the jump-in moves out).
-TEST_F(ExperimentsTest, HumiditySweepPullOffIsFlatAndJumpInMovesOut) {
+// Humidity (three of the nine points of the note). The scenario's rough tip (sphere R = 20 nm with a 5 nm
+// asperity protruding h = 0.5 nm) holds the meniscus force 2πγ·max(rΣ, R(Σ − h/r_K)) in contact (docs/models.md
+// "Capillary"), so pull-off = 2πRW + that rises with RH: the closed form within 2 % at each point (the tolerance of
+// the approach_retract pull-off: contact compliance and the 0.05 nm grid), and the values the note prints within
+// half a unit of their last digit.
+TEST_F(ExperimentsTest, HumiditySweepPullOffRisesWithHumidityAsTheRoughTipClosedForm) {
   config::Scenario scenario = Experiment("humidity_sweep");
   std::vector<SweepAxis> axes = {ParseVary(config::ScenarioSchema(), "environment.relative_humidity=10%:90%:3")};
   SweepOptions options;
@@ -93,10 +96,23 @@ TEST_F(ExperimentsTest, HumiditySweepPullOffIsFlatAndJumpInMovesOut) {
     return static_cast<std::size_t>(std::find(sweep.columns.begin(), sweep.columns.end(), name) - sweep.columns.begin());
   };
   const double W = apps::BuildInteractionSetup(scenario).work_of_adhesion;
-  const double expected = 2 * kPi * 20e-9 * W + 4 * kPi * 20e-9 * 0.072 * std::cos(20 * kPi / 180);
-  for (const auto& row : sweep.rows) {
-    EXPECT_NEAR(*row[column("pull_off_force_N")], expected, 0.02 * expected);
+  const double R = 20e-9, r = 5e-9, h = 0.5e-9, gamma = 0.072;
+  const double sum_cos = 2 * std::cos(20 * kPi / 180);
+  const double kelvin_length = gamma * 18e-6 / (8.314462618 * 298.15);  // γV_m/(R_gT) = 0.523 nm
+  const double humidity[] = {0.1, 0.5, 0.9};
+  const double note_pull_off_nN[] = {12.22, 18.97, 24.06};  // experiments/humidity_sweep.md
+  const std::size_t pull_off = column("pull_off_force_N");
+  for (std::size_t i = 0; i < 3; ++i) {
+    const double r_k = kelvin_length / std::abs(std::log(humidity[i]));
+    const double meniscus = 2 * kPi * gamma * std::max(r * sum_cos, R * (sum_cos - h / r_k));
+    const double expected = 2 * kPi * R * W + meniscus;  // 12.21, 18.97, 24.05 nN
+    EXPECT_NEAR(*sweep.rows[i][pull_off], expected, 0.02 * expected) << humidity[i];
+    EXPECT_NEAR(*sweep.rows[i][pull_off] / 1e-9, note_pull_off_nN[i], 0.005) << humidity[i];
   }
+  EXPECT_LT(*sweep.rows[0][pull_off], *sweep.rows[1][pull_off]);
+  EXPECT_LT(*sweep.rows[1][pull_off], *sweep.rows[2][pull_off]);
+  // At 10 % only the asperity is wetted: the meniscus adds 2πrγΣ = 4.25 nN, a quarter of the smooth 17.0 nN.
+  EXPECT_LT(*sweep.rows[0][pull_off] - 2 * kPi * R * W, 0.3 * 4 * kPi * R * gamma * std::cos(20 * kPi / 180));
   const std::size_t jump = column("jump_in_piezo_position_m");
   EXPECT_LT(*sweep.rows[0][jump], *sweep.rows[2][jump]);
 }
