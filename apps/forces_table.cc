@@ -128,8 +128,10 @@ ForceRow EvaluateForceRow(const contact::TipSampleContact& model, double gap) {
   const nanophysics::CapillaryModel* capillary = model.interaction().capillary();
   const bool neck_on_approach = capillary && capillary->can_form_neck() && gap <= capillary->formation_gap();
   const bool neck_on_retract = capillary && capillary->can_form_neck() && gap < capillary->rupture_distance();
-  const auto approach = model.CalcForces<double>(neck_on_approach, gap, 0.0);
-  const auto retract = model.CalcForces<double>(neck_on_retract, gap, 0.0);
+  // The contact column is that of an approaching tip (contact below the formation gap); the JKR/M–D neck beyond
+  // it exists only for a tip coming out of contact (a force curve shows it).
+  const auto approach = model.CalcForces<double>(neck_on_approach, false, gap, 0.0);
+  const auto retract = model.CalcForces<double>(neck_on_retract, false, gap, 0.0);
   ForceRow row;
   row.gap = gap;
   row.van_der_waals = approach.van_der_waals.force;
@@ -195,6 +197,11 @@ std::string DescribeInteraction(const InteractionSetup& setup, const contact::Ti
          << contact::AdhesionRegimeName(contact::ClassifyAdhesionRegime(lambda)) << " regime recommended)";
   }
   text << "; adhesion pull-off " << FormatQuantity(-model.adhesion_pull_off_force(), "N") << "\n";
+  if (model.release_gap() > model.formation_gap()) {
+    text << "contact forms below " << FormatQuantity(model.formation_gap(), "m") << " (indentation there "
+         << FormatQuantity(model.formation_indentation(), "m") << "), its neck breaks at "
+         << FormatQuantity(model.release_gap(), "m") << "\n";
+  }
   if (const auto* capillary = model.interaction().capillary()) {
     text << "capillary: Kelvin radius " << FormatQuantity(capillary->kelvin_radius(), "m");
     if (capillary->can_form_neck()) {

@@ -34,7 +34,7 @@ ForceCurveResult RunForceCurve(SlaveModel& slave, const ForceCurveParams& params
   ForceCurveResult result;
   ForceCurveSummary& summary = result.summary;
   const double k = slave.cantilever_stiffness();
-  const double a0 = slave.tip_sample().contact_gap();
+  const contact::TipSampleContact& tip_sample = slave.tip_sample();
   const long output_every = std::max(1L, std::lround(params.output_interval / params.tick));
   const double step = params.speed * params.tick;
   const double travel = (params.start - params.end) + (params.retract_end - params.end);
@@ -127,7 +127,7 @@ ForceCurveResult RunForceCurve(SlaveModel& slave, const ForceCurveParams& params
       }
     }
     consider_pull_off(s.deflection, s.piezo_position);
-    summary.max_indentation_m = std::max(summary.max_indentation_m, a0 - s.gap);
+    summary.max_indentation_m = std::max(summary.max_indentation_m, tip_sample.CalcIndentation(s.gap));
     previous = s;
 
     const bool triggered = approach && params.trigger_force && s.cantilever_force >= *params.trigger_force;

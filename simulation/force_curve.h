@@ -13,7 +13,8 @@
 ///                (std::nullopt) when the approach shows no instability (stiff levers).
 ///   pull-off     the largest adhesive cantilever force k_c·|δ| (δ < 0) on retraction, over samples and event
 ///                states (the contact-lost / jump-off state is exact), and the piezo position where it occurred.
-///   max indentation  max(a0 − d, 0) over the ticks.
+///   max indentation  max(δ(d), 0) over the ticks: the contact law's indentation (a0 − d for hertz/dmt, d_f + δ_s − d
+///                for jkr/maugis_dugdale, contact/tip_sample_contact.h).
 ///   real-time factor simulated time / wall time.
 /// Units SI. Force sign: cantilever force k_c·δ < 0 when the tip is pulled down (adhesion).
 

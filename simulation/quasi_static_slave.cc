@@ -39,6 +39,7 @@ struct QuasiStaticSlave::Solver {
   const QuasiStaticSlave& s;
   double z;
   bool neck;
+  bool contact;  // the contact-branch state the force law is evaluated in
   int evaluations = 0;
 
   struct Eval {
@@ -50,7 +51,7 @@ struct QuasiStaticSlave::Solver {
 
   Eval At(double d) {
     ++evaluations;
-    const common::ForceGradient<double> f = s.CalcForce(neck, d);
+    const common::ForceGradient<double> f = s.CalcForce(neck, contact, d);
     return {s.stiffness_ * (d - z) - f.force, s.stiffness_ - f.gradient};
   }
 
@@ -94,10 +95,13 @@ struct QuasiStaticSlave::Solver {
     return best_r == 0.0;
   }
 
-  /// The kinks of F_ts at this neck state, ascending.
-  int Breakpoints(std::array<double, 2>* points) const {
+  /// The kinks of F_ts at this neck and contact-branch state: a0 (where the long-range terms saturate), the end
+  /// of the contact law (d_f approaching, d_r in contact; a0 for hertz/dmt) and the neck rupture.
+  int Breakpoints(std::array<double, 3>* points) const {
     int n = 0;
     (*points)[static_cast<std::size_t>(n++)] = s.contact_gap_;
+    const double contact_end = contact ? s.contact_.release_gap() : s.contact_.formation_gap();
+    if (contact_end != s.contact_gap_) (*points)[static_cast<std::size_t>(n++)] = contact_end;
     if (neck && s.rupture_distance_ > s.contact_gap_) (*points)[static_cast<std::size_t>(n++)] = s.rupture_distance_;
     return n;
   }
@@ -115,7 +119,7 @@ struct QuasiStaticSlave::Solver {
       return Outcome::kLost;
     }
     const int s0 = Sign(e.r);
-    std::array<double, 2> kinks{};
+    std::array<double, 3> kinks{};
     const int num_kinks = Breakpoints(&kinks);
     for (int it = 0; it < s.options_.max_iterations; ++it) {
       double next = x - e.r / e.rp;
@@ -218,7 +222,16 @@ struct QuasiStaticSlave::Solver {
     }
     if (outcome == Outcome::kFailed) return false;
     *jumped = true;
+    // A tip that loses the contact branch has left it (the neck broke): it lands on the out-of-contact law. For
+    // hertz and dmt both laws are the same.
+    contact = false;
     return Jump(x, d);
+  }
+
+  /// True when d is a stable root of r to the convergence tolerance.
+  bool IsEquilibrium(double d) {
+    const Eval e = At(d);
+    return e.rp > 0.0 && std::abs(e.r) <= e.rp * Tolerance(d);
   }
 };
 
@@ -232,15 +245,15 @@ QuasiStaticSlave::QuasiStaticSlave(const contact::TipSampleContactParams& tip_sa
 
 namespace {
 
-void Store(const QuasiStaticSlave& slave, double z, double d, nanophysics::CapillaryNeckState neck,
+void Store(const QuasiStaticSlave& slave, double z, double d, nanophysics::CapillaryNeckState neck, bool in_contact,
            QuasiStaticState* state) {
-  const common::ForceGradient<double> f = slave.CalcForce(neck.formed, d);
+  const common::ForceGradient<double> f = slave.CalcForce(neck.formed, in_contact, d);
   state->piezo_position = z;
   state->gap = d;
   state->deflection = d - z;
   state->force = f.force;
   state->gradient = f.gradient;
-  state->in_contact = d < slave.tip_sample().contact_gap();
+  state->in_contact = in_contact;
   state->neck = neck;
   state->initialized = true;
 }
@@ -257,14 +270,16 @@ QuasiStaticStatus QuasiStaticSlave::Initialize(double piezo_position, bool neck_
                                                QuasiStaticState* state) const noexcept {
   if (!std::isfinite(piezo_position) || state == nullptr) return QuasiStaticStatus::kInvalidInput;
   nanophysics::CapillaryNeckState neck{neck_formed && rupture_distance_ > 0.0};
-  Solver solver{*this, piezo_position, neck.formed};
-  const double guess = piezo_position > contact_gap_ ? piezo_position : Below(contact_gap_);
+  // Reached from far away: the approach law (not in contact), then the branch state at the equilibrium.
+  Solver solver{*this, piezo_position, neck.formed, false};
+  const double formation_gap = contact_.formation_gap();
+  const double guess = piezo_position > formation_gap ? piezo_position : Below(formation_gap);
   double d = guess;
   bool jumped = false;
   if (!solver.Solve(guess, &d, &jumped)) return QuasiStaticStatus::kNoEquilibrium;
   // A neck can only persist below the rupture distance.
   if (neck.formed && d >= rupture_distance_) neck.formed = false;
-  Store(*this, piezo_position, d, neck, state);
+  Store(*this, piezo_position, d, neck, contact_.UpdateContactBranch(false, d), state);
   return QuasiStaticStatus::kOk;
 }
 
@@ -284,12 +299,14 @@ QuasiStaticStatus QuasiStaticSlave::Step(double piezo_position, QuasiStaticState
   };
   const QuasiStaticState before = *state;
   nanophysics::CapillaryNeckState neck = state->neck;
+  bool contact = state->in_contact;
   double d_start = state->gap;
   bool any_jump = false;
   int evaluations = 0;
-  // At most: solve, neck change, re-solve, neck change, re-solve.
-  for (int pass = 0; pass < 3; ++pass) {
-    Solver solver{*this, piezo_position, neck.formed};
+  // At most: solve, then a re-solve after each neck change (formation, rupture) and after a contact-branch end
+  // that leaves the tip off its equilibrium (the step at d_r).
+  for (int pass = 0; pass < 5; ++pass) {
+    Solver solver{*this, piezo_position, neck.formed, contact};
     double d = d_start;
     bool jumped = false;
     const bool ok = solver.Solve(d_start, &d, &jumped);
@@ -299,12 +316,13 @@ QuasiStaticStatus QuasiStaticSlave::Step(double piezo_position, QuasiStaticState
       *state = before;
       return QuasiStaticStatus::kNoEquilibrium;
     }
+    const bool contact_after = contact_.UpdateContactBranch(solver.contact, d);
     if (jumped) {
       any_jump = true;
-      const common::ForceGradient<double> f0 = CalcForce(neck.formed, d_start);
-      const common::ForceGradient<double> f1 = CalcForce(neck.formed, d);
+      const common::ForceGradient<double> f0 = CalcForce(neck.formed, contact, d_start);
+      const common::ForceGradient<double> f1 = CalcForce(neck.formed, contact_after, d);
       SlaveEvent event;
-      event.type = JumpType(d_start < contact_gap_, d < contact_gap_);
+      event.type = JumpType(contact, contact_after);
       event.piezo_position = piezo_position;
       event.gap_before = d_start;
       event.gap_after = d;
@@ -314,9 +332,22 @@ QuasiStaticStatus QuasiStaticSlave::Step(double piezo_position, QuasiStaticState
       event.force_after = f1.force;
       add_event(event);
     }
+    // The branch state changes where the two laws agree (below d_f, beyond d_r), except when the solve ended on
+    // the step at d_r itself: then the tip is re-solved on the out-of-contact law.
+    bool off_equilibrium = false;
+    if (contact_after != solver.contact && contact_.release_gap() != contact_.formation_gap()) {
+      Solver check{*this, piezo_position, neck.formed, contact_after};
+      off_equilibrium = !check.IsEquilibrium(d);
+      evaluations += check.evaluations;
+    }
+    contact = contact_after;
+    if (off_equilibrium) {
+      d_start = d;
+      continue;
+    }
     const nanophysics::CapillaryNeckState updated = contact_.UpdateNeck(neck, d, d - state->gap);
     if (updated.formed == neck.formed) {
-      Store(*this, piezo_position, d, neck, state);
+      Store(*this, piezo_position, d, neck, contact, state);
       if (result) result->num_force_evaluations = evaluations;
       return any_jump ? QuasiStaticStatus::kJumped : QuasiStaticStatus::kOk;
     }
@@ -325,13 +356,13 @@ QuasiStaticStatus QuasiStaticSlave::Step(double piezo_position, QuasiStaticState
     event.piezo_position = piezo_position;
     event.gap_before = event.gap_after = d;
     event.deflection_before = event.deflection_after = d - piezo_position;
-    event.force_before = CalcForce(neck.formed, d).force;
-    event.force_after = CalcForce(updated.formed, d).force;
+    event.force_before = CalcForce(neck.formed, contact, d).force;
+    event.force_after = CalcForce(updated.formed, contact, d).force;
     add_event(event);
     neck = updated;
     d_start = d;
   }
-  Store(*this, piezo_position, d_start, neck, state);
+  Store(*this, piezo_position, d_start, neck, contact, state);
   if (result) result->num_force_evaluations = evaluations;
   return any_jump ? QuasiStaticStatus::kJumped : QuasiStaticStatus::kOk;
 }

@@ -19,8 +19,12 @@
 /// Capillary hysteresis: after an equilibrium is found the neck state is updated with the gap and its change
 /// (forms on approach at the formation gap, ruptures at the rupture distance); a change re-solves the
 /// equilibrium from the current gap (neck formation on a soft lever is itself a jump-to-contact).
-/// Contact state: in contact ⇔ d < a0. The contact laws are the static ones of contact/tip_sample_contact.h;
-/// the JKR/Maugis–Dugdale tensile branch beyond a0 (ContactBranchState) is not followed here.
+/// Contact state: the contact-branch state of contact/tip_sample_contact.h, kept in QuasiStaticState::in_contact
+/// like the neck: the law is evaluated in the current state (approaching: contact law below the formation gap
+/// d_f; in contact: contact law below the release gap d_r, through the JKR/Maugis–Dugdale neck), and after each
+/// equilibrium the state is updated at its gap (contact made below d_f, lost at d ≥ d_r). For hertz and dmt
+/// d_f = d_r = a0, i.e. in contact ⇔ d < a0. A contact branch lost at its fold (r' = k_c + dF/dδ → 0) jumps off
+/// onto the outside law across the step at d_r.
 /// Cost: no allocation; a step without a jump takes 2–4 force evaluations (see the benchmark for the time).
 /// Sign: F < 0 attractive. Units SI.
 
@@ -50,7 +54,7 @@ struct QuasiStaticState {
   double deflection = 0.0;      ///< δ = d − Z, m
   double force = 0.0;           ///< F_ts(d) = k_c·δ, N
   double gradient = 0.0;        ///< ∂F_ts/∂d, N/m
-  bool in_contact = false;
+  bool in_contact = false;      ///< contact-branch state (hysteretic for jkr/maugis_dugdale, d < a0 otherwise)
   nanophysics::CapillaryNeckState neck{};
   bool initialized = false;
 };
@@ -86,9 +90,9 @@ class QuasiStaticSlave {
 
   const contact::TipSampleContact& tip_sample() const noexcept { return contact_; }
   double stiffness() const noexcept { return stiffness_; }
-  /// F_ts(d) with gap rate 0, N and N/m.
-  common::ForceGradient<double> CalcForce(bool neck_formed, double gap) const noexcept {
-    return contact_.CalcForces<double>(neck_formed, gap, 0.0).Total();
+  /// F_ts(d) with gap rate 0 in the given neck and contact-branch states, N and N/m.
+  common::ForceGradient<double> CalcForce(bool neck_formed, bool in_contact, double gap) const noexcept {
+    return contact_.CalcForces<double>(neck_formed, in_contact, gap, 0.0).Total();
   }
 
  private:

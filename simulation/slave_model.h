@@ -69,7 +69,7 @@ struct SlaveState {
   double force_gradient = 0.0;     ///< ∂F_ts/∂d, N/m
   double lateral_position = 0.0;   ///< m
   double lateral_velocity = 0.0;   ///< m/s
-  bool in_contact = false;         ///< d < a0
+  bool in_contact = false;         ///< on the contact branch (d < a0 for hertz/dmt; hysteretic for jkr/M–D)
   bool neck_formed = false;        ///< capillary neck present
 };
 
@@ -77,8 +77,8 @@ enum class SlaveEventType {
   kJumpToContact,   ///< quasi-static: the approach branch vanished, the tip jumped into contact
   kJumpOffContact,  ///< quasi-static: the contact branch vanished, the tip jumped off
   kJump,            ///< quasi-static: another jump between out-of-contact branches (e.g. at neck formation)
-  kContactMade,     ///< dynamic: the gap crossed a0 downward
-  kContactLost,     ///< dynamic: the gap crossed a0 upward
+  kContactMade,     ///< dynamic: the gap crossed the formation gap d_f downward (a0 for hertz/dmt)
+  kContactLost,     ///< dynamic: the gap crossed the release gap d_r upward (a0 for hertz/dmt)
   kNeckFormed,      ///< the capillary neck formed (gap ≤ formation gap on approach)
   kNeckRuptured,    ///< the capillary neck ruptured (gap ≥ rupture distance)
 };

@@ -30,11 +30,13 @@ SlavePlant::SlavePlant(const SlaveParams& params)
     : params_(Validated(params)), contact_(params.tip_sample), cantilever_(params.cantilever) {
   size_ = params_.lateral_mode ? 6 : 4;
   contact_gap_ = contact_.contact_gap();
-  contact_gap_below_ = std::nextafter(contact_gap_, 0.0);
+  formation_gap_ = contact_.formation_gap();
+  release_gap_ = contact_.release_gap();
+  release_gap_below_ = std::nextafter(release_gap_, 0.0);
   const nanophysics::CapillaryModel* capillary = contact_.interaction().capillary();
   has_neck_model_ = capillary != nullptr && capillary->can_form_neck();
   if (has_neck_model_) {
-    formation_gap_ = capillary->formation_gap();
+    neck_formation_gap_ = capillary->formation_gap();
     rupture_distance_ = capillary->rupture_distance();
   }
   const auto& interaction = contact_.interaction().params();
@@ -62,33 +64,35 @@ double SlavePlant::CommandRateAt(double /*t*/) const noexcept {
   return (ramp_z1_ - ramp_z0_) / (ramp_t1_ - ramp_t0_);
 }
 
-common::ForceGradient<double> SlavePlant::CalcPhysicalForce(bool neck_formed, double gap,
+common::ForceGradient<double> SlavePlant::CalcPhysicalForce(bool neck_formed, bool in_contact, double gap,
                                                             double gap_rate) const noexcept {
-  return contact_.CalcForces<double>(neck_formed, gap, gap_rate).Total();
+  return contact_.CalcForces<double>(neck_formed, in_contact, gap, gap_rate).Total();
 }
 
 SlavePlant::TipForce SlavePlant::CalcTipForce(double gap, double gap_rate) const noexcept {
   const bool neck = modes_.neck.formed;
   TipForce out;
   if (!modes_.in_contact) {
-    if (gap >= contact_gap_) {
-      const common::ForceGradient<double> f = CalcPhysicalForce(neck, gap, gap_rate);
+    if (gap >= formation_gap_) {
+      const common::ForceGradient<double> f = CalcPhysicalForce(neck, false, gap, gap_rate);
       out.force = f.force;
       out.gradient = f.gradient;
-    } else {  // first-order extension of the out-of-contact branch below a0
-      const common::ForceGradient<double> f = CalcPhysicalForce(neck, contact_gap_, gap_rate);
-      out.force = f.force + f.gradient * (gap - contact_gap_);
+    } else {  // first-order extension of the out-of-contact branch below d_f
+      const common::ForceGradient<double> f = CalcPhysicalForce(neck, false, formation_gap_, gap_rate);
+      out.force = f.force + f.gradient * (gap - formation_gap_);
       out.gradient = f.gradient;
     }
     return out;
   }
-  if (gap < contact_gap_) {
-    const common::ForceGradient<double> f = CalcPhysicalForce(neck, gap, gap_rate);
+  if (gap < release_gap_) {
+    const common::ForceGradient<double> f = CalcPhysicalForce(neck, true, gap, gap_rate);
     out.force = f.force;
     out.gradient = f.gradient;
-    if (viscosity_root_r_ > 0.0) out.rate_gradient = -viscosity_root_r_ * std::sqrt(contact_gap_ - gap);
-  } else {  // the contact branch held at its value at a0⁻ above a0
-    out.force = CalcPhysicalForce(neck, contact_gap_below_, 0.0).force;
+    if (viscosity_root_r_ > 0.0 && gap < contact_gap_) {
+      out.rate_gradient = -viscosity_root_r_ * std::sqrt(contact_gap_ - gap);
+    }
+  } else {  // the contact branch held at its value at d_r⁻ above d_r
+    out.force = CalcPhysicalForce(neck, true, release_gap_below_, 0.0).force;
   }
   return out;
 }
@@ -97,7 +101,7 @@ OdeStatus SlavePlant::CalcTimeDerivatives(double t, std::span<const double> y, s
   const double gap = y[kTipPosition];
   // Refuse trial states far on the wrong side of the switching surface: CVODE then shortens the step.
   const double margin = 0.1 * contact_gap_;
-  if ((!modes_.in_contact && gap < contact_gap_ - margin) || (modes_.in_contact && gap > contact_gap_ + margin)) {
+  if ((!modes_.in_contact && gap < formation_gap_ - margin) || (modes_.in_contact && gap > release_gap_ + margin)) {
     return OdeStatus::kRecoverable;
   }
   const bool ideal = params_.piezo.ideal;
@@ -166,11 +170,11 @@ OdeStatus SlavePlant::CalcRoots(double /*t*/, std::span<const double> y, std::sp
   const double gap = y[kTipPosition];
   const double eps = kSwitchingHysteresis;
   if (has_neck_model_) {
-    g[0] = modes_.neck.formed ? gap - (rupture_distance_ + eps) : gap - (formation_gap_ - eps);
+    g[0] = modes_.neck.formed ? gap - (rupture_distance_ + eps) : gap - (neck_formation_gap_ - eps);
   } else {
     g[0] = 1.0;
   }
-  g[1] = modes_.in_contact ? gap - (contact_gap_ + eps) : gap - (contact_gap_ - eps);
+  g[1] = modes_.in_contact ? gap - (release_gap_ + eps) : gap - (formation_gap_ - eps);
   return OdeStatus::kOk;
 }
 

@@ -16,15 +16,19 @@
 /// Z_cmd(t) is piecewise linear: SetCommandRamp sets the ramp of the current tick.
 ///
 /// Discrete modes and events. The right-hand side is *mode-locked*: it uses the contact branch and the neck state
-/// of the current mode, extended smoothly past the switching surface (out of contact below a0: the first-order
-/// Taylor extension of F_ts at a0; in contact above a0: F_ts(a0⁻), constant), so that CVODE never integrates across
-/// a kink or a jump of F_ts. Root functions stop the integrator exactly at each switching surface:
+/// of the current mode, extended smoothly past the switching surface (out of contact below d_f: the first-order
+/// Taylor extension of F_ts at d_f; in contact above d_r: F_ts(d_r⁻), constant), so that CVODE never integrates
+/// across a kink or a jump of F_ts. d_f and d_r are the contact formation and release gaps of
+/// contact/tip_sample_contact.h (both a0 for hertz and dmt; for jkr and maugis_dugdale the contact law is followed
+/// through the neck up to d_r, so the contact mode is hysteretic). Root functions stop the integrator exactly at
+/// each switching surface:
 ///   g0 = d − (g_f − ε) (neck not formed: formation on approach)  or  d − (D_rup + ε) (formed: rupture)
-///   g1 = d − (a0 − ε) out of contact (contact made when decreasing), d − (a0 + ε) in contact (lost when increasing)
+///   g1 = d − (d_f − ε) out of contact (contact made when decreasing), d − (d_r + ε) in contact (lost when
+///        increasing)
 /// with ε = kSwitchingHysteresis, so that a restart never starts exactly on the new mode's surface.
 /// ApplyRoots switches the modes; the caller then restarts CVODE (CVodeReInit) if a mode changed. A trial state
-/// more than 0.1·a0 on the wrong side of a0 is refused as kRecoverable (CVODE shortens the step), so a double
-/// crossing within one step cannot go unnoticed.
+/// more than 0.1·a0 on the wrong side of its mode's surface is refused as kRecoverable (CVODE shortens the step),
+/// so a double crossing within one step cannot go unnoticed.
 /// Jacobian: analytic, from the ForceGradient gradients (∂F/∂d) and the viscous damping (∂F/∂ḋ).
 /// Right-hand side, Jacobian and roots never throw or allocate.
 
@@ -92,8 +96,9 @@ class SlavePlant {
 
   /// F_ts in the current mode at (d, ḋ).
   TipForce CalcTipForce(double gap, double gap_rate) const noexcept;
-  /// F_ts without mode locking (the physical force), N and N/m.
-  common::ForceGradient<double> CalcPhysicalForce(bool neck_formed, double gap, double gap_rate) const noexcept;
+  /// F_ts without mode locking (the physical force in the given neck and contact-branch states), N and N/m.
+  common::ForceGradient<double> CalcPhysicalForce(bool neck_formed, bool in_contact, double gap,
+                                                  double gap_rate) const noexcept;
 
   /// Applies the crossings reported by CVODE (+1 increasing, −1 decreasing) at (t, y). Writes up to two events to
   /// `events` (time, piezo, gap, deflection and the force before/after); returns how many modes changed.
@@ -114,9 +119,11 @@ class SlavePlant {
   actuators::CantileverDynamics cantilever_;
   int size_ = 4;
   Modes modes_{};
-  double contact_gap_ = 0.0;
-  double contact_gap_below_ = 0.0;
-  double formation_gap_ = 0.0;
+  double contact_gap_ = 0.0;        // a0
+  double formation_gap_ = 0.0;      // d_f: contact made below
+  double release_gap_ = 0.0;        // d_r: contact lost at
+  double release_gap_below_ = 0.0;  // the largest double below d_r
+  double neck_formation_gap_ = 0.0;
   double rupture_distance_ = 0.0;
   bool has_neck_model_ = false;
   double viscosity_root_r_ = 0.0;  // η√R when the viscous term is enabled, else 0

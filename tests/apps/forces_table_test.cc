@@ -127,7 +127,10 @@ TEST(ForcesTableTest, JkrTotalInContactIsTheJkrLaw) {
   const double e_star = contact::CalcReducedModulus(169e9, 0.22, 72e9, 0.17);
   const double W = 6.5e-20 / (12 * kPi * a0 * a0);
   const ForceRow row = RowAt({"interaction.capillary.enabled=false", "interaction.contact.model=jkr"}, gap);
-  const double expected = contact::CalcJkrContact<double>(e_star, R, W, a0 - gap).force;
+  // Contact forms where −AR/(6d_f²) equals JKR's −(4/3)πRW at δ = 0: d_f = √(A/(8πW)) = √1.5·a0 for this W.
+  const double formation_gap = std::sqrt(6.5e-20 / (8 * kPi * W));
+  const double expected = contact::CalcJkrContact<double>(e_star, R, W, formation_gap - gap).force;
+  // 1e-9: d_f is bisected to rounding; the rest is the same closed form.
   EXPECT_NEAR(row.total_approach, expected, 1e-9 * std::abs(expected));
   // Out of contact the contact law contributes nothing.
   EXPECT_EQ(RowAt({"interaction.contact.model=jkr"}, 1e-9).contact, 0.0);

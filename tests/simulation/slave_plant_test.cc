@@ -68,14 +68,14 @@ TEST(SlavePlantTest, AnalyticJacobianMatchesDifferences) {
 TEST(SlavePlantTest, ModeLockedForce) {
   SlavePlant plant(testing::Slave(0.1, false));
   const double a0 = plant.tip_sample().contact_gap();
-  const auto at_a0 = plant.CalcPhysicalForce(false, a0, 0.0);
+  const auto at_a0 = plant.CalcPhysicalForce(false, false, a0, 0.0);
   plant.SetModes({false, {}});
-  EXPECT_EQ(plant.CalcTipForce(1e-9, 0.0).force, plant.CalcPhysicalForce(false, 1e-9, 0.0).force);
+  EXPECT_EQ(plant.CalcTipForce(1e-9, 0.0).force, plant.CalcPhysicalForce(false, false, 1e-9, 0.0).force);
   const auto below = plant.CalcTipForce(a0 - 1e-12, 0.0);
   EXPECT_NEAR(below.force, at_a0.force - at_a0.gradient * 1e-12, 1e-12 * std::abs(at_a0.force));
   EXPECT_EQ(below.gradient, at_a0.gradient);
   plant.SetModes({true, {}});
-  EXPECT_EQ(plant.CalcTipForce(0.1e-9, 0.0).force, plant.CalcPhysicalForce(false, 0.1e-9, 0.0).force);
+  EXPECT_EQ(plant.CalcTipForce(0.1e-9, 0.0).force, plant.CalcPhysicalForce(false, false, 0.1e-9, 0.0).force);
   const auto above = plant.CalcTipForce(a0 + 1e-12, 0.0);
   EXPECT_NEAR(above.force, at_a0.force, 1e-9 * std::abs(at_a0.force));  // F_vdW(a0), Hertz term → 0 at a0
   EXPECT_EQ(above.gradient, 0.0);
@@ -106,7 +106,7 @@ TEST_P(FreeCantileverTest, MatchesClosedForm) {
   std::vector<double> y = {z, 0.0, z + x0, 0.0};
   ASSERT_EQ(integrator.Reinitialize(0.0, y), IntegratorStatus::kOk);
   const double omega = plant.cantilever().angular_frequency();
-  const double u = z + plant.CalcPhysicalForce(false, z, 0.0).force / 0.2;
+  const double u = z + plant.CalcPhysicalForce(false, false, z, 0.0).force / 0.2;
   double max_error = 0.0;
   for (int i = 1; i <= 100; ++i) {
     double t = 0.0;

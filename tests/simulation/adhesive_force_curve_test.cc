@@ -1,0 +1,181 @@
+// JKR and Maugis–Dugdale force curves in both slave models: jump-in, the tensile neck beyond the formation gap on
+// retraction, and pull-off at the model's own value — the load-controlled −(3/2)πRW (JKR) or the minimum of the
+// full Maugis solution at its λ on a soft lever, and the independent fold dF/dδ = −k_c of the JKR parametric curve
+// on a stiff one. Parameters: a compliant polymer-like contact (E* = 2.5 GPa, R = 30 nm, W = 0.04 J/m²), not the
+// Si/SiO₂ defaults.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <memory>
+
+#include "common/physical_constants.h"
+#include "contact/contact_model.h"
+#include "simulation/force_curve.h"
+#include "simulation/quasi_static_slave.h"
+#include "simulation/slave_model.h"
+
+namespace nanoteleop::simulation {
+namespace {
+
+using common::kPi;
+
+constexpr double kModulus = 2.5e9;  // Pa, E*
+constexpr double kRadius = 30e-9;   // m
+constexpr double kWork = 0.04;      // J/m²
+constexpr double kHamaker = 8e-20;  // J
+constexpr double kA0 = 0.18e-9;     // m
+
+SlaveParams Params(contact::ContactModel model, double stiffness, double resonance_frequency) {
+  SlaveParams p;
+  auto& interaction = p.tip_sample.interaction;
+  interaction.van_der_waals.hamaker_constant = kHamaker;
+  interaction.SetTipRadius(kRadius);
+  interaction.SetContactDistance(kA0);
+  interaction.capillary_enabled = false;
+  auto& c = p.tip_sample.contact;
+  c.model = model;
+  c.reduced_modulus = kModulus;
+  c.effective_radius = kRadius;
+  c.work_of_adhesion = kWork;
+  c.equilibrium_separation = 0.2e-9;  // λ ≈ 1.1 for maugis_dugdale
+  p.cantilever.stiffness = stiffness;
+  p.cantilever.resonance_frequency = resonance_frequency;
+  p.cantilever.quality_factor = 30.0;
+  p.piezo.ideal = true;
+  return p;
+}
+
+/// A curve from 4 nm (above the van der Waals fold of a 0.2 N/m lever, Z ≈ 2.4 nm) down to −1 nm and back far enough to pull off (adhesive deflection + 2 nm).
+ForceCurveResult RunCurve(SlaveModelKind kind, const SlaveParams& params, double expected_pull_off) {
+  const std::unique_ptr<SlaveModel> slave = MakeSlaveModel(kind, params);
+  ForceCurveParams curve;
+  curve.start = 4e-9;
+  curve.end = -1e-9;
+  curve.retract_end = expected_pull_off / params.cantilever.stiffness + 2e-9;
+  curve.speed = 1e-6;
+  curve.tick = 1e-5;
+  curve.output_interval = 1e-5;
+  return RunForceCurve(*slave, curve);
+}
+
+struct JkrPoint {
+  double force = 0.0;        // N
+  double indentation = 0.0;  // m
+};
+
+/// The JKR fold on a lever k_c: dF/dδ = −k_c on the parametric curve, i.e. dF/da + k_c·dδ/da = 0 between the
+/// displacement-control end a_d (dδ/da = 0) and the load-control pull-off a_c (dF/da = 0). Bisection.
+JkrPoint JkrFold(double stiffness) {
+  const auto g = [&](double a) {
+    const double dforce = 4 * kModulus * a * a / kRadius - 1.5 * std::sqrt(8 * kPi * kWork * kModulus * a);
+    const double dindentation = 2 * a / kRadius - 0.5 * std::sqrt(2 * kPi * kWork / (kModulus * a));
+    return dforce + stiffness * dindentation;
+  };
+  const double zero_load = std::cbrt(6 * kPi * kWork * kRadius * kRadius / (4.0 / 3.0 * kModulus));
+  double lo = zero_load / std::cbrt(36.0), hi = zero_load / std::cbrt(4.0);
+  for (int i = 0; i < 200; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (g(mid) > 0 ? hi : lo) = mid;
+  }
+  const double a = 0.5 * (lo + hi);
+  return {4 * kModulus * a * a * a / (3 * kRadius) - std::sqrt(8 * kPi * kWork * kModulus * a * a * a),
+          a * a / kRadius - std::sqrt(2 * kPi * kWork * a / kModulus)};
+}
+
+void ExpectJumpInNeckAndPullOff(const ForceCurveResult& r, const SlaveParams& params, double expected_pull_off,
+                                double tolerance, const char* what) {
+  ASSERT_EQ(r.status, SlaveStatus::kOk) << what << ": " << r.message;
+  EXPECT_TRUE(r.summary.jump_in_piezo_position_m.has_value()) << what;
+  // The neck: on retraction, tensile contact at gaps beyond the formation gap (> a0), where an approaching tip
+  // feels only van der Waals — the tip–sample force is more attractive than −AR/(6d²) there.
+  const contact::TipSampleContact model(params.tip_sample);
+  int neck_samples = 0;
+  for (const ForceCurveSample& s : r.samples) {
+    const double van_der_waals = -kHamaker * kRadius / (6 * s.gap_m * s.gap_m);
+    if (s.segment == ForceCurveSegment::kRetract && s.gap_m > model.formation_gap() && s.gap_m > kA0 &&
+        s.tip_sample_force_N < 1.05 * van_der_waals) {
+      ++neck_samples;
+    }
+  }
+  EXPECT_GT(neck_samples, 10) << what;
+  EXPECT_NEAR(r.summary.pull_off_force_N, expected_pull_off, tolerance * expected_pull_off) << what;
+}
+
+// The issue's bar: the model's own pull-off within 0.5 %. On this 0.2 N/m lever the fold lies 5e-5 relative
+// above the load-controlled minimum (JkrFold(0.2)), and the jump event's state is a 10 pm piezo tick late, which
+// adds ≤ k_c·10 pm = 2e-12 N (4e-4 relative): both inside 0.5 %. The dynamic tip follows the branch quasi-statically at 1 µm/s.
+constexpr double kSoftStiffness = 0.2;  // N/m
+constexpr double kIssueTolerance = 5e-3;
+
+TEST(AdhesiveForceCurveTest, JkrSoftLeverPullsOffAtLoadControlledForce) {
+  const double expected = 1.5 * kPi * kRadius * kWork;
+  const SlaveParams params = Params(contact::ContactModel::kJkr, kSoftStiffness, 10e3);
+  ExpectJumpInNeckAndPullOff(RunCurve(SlaveModelKind::kQuasiStatic, params, expected), params, expected, kIssueTolerance,
+                             "quasi_static");
+  ExpectJumpInNeckAndPullOff(RunCurve(SlaveModelKind::kDynamic, params, expected), params, expected, kIssueTolerance,
+                             "dynamic");
+}
+
+TEST(AdhesiveForceCurveTest, MaugisDugdaleSoftLeverPullsOffAtItsLambda) {
+  const SlaveParams params = Params(contact::ContactModel::kMaugisDugdale, kSoftStiffness, 10e3);
+  const double lambda = contact::CalcMaugisParameter(params.tip_sample.contact);
+  ASSERT_GT(lambda, 0.5);
+  ASSERT_LT(lambda, 3.0);
+  const double expected = -contact::CalcPullOffForce(params.tip_sample.contact);
+  // Between DMT's 2πRW and JKR's 1.5πRW, as Maugis' curve is.
+  ASSERT_GT(expected, 1.5 * kPi * kRadius * kWork);
+  ASSERT_LT(expected, 2.0 * kPi * kRadius * kWork);
+  ExpectJumpInNeckAndPullOff(RunCurve(SlaveModelKind::kQuasiStatic, params, expected), params, expected, kIssueTolerance,
+                             "quasi_static");
+  ExpectJumpInNeckAndPullOff(RunCurve(SlaveModelKind::kDynamic, params, expected), params, expected, kIssueTolerance,
+                             "dynamic");
+}
+
+TEST(AdhesiveForceCurveTest, JkrStiffLeverLeavesAtItsFold) {
+  // 10 N/m: the fold is 7 % below the load-controlled value, so this distinguishes the two.
+  const double stiffness = 10.0;
+  const JkrPoint fold = JkrFold(stiffness);
+  ASSERT_LT(-fold.force, 0.95 * 1.5 * kPi * kRadius * kWork);
+  const SlaveParams params = Params(contact::ContactModel::kJkr, stiffness, 300e3);
+
+  // The whole curve runs; its largest adhesion is still the load-controlled minimum, passed stably before the fold.
+  const double load_controlled = 1.5 * kPi * kRadius * kWork;
+  const ForceCurveResult r = RunCurve(SlaveModelKind::kQuasiStatic, params, -fold.force);
+  ASSERT_EQ(r.status, SlaveStatus::kOk) << r.message;
+  EXPECT_NEAR(r.summary.pull_off_force_N, load_controlled, kIssueTolerance * load_controlled);
+
+  // Where it leaves: retract in steps of ΔZ and compare with the independent fold. The equilibrium there is
+  // Z_fold = d_fold − F_fold/k_c with d_fold = d_f − δ_fold and d_f = √(A/(8πW)) (van der Waals equal to JKR's
+  // −(4/3)πRW at δ = 0). The jump must come at the first step at or past Z_fold (tolerance ΔZ). Near a fold the
+  // force varies as the square root of the distance to it, so the last stable force is off by
+  // k_c·√(2ΔZ·k_c/|∂²F/∂d²|); at ΔZ = 0.01 pm that is ≈ 0.2 % here (∂²F/∂d² ≈ 5e11 N/m² at this fold): 0.5 % bar.
+  const double formation_gap = std::sqrt(kHamaker / (8 * kPi * kWork));
+  const double fold_piezo = formation_gap - fold.indentation - fold.force / stiffness;
+  QuasiStaticSlave slave(params.tip_sample, stiffness);
+  QuasiStaticState state;
+  ASSERT_EQ(slave.Initialize(-0.5e-9, false, &state), QuasiStaticStatus::kOk);
+  ASSERT_TRUE(state.in_contact);
+  const double coarse = 10e-12, fine = 0.01e-12;
+  double z = -0.5e-9;
+  QuasiStaticStepResult step;
+  double last_stable_force = state.force;
+  for (;;) {
+    z += z < fold_piezo - 20e-12 ? coarse : fine;
+    ASSERT_LT(z, fold_piezo + 1e-9) << "no jump-off";
+    const QuasiStaticStatus status = slave.Step(z, &state, &step);
+    ASSERT_NE(status, QuasiStaticStatus::kNoEquilibrium) << "z " << z;
+    if (status == QuasiStaticStatus::kJumped) break;
+    last_stable_force = state.force;
+  }
+  ASSERT_EQ(step.num_events, 1);
+  EXPECT_EQ(step.events[0].type, SlaveEventType::kJumpOffContact);
+  EXPECT_GE(z, fold_piezo - 1e-18);  // 1e-18 m: rounding of the fold's own Z
+  EXPECT_LT(z, fold_piezo + fine);
+  EXPECT_NEAR(last_stable_force, fold.force, kIssueTolerance * std::abs(fold.force));
+  EXPECT_FALSE(state.in_contact);
+  EXPECT_GE(state.gap, slave.tip_sample().release_gap());
+}
+
+}  // namespace
+}  // namespace nanoteleop::simulation
