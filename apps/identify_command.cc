@@ -98,13 +98,13 @@ nlohmann::json ToJson(const FileOutcome& f, const std::string& model) {
   nlohmann::json parameters = nlohmann::json::object();
   for (const FittedParameter* p : ReportedParameters(fit)) {
     const std::string key = ColumnName(*p);
-    if (key == "contact_point_m") {
+    if (p->name == "contact_point_offset") {  // the JSON's name of the fitted offset c since its first release
       parameters["contact_point_offset_m"] = {{"value", Number(p->value)}, {"stderr", Number(p->stderr_)},
                                               {"unit", p->unit}, {"fixed", p->fixed}};
-      continue;
     }
     j[key] = Number(p->value);
     j[key + "_stderr"] = Number(p->stderr_);
+    if (p->name == "contact_point_offset") continue;
     parameters[p->name] = {{"value", Number(p->value)}, {"stderr", Number(p->stderr_)}, {"unit", p->unit},
                            {"fixed", p->fixed}, {"at_bound", p->at_bound}, {"identifiable", p->identifiable}};
   }
@@ -126,6 +126,7 @@ nlohmann::json ToJson(const FileOutcome& f, const std::string& model) {
     matrix.push_back(row);
   }
   j["correlation"] = {{"parameters", names}, {"matrix", matrix}};
+  j["warnings"] = o.warnings;
   if (!o.scenario_keys.empty()) {
     nlohmann::json keys = nlohmann::json::object();
     for (const auto& [key, value] : o.scenario_keys) keys[key] = value;
@@ -156,6 +157,33 @@ std::string FormatScenarioKeys(const IdentifyOutcome& o) {
     }
     out << std::string(2 * depth, ' ') << parts.back() << ": " << value << "\n";
   }
+  return out.str();
+}
+
+// The lines of the readable report under the parameter table of a force-curve fit: the contact point (the same
+// quantity as the JSON's contact_point_m), the reduced χ² against the baseline noise with what it means, and the
+// validity warnings.
+std::string FormatForceCurveSummary(const IdentifyOutcome& o) {
+  std::ostringstream out;
+  char line[160];
+  std::snprintf(line, sizeof line, "contact_point_m (contact tip position): %.10g +- %.3g m\n", o.contact_point_m,
+                o.contact_point_stderr_m);
+  out << line;
+  if (o.fit.Has("reduced_chi2_baseline_noise")) {
+    const double chi2 = o.fit.Value("reduced_chi2_baseline_noise");
+    const double noise = o.fit.Value("baseline_noise");
+    if (std::isfinite(chi2)) {
+      std::snprintf(line, sizeof line, "reduced_chi2_baseline_noise: %.4g (against the baseline noise %.3g N)\n",
+                    chi2, noise);
+      out << line
+          << "  = chi-square per degree of freedom with the far baseline's noise as every point's noise (in contact\n"
+             "  scaled by 1 + S/k_c for the deflection noise the contact stiffness S amplifies): about 1 when the\n"
+             "  model describes the curve to within that noise; much larger means the model misses the curve.\n";
+    } else {
+      out << "reduced_chi2_baseline_noise: not available (the baseline noise is 0: a noiseless curve)\n";
+    }
+  }
+  for (const std::string& warning : o.warnings) out << "warning: " << warning << "\n";
   return out.str();
 }
 
@@ -725,15 +753,18 @@ int RunIdentifyCommand(const IdentifyCommandOptions& options) {
       const std::string table = o.fit.Format();
       std::cout << identification::FileNameOf(o.file) << ": " << options.model << "\n" << table;
       if (!table.empty() && table.back() != '\n') std::cout << "\n";
-      if (force_curve) {
-        std::cout << "contact point (tip position): " << Format(o.contact_point_m) << " ± "
-                  << Format(o.contact_point_stderr_m) << " m\n";
-      }
+      if (force_curve) std::cout << FormatForceCurveSummary(o);
       std::cout << FormatCorrelation(o.fit) << FormatScenarioKeys(o);
     }
   }
+  const bool table_only = !options.json && (batch || !options.out_path.empty());
   std::size_t failed = 0;
   for (const auto& f : files) {
+    if (f.outcome && table_only && !options.quiet) {
+      for (const std::string& warning : f.outcome->warnings) {
+        std::cerr << "nanoteleop: warning: " << identification::FileNameOf(f.file) << ": " << warning << "\n";
+      }
+    }
     if (!f.outcome) {
       ++failed;
       if (!options.quiet) std::cerr << "nanoteleop: error: " << f.error << "\n";

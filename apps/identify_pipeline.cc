@@ -7,7 +7,9 @@
 #include <cstdio>
 #include <limits>
 #include <mutex>
+#include <optional>
 #include <span>
+#include <string>
 #include <thread>
 #include <tuple>
 
@@ -56,6 +58,87 @@ void AddResidualRms(identification::FitResult* fit, const char* unit = "m") {
   const double rms = fit->residuals.empty() ? 0.0 : std::sqrt(sum / static_cast<double>(fit->residuals.size()));
   fit->derived.push_back(identification::FittedParameter{"residual_rms", rms, 0.0, unit, true, 0.0,
                                                          std::numeric_limits<double>::infinity()});
+}
+
+void Rename(identification::FitResult* fit, const std::string& from, const std::string& to) {
+  for (auto* list : {&fit->parameters, &fit->derived}) {
+    for (auto& p : *list) {
+      if (p.name == from) p.name = to;
+    }
+  }
+}
+
+// Derived diagnostics of a force-curve fit: residual_rms (N), baseline_noise σ_b (N, the robust σ of the baseline
+// window, preprocess.h) and reduced_chi2_baseline_noise = Σ(r_i/g_i)²/((N − p)·σ_b²), the reduced χ² the fit would
+// have with σ_b as the known noise (≈ 1: the law describes the curve to within the noise of the baseline; ≫ 1: a
+// misfit). g_i = 1 + S_i/k_c (`noise_gain`, empty = all 1) is how much a deflection error ε grows in residual i:
+// F = k_c·δ and the tip position both move with ε, so in contact (stiffness S = dF/dδ) the residual is
+// (k_c + S)·ε, not k_c·ε as on the baseline. NaN when σ_b = 0 (a noiseless curve has no noise scale).
+void AddForceCurveDiagnostics(double baseline_noise_N, const std::vector<double>& noise_gain,
+                              identification::FitResult* fit) {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  AddResidualRms(fit, "N");
+  fit->derived.push_back(identification::FittedParameter{"baseline_noise", baseline_noise_N, 0.0, "N", true, 0.0, kInf});
+  double sum = 0.0;
+  for (std::size_t i = 0; i < fit->residuals.size(); ++i) {
+    const double r = fit->residuals[i] / (i < noise_gain.size() ? noise_gain[i] : 1.0);
+    sum += r * r;
+  }
+  const int dof = fit->num_points - fit->num_free;
+  const double chi2 = baseline_noise_N > 0.0 && dof > 0
+                          ? sum / (static_cast<double>(dof) * baseline_noise_N * baseline_noise_N)
+                          : std::numeric_limits<double>::quiet_NaN();
+  fit->derived.push_back(identification::FittedParameter{"reduced_chi2_baseline_noise", chi2, 0.0, "1", true, 0.0, kInf});
+}
+
+// g_i = 1 + S_i/k_c of AddForceCurveDiagnostics for a fitted contact law at the true indentations δ_i (m):
+// S = n·F/δ for the power laws (n = 3/2 or 2, F the fitted law's force, `model_force_N`), else a central
+// difference of the law at the fitted parameters (step 1e-4 of the deepest indentation: truncation ≪ 1 %).
+std::vector<double> ContactNoiseGain(const identification::FitResult& fit, const identification::IndentationFitOptions& options,
+                                     const std::vector<double>& indentation_m, const std::vector<double>& model_force_N,
+                                     double lever_stiffness) {
+  using identification::IndentationModel;
+  const IndentationModel model = options.model;
+  std::vector<double> gain(indentation_m.size(), 1.0);
+  const bool power_law = model == IndentationModel::kHertzParaboloid || identification::IsConical(model);
+  const double reduced = fit.Value("reduced_modulus");
+  const double work = fit.Has("work_of_adhesion") ? fit.Value("work_of_adhesion") : 0.0;
+  const double lambda = fit.Has("maugis_parameter") ? fit.Value("maugis_parameter") : 1.0;
+  const auto law = [&](double delta) {
+    return model == IndentationModel::kMaugisDugdale
+               ? identification::CalcMaugisDugdaleIndentationForce(reduced, options.geometry.tip_radius, work, lambda, delta)
+               : identification::CalcIndentationForce<double>(model, options.geometry, reduced, work, delta);
+  };
+  double deepest = 0.0;
+  for (const double d : indentation_m) deepest = std::max(deepest, std::abs(d));
+  const double step = 1e-4 * std::max(deepest, 1e-12);
+  for (std::size_t i = 0; i < indentation_m.size(); ++i) {
+    const double delta = indentation_m[i];
+    double stiffness = 0.0;
+    if (power_law) {
+      if (delta > 0.0) stiffness = (identification::IsConical(model) ? 2.0 : 1.5) * model_force_N[i] / delta;
+    } else if (delta > 0.0 || identification::HasWorkOfAdhesion(model)) {
+      stiffness = (law(delta + step) - law(delta - step)) / (2.0 * step);
+    }
+    gain[i] = 1.0 + std::abs(stiffness) / lever_stiffness;
+  }
+  return gain;
+}
+
+// The validity warning of a spherical-tip model whose deepest fitted indentation exceeds its stated limit
+// (models_indentation.h, MaxValidIndentationOverRadius); "" within it or for the models without a radius.
+std::string IndentationValidityWarning(IndentationModel model, double deepest_m, double radius_m) {
+  const std::optional<double> limit = identification::MaxValidIndentationOverRadius(model);
+  if (!limit || !(deepest_m > *limit * radius_m)) return "";
+  char ratio[32];
+  std::snprintf(ratio, sizeof ratio, "%.3g", deepest_m / radius_m);
+  char bound[32];
+  std::snprintf(bound, sizeof bound, "%.3g", *limit);
+  return std::string(identification::ToString(model)) + ": the deepest fitted indentation " +
+         common::FormatQuantity(deepest_m, "m") + " is delta/R = " + ratio + " of the tip radius " +
+         common::FormatQuantity(radius_m, "m") + ", beyond the model's validity delta/R <= " + bound + " (" +
+         std::string(identification::IndentationValidityRule(model)) + "); limit the fit with --fit-range" +
+         (model == IndentationModel::kHertzParaboloid ? " or fit sneddon-sphere" : "");
 }
 
 }  // namespace
@@ -111,7 +194,11 @@ IdentifyOutcome IdentifyForceCurve(identification::AfmCurve curve, const std::st
   const bool vdw = options.model == "vdw-approach";
   const IndentationModel model = vdw ? IndentationModel::kHertzParaboloid : ParseIndentationModel(options.model);
 
-  PreprocessedCurve pre = Preprocess(std::move(curve));
+  // vdw-approach fits its baseline together with the law (fit_indentation.h): the curve keeps its raw forces, and
+  // Preprocess only measures the baseline noise.
+  PreprocessOptions preprocess_options;
+  preprocess_options.subtract_baseline = !vdw;
+  PreprocessedCurve pre = Preprocess(std::move(curve), preprocess_options);
   IdentifyOutcome outcome;
   outcome.file = file;
 
@@ -146,10 +233,13 @@ IdentifyOutcome IdentifyForceCurve(identification::AfmCurve curve, const std::st
                            approach.force_N.begin() + static_cast<std::ptrdiff_t>(jump));
     VdwApproachFitOptions fit;
     fit.tip_radius = *options.tip_radius_m;
-    fit.baseline = options.baseline_free ? ParameterSetting::Free() : ParameterSetting::Fixed(0.0);
+    fit.baseline = ParameterSetting::Free();
+    fit.baseline_slope = ParameterSetting::Free();
+    fit.lever_stiffness = pre.curve.metadata.spring_constant_N_per_m.value_or(0.0);
     fit.loss.kind = options.loss;
     if (options.loss != RobustLoss::kNone) fit.loss.scale = 2.5 * sigma;
     outcome.fit = FitVdwApproach(outcome.x_m, outcome.force_N, fit);
+    AddForceCurveDiagnostics(pre.baseline.noise_N, {}, &outcome.fit);  // its residuals are weighted already
     outcome.contact_point_m = outcome.fit.Value("surface_offset");
     outcome.contact_point_stderr_m = outcome.fit.StdErr("surface_offset");
     outcome.contact_tip_position_m = approach.tip_position_m[jump - 1];
@@ -214,15 +304,28 @@ IdentifyOutcome IdentifyForceCurve(identification::AfmCurve curve, const std::st
   const double sigma = pre.baseline.noise_N > 0.0 ? pre.baseline.noise_N : RobustSigma(outcome.force_N);
   if (options.loss != RobustLoss::kNone) fit.loss.scale = 2.5 * std::max(sigma, 1e-300);
   outcome.fit = FitIndentation(outcome.x_m, outcome.force_N, fit);
-  // The residuals against the baseline's own noise: a misfit of the contact law shows as rms ≫ noise.
-  AddResidualRms(&outcome.fit, "N");
-  outcome.fit.derived.push_back(identification::FittedParameter{
-      "baseline_noise", pre.baseline.noise_N, 0.0, "N", true, 0.0, std::numeric_limits<double>::infinity()});
-  // δ = ι − c with ι = z_c − z_tip: contact at tip position z_c − c.
+  // δ = ι − c with ι = z_c − z_tip: contact at tip position z_c − c. The fitted c is an offset from the estimator's
+  // z_c, not a contact point: it is renamed so that "contact_point" means the tip position in every output.
   const double c = outcome.fit.Value("contact_point");
   outcome.contact_point_m = contact.tip_position_m - c;
   outcome.contact_point_stderr_m = outcome.fit.StdErr("contact_point");
+  Rename(&outcome.fit, "contact_point", "contact_point_offset");
   for (double& x : outcome.x_m) x -= c;  // true indentation for the plot
+  std::vector<double> model_force(outcome.force_N.size());
+  const double baseline = outcome.fit.Value("baseline");
+  for (std::size_t i = 0; i < model_force.size(); ++i) {
+    model_force[i] = outcome.force_N[i] + outcome.fit.residuals[i] - baseline;
+  }
+  // Preprocess has refused a curve without a spring constant, so it is known here.
+  AddForceCurveDiagnostics(
+      pre.baseline.noise_N,
+      ContactNoiseGain(outcome.fit, fit, outcome.x_m, model_force, *pre.curve.metadata.spring_constant_N_per_m),
+      &outcome.fit);
+  if (options.tip_radius_m && !outcome.x_m.empty()) {
+    const double deepest = *std::max_element(outcome.x_m.begin(), outcome.x_m.end());
+    const std::string warning = IndentationValidityWarning(model, deepest, *options.tip_radius_m);
+    if (!warning.empty()) outcome.warnings.push_back(warning);
+  }
   return outcome;
 }
 
@@ -238,15 +341,6 @@ constexpr const char* kPrandtlIshlinskii = "piezo-prandtl-ishlinskii";
 constexpr const char* kCreep = "piezo-creep";
 constexpr int kMinHysteresisSamples = 20;  // BoucWenFitOptions::min_points; PI uses the same floor
 constexpr int kMinCreepSamples = 5;        // LogCreepFitOptions::min_points
-
-void Rename(identification::FitResult* fit, const std::string& from, const std::string& to) {
-  for (auto* list : {&fit->parameters, &fit->derived}) {
-    for (auto& p : *list) {
-      if (p.name == from) p.name = to;
-    }
-  }
-}
-
 
 // A value as the scenario parser reads it: 10 significant digits and the SI unit ("" for a dimensionless one).
 std::string ScenarioQuantity(double value, const std::string& unit) {

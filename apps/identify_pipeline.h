@@ -42,8 +42,10 @@ struct IdentifyOptions {
 struct IdentifyOutcome {
   std::string file;
   identification::FitResult fit;
-  double contact_tip_position_m = 0.0;         ///< z_c of the contact-point estimator (m)
-  double contact_point_m = 0.0;                ///< fitted contact tip position (m) = z_c − c
+  double contact_tip_position_m = 0.0;         ///< z_c of the contact-point estimator (m); vdw: tip before jump-in
+  /// Fitted contact tip position (m) = z_c − c, c = the fit's "contact_point_offset"; vdw-approach: the fitted
+  /// surface position s0 ("surface_offset") in the tip-position coordinate.
+  double contact_point_m = 0.0;
   double contact_point_stderr_m = 0.0;
   std::string segment;                         ///< segment that was fitted
   std::vector<double> x_m;                     ///< fitted abscissa: indentation δ (m), or separation (vdw)
@@ -61,6 +63,9 @@ struct IdentifyOutcome {
   std::vector<std::pair<std::string, std::string>> scenario_keys;
   /// The stage's own refusal of these values (e.g. Γ > B, γ > 0.1), one line; empty when it takes them.
   std::string scenario_keys_refusal;
+  /// One-line warnings about the fit's validity, e.g. a Hertz fit deeper than the model's δ/R limit
+  /// (identification::MaxValidIndentationOverRadius). Empty when there is nothing to warn about.
+  std::vector<std::string> warnings;
 };
 
 /// One file of a batch: its outcome, or the one-line error that refused it.

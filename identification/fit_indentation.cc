@@ -586,6 +586,10 @@ FitResult FitIndentation(std::span<const double> indentation_m, std::span<const 
 
 namespace {
 
+// Floor of 1 − (dF/ds)/k in the weighted vdW residual: the fold of the static branch (dF/ds = k) would give one
+// point an unbounded weight; 0.1 caps the weight at 10 (a point that close to the fold is not quasi-static anyway).
+constexpr double kMinDeflectionNoiseShare = 0.1;
+
 struct VdwCost {
   const double* separation = nullptr;
   const double* force = nullptr;
@@ -594,17 +598,29 @@ struct VdwCost {
   double a_scale = 1.0;
   double o_center = 0.0, o_scale = 1.0;
   double b_center = 0.0, b_scale = 1.0;
+  double slope_scale = 1.0;
+  double reference_separation = 0.0;  // s_ref of the baseline tilt, m
+  double inv_stiffness = 0.0;         // 1/k_c (m/N); 0: force noise only, residuals unweighted
   double inv_unit = 1.0;
 
   template <typename T>
-  bool operator()(const T* a, const T* o, const T* b, T* residuals) const {
+  bool operator()(const T* a, const T* o, const T* b, const T* slope, T* residuals) const {
     const T hamaker = a_scale * a[0];
     const T offset = o_center + o_scale * o[0];
     const T base = b_center + b_scale * b[0];
+    const T tilt = slope_scale * slope[0];
     for (int i = 0; i < count; ++i) {
       const T gap = separation[i] - offset;
       if (!(gap > 0.0)) return false;
-      residuals[i] = (base - hamaker * radius / (6.0 * gap * gap) - force[i]) * inv_unit;
+      T residual = base + tilt * (separation[i] - reference_separation) - hamaker * radius / (6.0 * gap * gap) -
+                   force[i];
+      if (inv_stiffness > 0.0) {
+        // Deflection noise ε moves F by k·ε and s by ε: the residual carries (k − dF/ds)·ε (header).
+        T share = 1.0 - (tilt + hamaker * radius / (3.0 * gap * gap * gap)) * inv_stiffness;
+        if (share < kMinDeflectionNoiseShare) share = T(kMinDeflectionNoiseShare);
+        residual /= share;
+      }
+      residuals[i] = residual * inv_unit;
     }
     return true;
   }
@@ -616,6 +632,7 @@ void VdwApproachFitOptions::ValidateOrThrow() const {
   const common::Validator check("vdw_fit");
   check.Positive("tip_radius", tip_radius, "m");
   check.NonNegative("noise_stddev", noise_stddev, "N");
+  check.NonNegative("lever_stiffness", lever_stiffness, "N/m");
   check.Require(min_points >= 3, "min_points", min_points, "", ">= 3");
   loss.ValidateOrThrow();
 }
@@ -675,6 +692,9 @@ FitResult FitVdwApproach(std::span<const double> separation_m, std::span<const d
                                            true, "vdw_fit"));
   params.push_back(internal::MakeParameter("baseline", "N", options.baseline, baseline0,
                                            std::max(1e-2 * attraction, noise0), -kInf, kInf, true, "vdw_fit"));
+  params.push_back(internal::MakeParameter("baseline_slope", "N/m", options.baseline_slope, 0.0,
+                                           std::max(1e-2 * attraction, noise0) / (s_max - s_min), -kInf, kInf,
+                                           false, "vdw_fit"));
   int free_count = 0;
   for (const ScaledParameter& p : params) free_count += p.fixed ? 0 : 1;
   check.Require(static_cast<int>(n) > free_count, "points", static_cast<double>(n), "",
@@ -683,7 +703,9 @@ FitResult FitVdwApproach(std::span<const double> separation_m, std::span<const d
   const bool noise_known = options.noise_stddev > 0.0;
   const double unit = noise_known ? options.noise_stddev : attraction;
   VdwCost base{separation_m.data(), force_N.data(), static_cast<int>(n), radius, params[0].scale,
-               params[1].center,    params[1].scale, params[2].center,    params[2].scale, 1.0 / unit};
+               params[1].center,    params[1].scale, params[2].center,    params[2].scale, params[3].scale,
+               s_max,               options.lever_stiffness > 0.0 ? 1.0 / options.lever_stiffness : 0.0,
+               1.0 / unit};
   ceres::Problem problem;
   ceres::LossFunction* loss = internal::MakeLoss(options.loss, unit);
   const int block_points = loss == nullptr ? kPointsPerBlock : 1;
@@ -693,8 +715,8 @@ FitResult FitVdwApproach(std::span<const double> separation_m, std::span<const d
     chunk.force += start;
     chunk.count = std::min(block_points, static_cast<int>(n) - start);
     problem.AddResidualBlock(
-        new ceres::AutoDiffCostFunction<VdwCost, ceres::DYNAMIC, 1, 1, 1>(new VdwCost(chunk), chunk.count), loss,
-        &params[0].theta, &params[1].theta, &params[2].theta);
+        new ceres::AutoDiffCostFunction<VdwCost, ceres::DYNAMIC, 1, 1, 1, 1>(new VdwCost(chunk), chunk.count), loss,
+        &params[0].theta, &params[1].theta, &params[2].theta, &params[3].theta);
   }
   return internal::SolveAndSummarize(&problem, params, options.solver, unit, noise_known, "vdw-approach");
 }

@@ -73,27 +73,43 @@ FitResult FitIndentation(std::span<const double> indentation_m, std::span<const 
 
 // ----- van der Waals approach (Hamaker constant) ------------------------------------------------------------
 
-/// `vdw-approach`: F_i = b − A·R/(6·d_i²), d_i = s_i − s0 (sphere–plane Derjaguin, nanophysics/van_der_waals.h),
-/// fitted to the attractive approach part *before* jump-in.
+/// `vdw-approach`: F_i = b + b1·(s_i − s_max) − A·R/(6·d_i²), d_i = s_i − s0 (sphere–plane Derjaguin,
+/// nanophysics/van_der_waals.h), fitted to the attractive approach part *before* jump-in.
 ///   separation_m[i]  provisional tip–sample separation s (m), increasing away from the sample (every point must
 ///                    be out of contact: d > 0);  s0 = surface_offset (m), the true surface in that coordinate.
-/// Initial guess: b = median force of the 20 % largest s, then (b − F)^{−1/2} = √(6/(AR))·(s − s0) on the points
-/// beyond 10 % of the attraction. s0 is bounded above by min(s) − 1e-3·(max s − min s) so every gap stays > 0.
-/// Validity: non-retarded vdW (d ≲ 10 nm), R ≫ d, no electrostatic or capillary background.
+///   b  = baseline (N): the force offset of the deflection signal at the farthest point s_max.
+///   b1 = baseline_slope (N/m): a tilt of that offset along s (virtual deflection); fixed at 0 by default.
+/// The baseline belongs in the same fit as the vdW law: −AR/(6d²) has no zero-force region (at 20 nm it is still
+/// 1/100 of its value at 2 nm), so a baseline taken from the far part of the approach alone absorbs part of the
+/// tail and biases A low (a fixed b = 0 after such a removal was 30–40 % low on a 30 nm approach).
+/// Noise model: without `lever_stiffness` the forces carry independent noise of one σ (residual = model − F). With
+/// k_c = `lever_stiffness` the noise is the deflection signal's, as in an AFM curve where F = k_c·δ and the tip
+/// position s = height + δ come from the same δ: a deflection error ε moves the point by (ε, k_c·ε), so the
+/// residual carries (k_c − dF/ds)·ε, smaller near the jump-in where dF/ds → k_c. The residuals are then divided by
+/// 1 − (dF/ds)/k_c (effective variance, linearised; floored at 0.1, the fold of the static branch), which makes
+/// them k_c·ε everywhere: the fit weights the points by their real noise and the standard errors follow it (on
+/// force-curve simulations the unweighted fit's σ was ~20 % too large). `residuals` are these weighted values (N).
+/// Initial guess: b = median force of the 20 % largest s, b1 = 0, then (b − F)^{−1/2} = √(6/(AR))·(s − s0) on the
+/// points beyond 10 % of the attraction. s0 is bounded above by min(s) − 1e-3·(max s − min s) so every gap
+/// stays > 0.
+/// Validity: non-retarded vdW (d ≲ 10 nm; beyond, the retarded force falls faster and A is an effective value),
+/// R ≫ d, no electrostatic or capillary background, quasi-static points (the tip on its stable branch).
 struct VdwApproachFitOptions {
   double tip_radius = 20e-9;            ///< R, m (> 0).
   ParameterSetting hamaker_constant{};  ///< A, J (model bound > 0).
   ParameterSetting surface_offset{};    ///< s0, m.
   ParameterSetting baseline{};          ///< b, N.
+  ParameterSetting baseline_slope = ParameterSetting::Fixed(0.0);  ///< b1, N/m.
   LossOptions loss{};
   double noise_stddev = 0.0;            ///< N (0 = unknown).
+  double lever_stiffness = 0.0;         ///< k_c, N/m (>= 0; 0 = force noise only, see Noise model).
   int min_points = 10;
   SolverSettings solver{};
 
   void ValidateOrThrow() const;
 };
 
-/// Parameters: hamaker_constant (J), surface_offset (m), baseline (N).
+/// Parameters: hamaker_constant (J), surface_offset (m), baseline (N), baseline_slope (N/m).
 FitResult FitVdwApproach(std::span<const double> separation_m, std::span<const double> force_N,
                          const VdwApproachFitOptions& options);
 

@@ -34,7 +34,9 @@ std::string FitResult::Format() const {
   std::ostringstream out;
   out << "model " << model << ": " << (converged ? "converged" : "NOT converged") << ", " << iterations
       << " iterations, N = " << num_points << ", p = " << num_free << ", reduced chi2 = " << reduced_chi_square
-      << (noise_known ? "" : " (noise estimated from the residuals)") << "\n";
+      << (noise_known ? " (residuals / the given noise)"
+                      : " (solver units, not a goodness of fit: no noise was given, the standard errors are "
+                        "scaled by it)") << "\n";
   auto line = [&out](const FittedParameter& p) {
     char buffer[256];
     std::snprintf(buffer, sizeof(buffer), "  %-28s %.6g +- %.3g %s%s%s%s\n", p.name.c_str(), p.value, p.stderr_,

@@ -53,6 +53,21 @@ bool HasWorkOfAdhesion(IndentationModel model) {
          model == IndentationModel::kMaugisDugdale;
 }
 
+std::optional<double> MaxValidIndentationOverRadius(IndentationModel model) {
+  if (IsConical(model)) return std::nullopt;
+  // a/R = 0.5 → δ/R = 0.5·atanh(0.5) (the sphere's δ(a), models_indentation.h).
+  if (model == IndentationModel::kSneddonSphere) return 0.5 * std::atanh(0.5);
+  return 0.1;
+}
+
+std::string_view IndentationValidityRule(IndentationModel model) {
+  if (IsConical(model)) return "";
+  if (model == IndentationModel::kSneddonSphere) {
+    return "contact radius a/R <= 0.5: linear elasticity needs small strain and surface slope";
+  }
+  return "paraboloid profile of a spherical tip: 1 % above the exact sphere's force at delta/R = 0.1";
+}
+
 bool IsConical(IndentationModel model) {
   return model == IndentationModel::kHertzCone || model == IndentationModel::kHertzPyramid ||
          model == IndentationModel::kHertzPyramid4;

@@ -37,9 +37,21 @@
 ///                     double only (the fit differentiates it numerically).
 /// Units: R in m, α/θ in rad, W in J/m², λ dimensionless.
 /// Validity: linear elastic, homogeneous half-space (no finite-thickness or bottom-effect correction), small
-/// strain for the Hertz forms (δ ≪ R for the paraboloid), frictionless contact.
+/// strain for the Hertz forms (δ ≪ R for the paraboloid), frictionless contact. Stated limits of the indentation
+/// depth of the spherical-tip models (MaxValidIndentationOverRadius; `identify` warns beyond them):
+///   hertz-paraboloid, dmt, jkr, maugis-dugdale   δ/R <= 0.1  (a = √(Rδ) <= 0.32 R): the paraboloid profile of a
+///       spherical tip; there the Hertz force is 1.0 % above the exact sphere's (sneddon-sphere, same E*, R, δ),
+///       and the difference grows ∝ δ/R (2.0 % at 0.2, 5.3 % at 0.5). For jkr and maugis-dugdale the contact
+///       radius at a given δ is larger than Hertz's (the adhesive neck), so the same δ/R is a lower bound.
+///   sneddon-sphere   δ/R <= 0.2747 (a/R <= 0.5, δ/R = u·atanh u at u = a/R): the spherical cap is exact, but
+///       linear elasticity needs small strains and surface slopes: the surface slope at the contact edge is
+///       a/√(R² − a²) = 0.58 (30°) and Tabor's representative strain 0.2·a/R = 10 % there (Johnson, Contact
+///       Mechanics §6.2). Beyond δ = 2R (a = 0.96 R) the pipeline refuses the fit.
+///   hertz-cone, hertz-pyramid, hertz-pyramid4   no depth limit in the model (it has no radius): the law needs
+///       δ much larger than the apex rounding of the real tip, which the model does not know.
 
 #include <cmath>
+#include <optional>
 #include <string_view>
 
 #include "common/physical_constants.h"
@@ -86,6 +98,12 @@ struct IndenterGeometry {
   /// Messages read "indenter.tip_radius (-20 nm) must be > 0".
   void ValidateOrThrow() const;
 };
+
+/// The largest indentation over tip radius δ/R within the model's stated validity (file comment): 0.1 for the
+/// paraboloid-profile models, 0.2747 for sneddon-sphere; std::nullopt for the cone and pyramids (no radius).
+std::optional<double> MaxValidIndentationOverRadius(IndentationModel model);
+/// One phrase naming the reason of that limit, for messages ("" for the models without one).
+std::string_view IndentationValidityRule(IndentationModel model);
 
 /// E* = E/(1 − ν²), Pa (rigid indenter).
 template <typename T>

@@ -18,3 +18,7 @@ nanoteleop_add_test(apps_identify_piezo_loop_test SOURCES identify_piezo_loop_te
                     LIBS nanoteleop::actuators nlohmann_json::nlohmann_json LABELS apps)
 target_compile_definitions(apps_identify_piezo_loop_test PRIVATE NANOTELEOP_CLI="$<TARGET_FILE:nanoteleop>")
 add_dependencies(apps_identify_piezo_loop_test nanoteleop)
+nanoteleop_add_test(apps_identify_vdw_test SOURCES identify_vdw_test.cc
+                    LIBS nanoteleop::forces_table nlohmann_json::nlohmann_json LABELS apps)
+target_compile_definitions(apps_identify_vdw_test PRIVATE NANOTELEOP_CLI="$<TARGET_FILE:nanoteleop>")
+add_dependencies(apps_identify_vdw_test nanoteleop)

@@ -20,6 +20,7 @@
 #include "actuators/piezo_hysteresis.h"
 #include "common/physical_constants.h"
 #include "tests/apps/cli_runner.h"
+#include "tests/apps/hertz_equilibrium.h"
 #include "tests/apps/simulated_thermal_log.h"
 
 namespace nanoteleop {
@@ -187,15 +188,7 @@ std::string WriteHertzCurve(double depth) {
     for (int i = 0; i < n; ++i) {
       const double t = static_cast<double>(i) / (n - 1);
       const double h = s == 0 ? 1.0e-6 - (1.0e-6 + depth) * t : -depth + (1.0e-6 + depth) * t;
-      double deflection = 0.0;
-      if (h < 0.0) {  // contact: k·(−h − δ) = K·δ^1.5 by bisection
-        double lo = 0.0, hi = -h;
-        for (int it = 0; it < 200; ++it) {
-          const double mid = 0.5 * (lo + hi);
-          (K * std::pow(mid, 1.5) - k * (-h - mid) > 0.0 ? hi : lo) = mid;
-        }
-        deflection = -h - 0.5 * (lo + hi);
-      }
+      const double deflection = h < 0.0 ? -h - testing::HertzEquilibriumIndentation(h, K, k) : 0.0;
       out << h * 1e9 << "," << (deflection + gauss(rng)) * 1e9 << "," << (s == 0 ? "approach" : "retract") << "\n";
     }
   }

@@ -456,6 +456,44 @@ TEST(FitVdwTest, ApproachRecoversHamakerConstant) {
   ExpectCalibrated(a_stats, "vdW approach A");
 }
 
+// The baseline fitted jointly with the law (fit_indentation.h): an approach whose deflection signal carries an
+// offset and a tilt (virtual deflection), on parameters off the defaults (A = 2.3e-19 J, R = 45 nm, s0 = −1.2 nm,
+// b = 4 pN, b1 = 0.3 pN/nm over 2.5–40 nm, 2 pN noise). Calibrated as the other Monte-Carlo tests (file comment);
+// the tilt fixed at 0 instead must miss: its bias is far outside the reported errors (the failure the free
+// tilt removes; ≥ 3σ on average is the requirement).
+TEST(FitVdwTest, JointOffsetAndTiltRecoverHamakerConstant) {
+  const double hamaker = 2.3e-19, radius = 45e-9, offset = -1.2e-9, base = 4e-12, tilt = 0.3e-3, noise = 2e-12;
+  VdwApproachFitOptions options;
+  options.tip_radius = radius;
+  options.baseline_slope = ParameterSetting::Free();
+  VdwApproachFitOptions untilted = options;
+  untilted.baseline_slope = ParameterSetting::Fixed(0.0);
+  common::RandomGenerator root(17);
+  Stats a_stats{{}, {}, hamaker};
+  Stats slope_stats{{}, {}, tilt};
+  double untilted_misses = 0.0;
+  for (int trial = 0; trial < kTrials; ++trial) {
+    common::RandomGenerator rng = root.Split(static_cast<std::uint64_t>(trial));
+    std::vector<double> s, f;
+    const int n = 400;
+    const double s_max = offset + 40e-9;
+    for (int i = 0; i < n; ++i) {
+      const double gap = 2.5e-9 + 37.5e-9 * i / (n - 1.0);
+      s.push_back(gap + offset);
+      f.push_back(base + tilt * (gap + offset - s_max) - hamaker * radius / (6.0 * gap * gap) + noise * rng.Normal());
+    }
+    const FitResult r = FitVdwApproach(s, f, options);
+    ASSERT_TRUE(r.converged) << r.termination;
+    a_stats.Add(r.Value("hamaker_constant"), r.StdErr("hamaker_constant"));
+    slope_stats.Add(r.Value("baseline_slope"), r.StdErr("baseline_slope"));
+    const FitResult u = FitVdwApproach(s, f, untilted);
+    untilted_misses += std::abs(u.Value("hamaker_constant") - hamaker) / u.StdErr("hamaker_constant") / kTrials;
+  }
+  ExpectCalibrated(a_stats, "vdW A, joint tilt");
+  ExpectCalibrated(slope_stats, "vdW baseline tilt");
+  EXPECT_GT(untilted_misses, 3.0);
+}
+
 TEST(FitVdwTest, JumpInDeflectionGivesHamaker) {
   // models.md §8: δ_jtc = −d_jtc/2 with d_jtc = (AR/(3k))^{1/3}, so A = 24·k·|δ_jtc|³/R returns A exactly.
   const double hamaker = 6.5e-20, radius = 20e-9, k = 0.1;

@@ -205,6 +205,38 @@ TEST(ModelsIndentationTest, AdhesiveModelsDelegateToContact) {
   EXPECT_LT(std::abs(md(1e3) - jkr), 0.1 * std::abs(jkr));
 }
 
+// The stated depth limits (models_indentation.h) against what they claim, with parameters off the defaults
+// (R = 350 nm, E* = 2.3 MPa): at δ/R = 0.1 the Hertz paraboloid's force is 1.0 % above the exact sphere's, computed
+// by an independent bisection of the sphere's δ(a) = R·u·atanh u here (not the model's Newton solver); the
+// sneddon-sphere limit is where a = R/2. Tolerances: 1e-3 absolute on the 1.01 ratio (the header quotes 1.0 %,
+// the value is 1.0112 %); 1e-9 on a/R (bisection to 1e-15, the model's solver to rounding).
+TEST(ModelsIndentationTest, DepthLimitsOfTheSphericalTipModels) {
+  const double radius = 350e-9, reduced = 2.3e6;
+  const auto bisect_u = [](double delta_over_r) {
+    double lo = 0.0, hi = 1.0 - 1e-15;
+    for (int i = 0; i < 200; ++i) (0.5 * (lo + hi) * std::atanh(0.5 * (lo + hi)) < delta_over_r ? lo : hi) = 0.5 * (lo + hi);
+    return 0.5 * (lo + hi);
+  };
+  const double paraboloid_limit = MaxValidIndentationOverRadius(IndentationModel::kHertzParaboloid).value();
+  EXPECT_EQ(paraboloid_limit, 0.1);
+  const double u = bisect_u(paraboloid_limit);
+  const double sphere = reduced * radius * radius * ((1.0 + u * u) * std::atanh(u) - u);
+  const double hertz = CalcHertzParaboloidForce(reduced, radius, paraboloid_limit * radius);
+  EXPECT_NEAR(hertz / sphere, 1.010, 1e-3);
+  for (IndentationModel m : {IndentationModel::kDmt, IndentationModel::kJkr, IndentationModel::kMaugisDugdale}) {
+    EXPECT_EQ(MaxValidIndentationOverRadius(m), paraboloid_limit) << ToString(m);
+    EXPECT_FALSE(IndentationValidityRule(m).empty());
+  }
+  const double sphere_limit = MaxValidIndentationOverRadius(IndentationModel::kSneddonSphere).value();
+  EXPECT_NEAR(bisect_u(sphere_limit), 0.5, 1e-9);
+  EXPECT_NEAR(CalcSneddonSphereContactRadius(radius, sphere_limit * radius) / radius, 0.5, 1e-9);
+  for (IndentationModel m : {IndentationModel::kHertzCone, IndentationModel::kHertzPyramid,
+                             IndentationModel::kHertzPyramid4}) {
+    EXPECT_FALSE(MaxValidIndentationOverRadius(m).has_value()) << ToString(m);
+    EXPECT_TRUE(IndentationValidityRule(m).empty());
+  }
+}
+
 TEST(ModelsIndentationTest, GeometryValidation) {
   IndenterGeometry g;
   EXPECT_NO_THROW(g.ValidateOrThrow());
