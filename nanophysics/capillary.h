@@ -22,7 +22,7 @@
 ///        ∂F/∂d = 2πγr/r_K on the asperity branch, 2πγR/r_K once the sphere is wetted.
 ///   No neck: F = 0.
 ///
-/// Rough tip (sphere with one asperity; geometry of Rabinovich et al. 2002, force law of Butt & Kappl 2009 §3):
+/// Rough tip (sphere with one asperity; geometry of Rabinovich et al. 2002, force law of Butt & Kappl 2009):
 /// a hemispherical asperity of radius r < R sits on the apex of the sphere and protrudes a height h ≥ 0 beyond it;
 /// the gap d is measured at the asperity apex (it touches the sample at d = a0). In the Derjaguin (paraboloid)
 /// approximation the gap under the tip at radial distance ρ is D + min(ρ²/(2r), h + ρ²/(2R)), D = d − a0. The
@@ -42,9 +42,10 @@
 /// Sign convention: F ≤ 0 (attractive); ∂F/∂gap ≥ 0.
 /// Units: γ N/m, angles rad, V_m m³/mol, T K, RH fraction in [0, 1), R/r/h/a0/D_rup m, F N, gradient N/m.
 /// Validity: R ≫ r_K (the smooth contact force is then humidity independent); non-volatile-free water film,
-/// equilibrium condensation. Rough tip: h_m and h ≪ r (paraboloid apexes), one asperity dominating the contact
-/// (random multi-asperity roughness is not modelled), r_K not ≫ r for the asperity branch (at 90 % RH,
-/// r_K ≈ 5 nm, a 5 nm asperity is at the edge); van der Waals and contact mechanics still see the sphere R.
+/// equilibrium condensation. Rough tip: paraboloid apexes (wetted radius ρ_w ≪ R, z_c ≪ r), azimuthal meniscus
+/// curvature negligible (ρ_w ≫ r_K), one asperity dominating the contact (random multi-asperity roughness is not
+/// modelled); at 90 % RH on a 20 nm sphere ρ_w approaches R, the same edge as for the smooth sphere. Van der Waals
+/// and contact mechanics still see the sphere R.
 /// Angles ≥ 90° on both surfaces make Σ ≤ 0: no attractive neck exists, the model then never forms one and returns
 /// zero force. RH = 0 (dry gas) is allowed and means no condensation (r_K = 0, no neck). RH = 1 is refused
 /// (r_K = ∞).
