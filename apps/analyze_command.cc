@@ -72,7 +72,7 @@ int RunAnalyzeCommand(const AnalyzeOptions& options) {
   if (!(band_max < rate / 2)) scenario.Fail("analysis.band_max", "must be below the Nyquist frequency loop.rate/2");
 
   // The environment the hand feels through the lever in contact (architecture_models.h, models.md §9.2).
-  const ContactEnvironment environment = CalcContactEnvironment(slave);
+  const ContactEnvironment environment = CalcContactEnvironment(scenario, slave);
   const double k_n = environment.contact_stiffness;
   const double k_c = environment.cantilever_stiffness;
   const double k_e = environment.stiffness;
@@ -139,6 +139,11 @@ int RunAnalyzeCommand(const AnalyzeOptions& options) {
         {"power_scale", alpha_f / alpha_p},
         {"felt_contact_stiffness_N_per_m", felt},
         {"environment_stiffness_N_per_m", k_e},
+        {"contact_model", scenario.GetChoice("interaction.contact.model")},
+        {"contact_load_N", environment.contact_load},
+        {"contact_radius_m", environment.contact_radius},
+        {"contact_stiffness_N_per_m", k_n},
+        {"cantilever_stiffness_N_per_m", k_c},
         {"llewellyn_absolutely_stable", llewellyn.verdict == teleop::LlewellynVerdict::kAbsolutelyStable},
         {"llewellyn_verdict", VerdictName(llewellyn.verdict)},
         {"llewellyn_min_margin", std::isfinite(llewellyn.min_margin) ? nlohmann::json(llewellyn.min_margin)
@@ -167,7 +172,9 @@ int RunAnalyzeCommand(const AnalyzeOptions& options) {
             << ", α_f = " << alpha_f << " (impedance ×" << alpha_f * alpha_p << ", power ×" << alpha_f / alpha_p
             << ")\n";
   std::cout << "felt contact stiffness " << FormatQuantity(felt, "N/m") << " (lever " << FormatQuantity(k_c, "N/m")
-            << " in series with the contact " << FormatQuantity(k_n, "N/m") << ")\n";
+            << " in series with the " << scenario.GetChoice("interaction.contact.model") << " contact "
+            << FormatQuantity(k_n, "N/m") << " at the load " << FormatQuantity(environment.contact_load, "N")
+            << ", contact radius " << FormatQuantity(environment.contact_radius, "m") << ")\n";
   std::cout << "Llewellyn absolute stability: " << VerdictName(llewellyn.verdict) << " (min margin "
             << llewellyn.min_margin << ")\n";
   std::cout << "Colgate–Schenkel passivity bound: " << FormatQuantity(colgate, "N/m") << " -> "

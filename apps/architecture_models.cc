@@ -1,7 +1,9 @@
 #include "apps/architecture_models.h"
 
 #include "common/physical_constants.h"
+#include "common/validation.h"
 #include "contact/contact_model.h"
+#include "contact/contact_stiffness.h"
 
 namespace nanoteleop::apps {
 
@@ -74,12 +76,21 @@ double CalcPositionLag(const config::Scenario& scenario) {
                                                : 1.0 / (2 * kPi * scenario.GetQuantity("piezo.z.natural_frequency"));
 }
 
-ContactEnvironment CalcContactEnvironment(const SlaveSetup& slave) {
+ContactEnvironment CalcContactEnvironment(const config::Scenario& scenario, const SlaveSetup& slave) {
   const auto& contact = slave.interaction.params.contact;
-  const double contact_radius = contact::CalcContactRadiusFromLoad(contact, 0.0);
+  const double load = scenario.GetQuantity("analysis.contact_load");
+  const std::optional<contact::ContactOperatingPoint> point = contact::CalcContactAtLoad(contact, load);
+  if (!point) {
+    scenario.Fail("analysis.contact_load",
+                  "must be above the pull-off force of interaction.contact.model = " +
+                      std::string(contact::ContactModelName(contact.model)) + " (" +
+                      common::FormatQuantity(contact::CalcPullOffForce(contact), "N") + "): there is no contact");
+  }
   ContactEnvironment environment;
   environment.cantilever_stiffness = slave.slave.cantilever.stiffness;
-  environment.contact_stiffness = 2.0 * contact_radius * contact.reduced_modulus;
+  environment.contact_load = load;
+  environment.contact_radius = point->contact_radius;
+  environment.contact_stiffness = point->stiffness;
   const double k_c = environment.cantilever_stiffness;
   const double k_n = environment.contact_stiffness;
   environment.stiffness = k_c * k_n / (k_c + k_n);

@@ -5,10 +5,13 @@
 ///
 /// Keys used: controller.architecture and its gains (controller.*), master.mass, master.damping, operator.mass,
 /// operator.damping, operator.stiffness, loop.rate, controller.force_filter_cutoff, piezo.z.ideal,
-/// piezo.z.natural_frequency.
+/// piezo.z.natural_frequency, analysis.contact_load.
 ///
-/// Environment (models.md §9.2): the hand feels the cantilever in series with the contact at zero load,
-///     k_e = k_c·k_n/(k_c + k_n),  k_n = 2·a(0)·E*   (N/m);  felt stiffness K = α_f·α_p·k_e (N/m at the hand).
+/// Environment (models.md §9.2): the hand feels the cantilever in series with the contact,
+///     k_e = k_c·k_n/(k_c + k_n)  (N/m);  felt stiffness K = α_f·α_p·k_e (N/m at the hand),
+/// with k_n = dF/dδ of interaction.contact.model at the operating load F = analysis.contact_load on the
+/// load-stable branch (contact/contact_stiffness.h: Hertz and DMT 2E*a, JKR and Maugis–Dugdale the slope of their
+/// load–indentation curves). The same load for every model: at zero load Hertz has no contact and no stiffness.
 /// Bounds on K (N/m), T = 1/loop.rate (s):
 ///   Colgate–Schenkel: K < 2(b_m − |B|)/T, B = the architecture's rendered damping (V17);
 ///   coupled stability of scheme (a): −k_h < K < b/τ + b²/m + k_h·b·τ/m with m = m_h + m_m,
@@ -42,10 +45,14 @@ double CalcPositionLag(const config::Scenario& scenario);
 
 struct ContactEnvironment {
   double cantilever_stiffness = 0.0;  ///< k_c, N/m
-  double contact_stiffness = 0.0;     ///< k_n = 2·a(0)·E*, N/m
+  double contact_load = 0.0;          ///< F = analysis.contact_load, N
+  double contact_radius = 0.0;        ///< a at F, m
+  double contact_stiffness = 0.0;     ///< k_n = dF/dδ at F, N/m
   double stiffness = 0.0;             ///< k_e = k_c·k_n/(k_c + k_n), N/m
 };
-ContactEnvironment CalcContactEnvironment(const SlaveSetup& slave);
+/// The environment of `slave` (built from `scenario`) at analysis.contact_load. Throws config::ScenarioError on
+/// analysis.contact_load when the load is at or below the contact model's pull-off force.
+ContactEnvironment CalcContactEnvironment(const config::Scenario& scenario, const SlaveSetup& slave);
 
 struct StabilityBounds {
   double colgate_schenkel_max_stiffness = 0.0;  ///< 2(b_m − |B|)/T, N/m

@@ -1,11 +1,13 @@
 // `nanoteleop force-curve`: AFM force spectroscopy on the slave plant (docs/force-curve.md).
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <limits>
 #include <nlohmann/json.hpp>
 
 #include "apps/commands.h"
@@ -106,7 +108,9 @@ int RunForceCurveCommand(const ForceCurveOptions& options) {
 
   const double travel = (params.start - params.end) + (params.retract_end - params.end);
   ProgressBar progress("force-curve", !options.quiet && ::isatty(STDERR_FILENO));
+  double max_gap = -std::numeric_limits<double>::infinity();
   const auto on_sample = [&](const simulation::ForceCurveSample& sample) {
+    max_gap = std::max(max_gap, sample.gap_m);
     if (file_writer) file_writer->Write(sample);
     if (plot_writer) plot_writer->Write(sample);
     if (csv_to_stdout) {
@@ -125,6 +129,8 @@ int RunForceCurveCommand(const ForceCurveOptions& options) {
   if (file_writer) file_writer->Finish();
 
   const auto& summary = result.summary;
+  const std::vector<std::string> warnings = CalcInteractionWarnings(setup.interaction.params, max_gap);
+  for (const std::string& warning : warnings) std::cerr << "nanoteleop: warning: " << warning << "\n";
   if (options.json) {
     nlohmann::json json = {
         {"model", setup.kind == simulation::SlaveModelKind::kDynamic ? "dynamic" : "quasi_static"},
@@ -143,6 +149,7 @@ int RunForceCurveCommand(const ForceCurveOptions& options) {
         {"cantilever_resonance_frequency_Hz", setup.slave.cantilever.resonance_frequency},
         {"num_samples", result.samples.size()},
         {"num_events", result.events.size()},
+        {"warnings", warnings},
     };
     if (result.status != simulation::SlaveStatus::kOk) json["error"] = result.message;
     std::cout << json.dump(2) << "\n";

@@ -1,4 +1,5 @@
 // `nanoteleop forces`: force–distance table of a tip–sample pair (docs/forces.md).
+#include <algorithm>
 #include <fstream>
 #include <iostream>
 #include <memory>
@@ -68,6 +69,11 @@ int RunForcesCommand(const ForcesOptions& options) {
   }
 
   if (!options.quiet) std::cerr << DescribeInteraction(setup, *model);
+  if (!gaps.empty()) {
+    for (const std::string& warning : CalcInteractionWarnings(setup.params, *std::max_element(gaps.begin(), gaps.end()))) {
+      std::cerr << "nanoteleop: warning: " << warning << "\n";
+    }
+  }
   if (!options.plot_path.empty()) {
     const std::string table = options.plot_path + ".csv.partial";
     {

@@ -183,6 +183,16 @@ void WriteForcesCsv(std::ostream& out, const std::vector<ForceRow>& rows) {
   }
 }
 
+std::vector<std::string> CalcInteractionWarnings(const contact::TipSampleContactParams& params, double max_gap) {
+  std::vector<std::string> warnings;
+  if (params.interaction.electrostatic_enabled) {
+    if (auto warning = nanophysics::CalcProximityElectrostaticWarning(params.interaction.electrostatic, max_gap)) {
+      warnings.push_back(std::move(*warning));
+    }
+  }
+  return warnings;
+}
+
 std::string DescribeInteraction(const InteractionSetup& setup, const contact::TipSampleContact& model) {
   std::ostringstream text;
   const auto& contact = setup.params.contact;

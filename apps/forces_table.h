@@ -50,6 +50,12 @@ std::vector<double> MakeGapRange(double from, double to, int points);
 /// `total_approach_N,total_retract_N` and one line per row (%.9g).
 void WriteForcesCsv(std::ostream& out, const std::vector<ForceRow>& rows);
 
+/// Validity warnings for an interaction evaluated at gaps up to `max_gap` (m) — decided once per run from the run's
+/// gap range: the proximity electrostatic law beyond d = R/5 (nanophysics/electrostatic.h), when electrostatics is
+/// enabled. Empty when none apply. Commands print each as "nanoteleop: warning: …" on stderr and list them under
+/// `warnings` in their JSON / summary.json.
+std::vector<std::string> CalcInteractionWarnings(const contact::TipSampleContactParams& params, double max_gap);
+
 /// A few lines describing the derived quantities (A, E*, W, Kelvin radius, neck gaps, pull-off), with units.
 std::string DescribeInteraction(const InteractionSetup& setup, const contact::TipSampleContact& model);
 

@@ -83,6 +83,7 @@ int RunRunCommand(const RunCommandOptions& options) {
                                   : RunPlotScript("plot_run.py", {log, (dir / "force_distance.png").string()});
     if (!plot.written) std::cerr << "nanoteleop: warning: " << plot.warning << "\n";
   }
+  for (const std::string& warning : result.warnings) std::cerr << "nanoteleop: warning: " << warning << "\n";
   if (!options.quiet) {
     std::cerr << "run: " << result.rows << " rows in " << (dir / "log.csv").string();
     for (const auto& value : result.summary) {

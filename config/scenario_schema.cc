@@ -196,8 +196,10 @@ std::vector<KeySpec> MakeSchema() {
       Quantity("interaction.electrostatic.bias", d::kVoltage, ValueRule::kAny, "0 V", "Tip–sample bias voltage."),
       Quantity("interaction.electrostatic.contact_potential", d::kVoltage, ValueRule::kAny, "0 V",
                "Contact potential difference V_CPD; the force depends on (bias − contact_potential)²."),
-      Choice("interaction.electrostatic.model", {"sphere_plane", "sphere_plane_hudlet"},
-             "Conducting sphere–plane: −πε0εr·R·V²/d (d ≪ R limit) or Hudlet's −πε0εr·R²V²/(d(d+R))."),
+      Choice("interaction.electrostatic.model", {"sphere_plane", "sphere_plane_hudlet", "sphere_plane_exact"},
+             "Conducting sphere–plane: −πε0εr·R·V²/d (d ≪ R limit; a run that evaluates it beyond d = R/5 is "
+             "warned once), Hudlet's −πε0εr·R²V²/(d(d+R)), or the exact image-charge series "
+             "F = 2πε0εr·V²·Σ(coth α − n·coth nα)/sinh nα, cosh α = 1 + d/R (any d/R)."),
       Quantity("interaction.electrostatic.relative_permittivity", d::kDimensionless, ValueRule::kPositive, "1",
                "Relative permittivity εr of the gap medium."),
       // --- contact ---
@@ -283,6 +285,10 @@ std::vector<KeySpec> MakeSchema() {
                "Lowest frequency of the transparency and Llewellyn analysis."),
       Quantity("analysis.band_max", d::kFrequency, ValueRule::kPositive, "30 Hz",
                "Highest frequency of the transparency analysis (the human motor band reaches ~10 Hz)."),
+      Quantity("analysis.contact_load", d::kForce, ValueRule::kAny, "2 nN",
+               "Load on the tip–sample contact at the operating point where analyze and stability_map take the "
+               "contact stiffness k_n = dF/dδ of interaction.contact.model (Hertz/DMT 2E*a, JKR/Maugis–Dugdale the "
+               "slope of their load–indentation curve); must be above the model's pull-off force (hertz: > 0)."),
       // --- force curve ---
       Quantity("force_curve.start", d::kLength, ValueRule::kAny, "200 nm",
                "Piezo height above the surface where the approach starts (0 = undeflected tip touching)."),

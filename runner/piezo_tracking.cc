@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <string_view>
@@ -161,6 +162,9 @@ RunResult RunPiezoTrackingExperiment(const config::Scenario& scenario, const Run
   std::array<std::array<std::array<double, kBins>, 2>, 3> sum{};
   std::array<std::array<std::array<long, kBins>, 2>, 3> count{};
   std::array<double, 3> squared_error{};
+  std::array<double, 3> lowest_output{}, highest_output{};
+  lowest_output.fill(std::numeric_limits<double>::infinity());
+  highest_output.fill(-std::numeric_limits<double>::infinity());
   long error_samples = 0;
 
   RunResult run;
@@ -197,6 +201,8 @@ RunResult RunPiezoTrackingExperiment(const config::Scenario& scenario, const Run
         sum[m][static_cast<std::size_t>(branch)][static_cast<std::size_t>(bin)] += x[m];
         ++count[m][static_cast<std::size_t>(branch)][static_cast<std::size_t>(bin)];
         squared_error[m] += (x[m] - command.position.z()) * (x[m] - command.position.z());
+        lowest_output[m] = std::min(lowest_output[m], x[m]);
+        highest_output[m] = std::max(highest_output[m], x[m]);
       }
       ++error_samples;
     }
@@ -210,7 +216,7 @@ RunResult RunPiezoTrackingExperiment(const config::Scenario& scenario, const Run
 
   const bool have_period = !run.interrupted && error_samples == period_ticks;
   for (std::size_t m = 0; m < 3; ++m) {
-    std::optional<double> hysteresis, rms;
+    std::optional<double> of_command, of_stroke, rms;
     if (have_period) {
       double width = 0.0;
       for (std::size_t b = 0; b < kBins; ++b) {
@@ -218,10 +224,15 @@ RunResult RunPiezoTrackingExperiment(const config::Scenario& scenario, const Run
         width = std::max(width, std::abs(sum[m][0][b] / static_cast<double>(count[m][0][b]) -
                                          sum[m][1][b] / static_cast<double>(count[m][1][b])));
       }
-      hysteresis = 100.0 * width / setup.amplitude;
+      of_command = 100.0 * width / setup.amplitude;
+      const double stroke = highest_output[m] - lowest_output[m];
+      if (stroke > 0.0) of_stroke = 100.0 * width / stroke;
       rms = std::sqrt(squared_error[m] / static_cast<double>(error_samples));
     }
-    run.summary.push_back({std::string("hysteresis_") + kModes[m] + "_percent", hysteresis});
+    const std::string hysteresis = std::string("hysteresis_") + kModes[m] + "_percent";
+    run.summary.push_back({hysteresis, of_command});  // the original key, kept: same value as _of_command
+    run.summary.push_back({hysteresis + "_of_command", of_command});
+    run.summary.push_back({hysteresis + "_of_stroke", of_stroke});
     run.summary.push_back({std::string("tracking_rms_error_") + kModes[m] + "_m", rms});
   }
   for (const auto& value : run.summary) {

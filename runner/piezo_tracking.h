@@ -12,9 +12,13 @@
 /// (positions: stage z at the end of the tick, m; open_loop_voltage_V: the open-loop stage's voltage over the tick,
 /// StageOutput::voltage.z(), so the log is a voltage–displacement record for `identify piezo-bouc-wen`).
 /// Summary, over the last complete period (the first one starts from the virgin hysteresis state):
-///   hysteresis_<mode>_percent   max over command levels of |x_ascending − x_descending| / amplitude · 100, the
-///                               branches compared on 100 bins of the command (each bin's mean), i.e. the loop's
-///                               widest vertical opening in % of stroke;
+///   hysteresis_<mode>_percent_of_command  max over command levels of |x_ascending − x_descending| / amplitude · 100
+///                               (the branches compared on 100 bins of the command, each bin's mean): the loop's
+///                               widest vertical opening in % of the commanded peak-to-peak amplitude;
+///   hysteresis_<mode>_percent   the same value under its original name (kept for existing readers);
+///   hysteresis_<mode>_percent_of_stroke   the same opening in % of the output stroke max x − min x over the
+///                               period — the conventional hysteresis figure (models.md V14: 12.5 % of 8.2 µm);
+///                               the two differ by stroke/amplitude (≈ 0.82 open loop, ≈ 1 closed loop);
 ///   tracking_rms_error_<mode>_m rms(x − p) over the period.
 
 #include <atomic>

@@ -6,11 +6,13 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <stdexcept>
 
+#include "apps/forces_table.h"
 #include "apps/slave_setup.h"
 #include "common/quantity.h"
 #include "common/validation.h"
@@ -107,8 +109,10 @@ RunResult RunForceCurveExperiment(const config::Scenario& scenario, const RunOpt
   std::optional<simulation::ForceCurveSample> previous_retract;
   long sequence = 0;
   std::string line;
+  double max_gap = -std::numeric_limits<double>::infinity();
   const auto on_sample = [&](const simulation::ForceCurveSample& sample) {
     if (options.stop && options.stop->load(std::memory_order_relaxed)) throw StopRequested{};
+    max_gap = std::max(max_gap, sample.gap_m);
     if (sequence % every == 0) {
       FormatRow(line, sequence, sample);
       log.Append(line);
@@ -152,6 +156,7 @@ RunResult RunForceCurveExperiment(const config::Scenario& scenario, const RunOpt
     run.message = "slave model failed: " + result.message;
   }
 
+  if (sequence > 0) run.max_gap_m = max_gap;
   const auto& s = result.summary;
   std::optional<double> jump_piezo, jump_gap, jump_force;
   double pull_off = sample_pull_off;
@@ -240,6 +245,10 @@ RunResult RunExperiment(const config::Scenario& given, const RunOptions& options
                   : kind == "stability_map" ? RunStabilityMapExperiment(scenario, options, summary)
                                             : RunForceCurveExperiment(scenario, options, summary);
 
+  if (run.max_gap_m) {
+    run.warnings = apps::CalcInteractionWarnings(apps::BuildInteractionSetup(scenario).params, *run.max_gap_m);
+  }
+  summary["warnings"] = run.warnings;
   summary["status"] = run.ok ? (run.interrupted ? "interrupted" : "ok") : "failed";
   summary["interrupted"] = run.interrupted;
   if (!run.ok) summary["error"] = run.message;

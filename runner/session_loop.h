@@ -3,8 +3,10 @@
 /// step to the end, honour the stop flag, report progress, log every N-th tick, stop at a slave failure, and fill
 /// the RunResult's rows, wall time and real-time factor. Needs NANOTELEOP_HAVE_SESSION.
 
+#include <algorithm>
 #include <chrono>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <string_view>
 
@@ -35,6 +37,7 @@ RunResult RunSessionLoop(session::Session& session, const RunOptions& options, l
       break;
     }
     const session::SessionSample& sample = session.Step();
+    run.max_gap_m = std::max(run.max_gap_m.value_or(sample.gap_m), sample.gap_m);
     observe(sample);
     if (sample.sequence % static_cast<std::uint64_t>(every) == 0) log.Append(format(sample));
     if (sample.slave_status != 0) {

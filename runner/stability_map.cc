@@ -127,7 +127,7 @@ CellPrediction PredictCell(const config::Scenario& cell, double alpha_f, double 
 }
 
 double EnvironmentStiffness(const config::Scenario& scenario) {
-  return apps::CalcContactEnvironment(apps::BuildSlaveSetup(scenario)).stiffness;
+  return apps::CalcContactEnvironment(scenario, apps::BuildSlaveSetup(scenario)).stiffness;
 }
 
 void CheckRunDuration(const config::Scenario& scenario) {
@@ -149,6 +149,7 @@ struct CellResult {
   std::uint64_t saturated_ticks = 0;
   bool contact = false;
   std::optional<double> jump_in_time_s;
+  std::optional<double> max_gap_m;  ///< largest tip–sample gap of the cell, m
   std::string reason;
   double simulated_time_s = 0.0;
 
@@ -182,6 +183,7 @@ bool RunCell(const session::SessionParams& params, const RunOptions& options, do
   while (!session.finished()) {
     if (options.stop && options.stop->load(std::memory_order_relaxed)) return false;
     const session::SessionSample& s = session.Step();
+    result->max_gap_m = std::max(result->max_gap_m.value_or(s.gap_m), s.gap_m);
     if (!Finite(s)) {
       non_finite = true;
       break;
@@ -314,6 +316,7 @@ RunResult RunStabilityMapExperiment(const config::Scenario& scenario, const RunO
           break;
         }
         simulated += result.simulated_time_s;
+        if (result.max_gap_m) run.max_gap_m = std::max(run.max_gap_m.value_or(*result.max_gap_m), *result.max_gap_m);
         log.Append(FormatCellRow(static_cast<long>(results.size()), result));
         results.push_back(result);
       }

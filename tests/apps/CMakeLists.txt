@@ -1,5 +1,5 @@
 nanoteleop_add_test(apps_forces_table_test SOURCES forces_table_test.cc LIBS nanoteleop::forces_table LABELS apps)
-nanoteleop_add_test(apps_cli_test SOURCES cli_test.cc LIBS nanoteleop::common LABELS apps)
+nanoteleop_add_test(apps_cli_test SOURCES cli_test.cc LIBS nanoteleop::common nanoteleop::contact LABELS apps)
 target_compile_definitions(apps_cli_test PRIVATE NANOTELEOP_CLI="$<TARGET_FILE:nanoteleop>")
 add_dependencies(apps_cli_test nanoteleop)
 nanoteleop_add_test(apps_shipped_scenarios_test SOURCES shipped_scenarios_test.cc LIBS nanoteleop::forces_table LABELS apps)

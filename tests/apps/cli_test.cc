@@ -14,12 +14,15 @@
 #include <unistd.h>
 #include <vector>
 
+#include "common/physical_constants.h"
+#include "contact/contact_stiffness.h"
 #include "tests/apps/cli_runner.h"
 #include "tests/apps/simulated_thermal_log.h"
 
 namespace {
 
 using ::testing::HasSubstr;
+using ::testing::Not;
 using ::testing::StartsWith;
 
 using Result = nanoteleop::testing::CliResult;
@@ -146,6 +149,34 @@ TEST(CliTest, ForceCurveJsonHasTheContractKeys) {
   EXPECT_NEAR(std::stod(r.out.substr(position + 20)), 24.96e-9, 0.25e-9);
 }
 
+// The once-per-run warning of the d ≪ R electrostatic law (issue 11): `forces` decides it from its largest gap and
+// prints it on stderr, even with --quiet; `force-curve --json` lists it under `warnings` and prints it once on
+// stderr. R = 40 nm: R/5 = 8 nm.
+TEST(CliTest, ProximityElectrostaticLawBeyondAFifthOfTheRadiusIsWarnedOnce) {
+  const std::string electrostatics = " --set tip.radius=\"40 nm\" --set interaction.electrostatic.enabled=true "
+                                     "--set interaction.electrostatic.bias=\"2 V\"";
+  const Result far = RunCli("forces -q --gaps \"1 nm,30 nm\"" + electrostatics);
+  ASSERT_EQ(far.exit_code, 0) << far.err;
+  EXPECT_THAT(far.err, HasSubstr("nanoteleop: warning: the electrostatic model sphere_plane (−πε0εr·R·V²/d, valid for "
+                                 "d ≪ R) is evaluated up to a gap of 30 nm, beyond R/5 = 8 nm for R = 40 nm"));
+  const Result near = RunCli("forces -q --gaps \"1 nm,8 nm\"" + electrostatics);
+  EXPECT_THAT(near.err, Not(HasSubstr("warning")));
+  const Result exact =
+      RunCli("forces -q --gaps \"1 nm,30 nm\"" + electrostatics + " --set interaction.electrostatic.model=sphere_plane_exact");
+  EXPECT_THAT(exact.err, Not(HasSubstr("warning")));
+  const Result curve = RunCli("force-curve -q --json --set force_curve.start=\"30 nm\" --set force_curve.retract_end=\"60 nm\"" +
+                              electrostatics);
+  ASSERT_EQ(curve.exit_code, 0) << curve.err;
+  const auto count = [](const std::string& text, const std::string& what) {
+    long n = 0;
+    for (auto at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
+    return n;
+  };
+  EXPECT_EQ(count(curve.out, "the electrostatic model sphere_plane"), 1) << curve.out;
+  EXPECT_THAT(curve.out, HasSubstr("\"warnings\": ["));
+  EXPECT_EQ(count(curve.err, "nanoteleop: warning: the electrostatic model sphere_plane"), 1) << curve.err;
+}
+
 TEST(CliTest, ForceCurveWithoutJumpReportsNull) {
   // No jump-in when the lever is stiffer than the largest attractive gradient AR/(3a0³) = 96.5 N/m (models.md §8:
   // d_jtc = (AR/(3k))^(1/3) then lies inside a0) and the capillary neck, which would snap the tip in, is off.
@@ -194,6 +225,43 @@ TEST(CliTest, AnalyzeReproducesV17AndV18) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NEAR(JsonNumber(r.out, "colgate_schenkel_max_stiffness_N_per_m"), 4000.0, 1e-9);
   EXPECT_NEAR(JsonNumber(r.out, "coupled_stability_max_felt_stiffness_N_per_m"), 2023.0, 0.5);  // printed digits
+}
+
+// Issue 11.7: the contact stiffness is k_n = dF/dδ of interaction.contact.model at analysis.contact_load, for every
+// model, in series with the lever: k_e = k_c·k_n/(k_c + k_n), felt α_f·α_p·k_e. Non-default parameters: a 40 N/m
+// lever (so the series matters), E* = 9 GPa, R = 35 nm, W = 0.05 J/m², F = 6 nN. Expected: Hertz (6E*²RF)^{1/3},
+// DMT the same with F + 2πRW (contact/hertz.h), JKR and Maugis–Dugdale contact::CalcContactAtLoad (itself checked
+// against the JKR parametric curve and the Maugis displacement solution in contact_stiffness_test). The JSON
+// prints 17 significant digits: 1e-12 relative.
+TEST(CliTest, AnalyzeContactStiffnessForEveryContactModel) {
+  const double k_c = 40.0, e = 9e9, r = 35e-9, w = 0.05, load = 6e-9;
+  const std::string sets =
+      " --set cantilever.stiffness=\"40 N/m\" --set interaction.contact.reduced_modulus=\"9 GPa\" "
+      "--set tip.radius=\"35 nm\" --set interaction.contact.work_of_adhesion=\"0.05 J/m^2\" "
+      "--set analysis.contact_load=\"6 nN\"";
+  for (const char* model : {"hertz", "dmt", "jkr", "maugis_dugdale"}) {
+    const Result out = RunCli(std::string("analyze --json --set interaction.contact.model=") + model + sets);
+    ASSERT_EQ(out.exit_code, 0) << out.err;
+    nanoteleop::contact::ContactParams params;
+    params.model = *nanoteleop::contact::ParseContactModel(model);
+    params.reduced_modulus = e;
+    params.effective_radius = r;
+    params.work_of_adhesion = w;
+    const double k_n = params.model == nanoteleop::contact::ContactModel::kHertz ? std::cbrt(6.0 * e * e * r * load)
+                       : params.model == nanoteleop::contact::ContactModel::kDmt
+                           ? std::cbrt(6.0 * e * e * r * (load + 2.0 * nanoteleop::common::kPi * r * w))
+                           : nanoteleop::contact::CalcContactAtLoad(params, load)->stiffness;
+    const double k_e = k_c * k_n / (k_c + k_n);
+    EXPECT_NEAR(JsonNumber(out.out, "contact_stiffness_N_per_m"), k_n, 1e-12 * k_n) << model;
+    EXPECT_NEAR(JsonNumber(out.out, "environment_stiffness_N_per_m"), k_e, 1e-12 * k_e) << model;
+    EXPECT_NEAR(JsonNumber(out.out, "felt_contact_stiffness_N_per_m"), 100.0 * k_e, 1e-12 * 100.0 * k_e) << model;
+    EXPECT_GT(k_n, 10.0) << model;  // far from the zero of issue 11.7 (46–66 N/m here)
+  }
+  // Hertz at zero load has no contact: refused at load, naming the key and the rule.
+  const Result zero = RunCli("analyze --json --set interaction.contact.model=hertz --set analysis.contact_load=\"0 N\"");
+  EXPECT_NE(zero.exit_code, 0);
+  EXPECT_THAT(zero.err, HasSubstr("analysis.contact_load"));
+  EXPECT_THAT(zero.err, HasSubstr("must be above the pull-off force of interaction.contact.model = hertz"));
 }
 
 TEST(CliTest, AnalyzeFourChannelIsMoreTransparentThanForceReflection) {

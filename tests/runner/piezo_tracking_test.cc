@@ -7,9 +7,11 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
@@ -158,6 +160,85 @@ TEST_F(PiezoTrackingTest, BoucWenAReachesTheStage) {
       Value(Run(Load(std::string(kTracking) + "piezo:\n  z:\n    bouc_wen_a: 0.2\n"), "other"),
             "hysteresis_open_loop_percent");
   EXPECT_GT(std::abs(other_a - default_a), 1.0);
+}
+
+// V14 (models.md §11): the Bouc–Wen loop A = 0.3, B = 0.02 1/V, Γ = 0.01 1/V, d_p = 0.1 µm/V over 0–100 V is
+// 12.5 % of its 8.2 µm stroke. Here the stage runs it as a 0–10 µm triangle (u = 0–100 V) with creep off, at
+// 0.25 Hz so that the 2 kHz mechanics' lag (2ζ/ω_n = 111 µs) adds only ≈ 2·111 µs·(2·0.25 Hz·8.2 µm) = 0.9 nm,
+// 0.011 % of the stroke, to the opening. Tolerances: half a unit of the printed digits (0.05 % on the width,
+// 0.05 µm of 8.2 µm = 0.6 % on the stroke and so on amplitude/stroke) plus that lag.
+TEST_F(PiezoTrackingTest, PercentOfStrokeReproducesV14) {
+  const nlohmann::json summary =
+      Run(Load(std::string(kTracking) +
+               "piezo_tracking:\n  offset: 0 um\n  amplitude: 10 um\n  frequency: 0.25 Hz\n  cycles: 3\n"
+               "piezo:\n  z:\n    creep_factor: 0\n"),
+          "v14");
+  const double of_stroke = Value(summary, "hysteresis_open_loop_percent_of_stroke");
+  const double of_command = Value(summary, "hysteresis_open_loop_percent_of_command");
+  EXPECT_NEAR(of_stroke, 12.5, 0.05 + 0.011);
+  EXPECT_NEAR(of_stroke / of_command, 10.0 / 8.2, (0.05 / 8.2 + 0.0002) * 10.0 / 8.2);
+  // The original key is the percentage of the command amplitude, unchanged.
+  EXPECT_EQ(Value(summary, "hysteresis_open_loop_percent"), of_command);
+}
+
+// The loop computed here independently: dh/du = A·d_p − (s·B + Γ·sgn h)·h integrated by RK4 (2·10^4 steps per
+// branch) along the same input — virgin ascent from 0 V to the offset, then three triangle periods — and the third
+// period's opening max_u |x_desc(u) − x_asc(u)| divided by the command amplitude and by the stroke max x − min x.
+// Parameters are not the defaults (d_p = 0.09 µm/V, A = 0.28, B = 0.025, Γ = −0.004 1/V, 0.5–9.5 µm). Tolerance
+// (percentage points): the mechanics' lag at 0.25 Hz, 2·111 µs·(2·0.25 Hz·x stroke) ≈ 0.012 % of stroke, plus the
+// summary's 100-bin averaging, which lowers a smooth maximum by ≤ (Δ²/24)·|w''| ≈ 0.002 % for Δ = 1 % of the
+// command; 0.02 covers both (measured differences are printed).
+TEST_F(PiezoTrackingTest, PercentOfStrokeMatchesAnIndependentLoop) {
+  const double d_p = 0.09e-6, a = 0.28, b = 0.025, gamma = -0.004;
+  const double offset = 0.5e-6, amplitude = 9e-6;
+  const nlohmann::json summary =
+      Run(Load(std::string(kTracking) +
+               "piezo_tracking:\n  offset: 0.5 um\n  amplitude: 9 um\n  frequency: 0.25 Hz\n  cycles: 3\n"
+               "piezo:\n  z:\n    creep_factor: 0\n    piezo_coefficient: 0.09 um/V\n    bouc_wen_a: 0.28\n"
+               "    bouc_wen_b: 0.025 1/V\n    bouc_wen_gamma: -0.004 1/V\n"),
+          "independent");
+  const auto rate = [&](double h, double s) {
+    return a * d_p - (s * b + gamma * (h > 0 ? 1.0 : h < 0 ? -1.0 : 0.0)) * h;
+  };
+  const int steps = 20000;
+  // Integrates h from u_from to u_to; records x = d_p·u − h at every step when `x` is given.
+  const auto branch = [&](double h, double u_from, double u_to, std::vector<double>* x) {
+    const double du = (u_to - u_from) / steps, s = du > 0 ? 1.0 : -1.0;
+    if (x) x->assign(1, d_p * u_from - h);
+    for (int i = 0; i < steps; ++i) {
+      const double k1 = rate(h, s), k2 = rate(h + 0.5 * du * k1, s), k3 = rate(h + 0.5 * du * k2, s),
+                   k4 = rate(h + du * k3, s);
+      h += du / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4);
+      if (x) x->push_back(d_p * (u_from + (i + 1) * du) - h);
+    }
+    return h;
+  };
+  const double u_lo = offset / d_p, u_hi = (offset + amplitude) / d_p;
+  double h = branch(0.0, 0.0, u_lo, nullptr);
+  for (int period = 0; period < 2; ++period) h = branch(branch(h, u_lo, u_hi, nullptr), u_hi, u_lo, nullptr);
+  std::vector<double> ascending, descending;
+  h = branch(h, u_lo, u_hi, &ascending);
+  (void)branch(h, u_hi, u_lo, &descending);
+  double width = 0.0, low = ascending[0], high = ascending[0];
+  for (int i = 0; i <= steps; ++i) {
+    const double up = ascending[static_cast<std::size_t>(i)], down = descending[static_cast<std::size_t>(steps - i)];
+    width = std::max(width, std::abs(down - up));
+    low = std::min({low, up, down});
+    high = std::max({high, up, down});
+  }
+  const double expected_of_stroke = 100.0 * width / (high - low);
+  const double expected_of_command = 100.0 * width / amplitude;
+  const double of_stroke = Value(summary, "hysteresis_open_loop_percent_of_stroke");
+  const double of_command = Value(summary, "hysteresis_open_loop_percent_of_command");
+  std::cout << "independent loop: " << expected_of_stroke << " % of stroke, " << expected_of_command
+            << " % of command; summary " << of_stroke << " %, " << of_command << " %\n";
+  EXPECT_NEAR(of_stroke, expected_of_stroke, 0.02);
+  EXPECT_NEAR(of_command, expected_of_command, 0.02);
+  EXPECT_GT(of_stroke - of_command, 1.0);  // the stroke (≈ 0.8 of the command) is what tells them apart
+  // Closed loop: the output follows the command, so the two percentages agree to the tracking error (< 0.1 %).
+  EXPECT_NEAR(Value(summary, "hysteresis_closed_loop_percent_of_stroke"),
+              Value(summary, "hysteresis_closed_loop_percent_of_command"),
+              1e-3 * Value(summary, "hysteresis_closed_loop_percent_of_command") + 1e-6);
 }
 
 // open_loop_voltage_V is the open-loop stage's voltage u = p/d_p (no clamping inside 0–9 µm at 0.12 µm/V); the log

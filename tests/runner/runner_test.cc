@@ -5,13 +5,17 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
+#include <utility>
+#include <vector>
 
+#include "common/validation.h"
 #include "config/scenario_schema.h"
 #include "runner/log_writer.h"
 #include "runner/runner.h"
@@ -88,6 +92,46 @@ TEST_F(RunnerTest, WritesLogSummaryAndResolvedScenario) {
   config::Scenario reloaded(config::ScenarioSchema());
   reloaded.LoadYamlFile((fs::path(options.out_dir) / "scenario.resolved.yaml").string());
   EXPECT_EQ(reloaded.ToYaml(), ShortScenario().ToYaml());
+}
+
+// Issue 11: the d ≪ R electrostatic law used beyond d = R/5 is warned once per run, decided from the run's own gap
+// range: the largest gap_m of log.csv (every tick logged) is the gap the warning names. R = 60 nm (R/5 = 12 nm),
+// retraction to 140 nm: one warning in summary.json `warnings`; none for the exact series or with electrostatics off.
+TEST_F(RunnerTest, WarnsOnceWhenTheProximityElectrostaticLawLeavesItsValidity) {
+  const auto run = [&](const std::string& name, const std::string& model, bool enabled) {
+    config::Scenario scenario = ShortScenario();
+    scenario.ApplySet("tip.radius=60 nm");
+    scenario.ApplySet(std::string("interaction.electrostatic.enabled=") + (enabled ? "true" : "false"));
+    scenario.ApplySet("interaction.electrostatic.bias=0.5 V");
+    scenario.ApplySet("interaction.electrostatic.model=" + model);
+    RunOptions options;
+    options.out_dir = Dir(name);
+    const RunResult result = RunExperiment(scenario, options);
+    EXPECT_TRUE(result.ok) << result.message;
+    return std::make_pair(result, nlohmann::json::parse(ReadFile(fs::path(options.out_dir) / "summary.json")));
+  };
+  const auto [proximity, summary] = run("proximity", "sphere_plane", true);
+  ASSERT_EQ(summary["warnings"].size(), 1u) << summary.dump();
+  const std::string warning = summary["warnings"][0];
+  EXPECT_THAT(warning, ::testing::HasSubstr("the electrostatic model sphere_plane"));
+  EXPECT_THAT(warning, ::testing::HasSubstr("beyond R/5 = 12 nm for R = 60 nm"));
+  EXPECT_EQ(proximity.warnings, std::vector<std::string>{warning});
+  // The gap it names is the largest gap the run logged.
+  std::istringstream log(ReadFile(fs::path(Dir("proximity")) / "log.csv"));
+  std::string line;
+  std::getline(log, line);
+  double max_gap = -1.0;
+  while (std::getline(log, line)) {
+    std::stringstream fields(line);
+    std::string field;
+    for (int column = 0; column <= 4; ++column) std::getline(fields, field, ',');
+    max_gap = std::max(max_gap, std::stod(field));
+  }
+  ASSERT_TRUE(proximity.max_gap_m.has_value());
+  EXPECT_NEAR(*proximity.max_gap_m, max_gap, 1e-11 * max_gap);  // the log prints 12 significant digits
+  EXPECT_THAT(warning, ::testing::HasSubstr("up to a gap of " + common::FormatQuantity(*proximity.max_gap_m, "m")));
+  EXPECT_TRUE(run("exact", "sphere_plane_exact", true).second["warnings"].empty());
+  EXPECT_TRUE(run("off", "sphere_plane", false).second["warnings"].empty());
 }
 
 // The auto values stay auto (they reproduce the run) and carry what they resolved to as a comment: the default
