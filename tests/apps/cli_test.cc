@@ -160,9 +160,11 @@ TEST(CliTest, ProximityElectrostaticLawBeyondAFifthOfTheRadiusIsWarnedOnce) {
   EXPECT_THAT(far.err, HasSubstr("nanoteleop: warning: the electrostatic model sphere_plane (−πε0εr·R·V²/d, valid for "
                                  "d ≪ R) is evaluated up to a gap of 30 nm, beyond R/5 = 8 nm for R = 40 nm"));
   const Result near = RunCli("forces -q --gaps \"1 nm,8 nm\"" + electrostatics);
+  ASSERT_EQ(near.exit_code, 0) << near.err;
   EXPECT_THAT(near.err, Not(HasSubstr("warning")));
   const Result exact =
       RunCli("forces -q --gaps \"1 nm,30 nm\"" + electrostatics + " --set interaction.electrostatic.model=sphere_plane_exact");
+  ASSERT_EQ(exact.exit_code, 0) << exact.err;
   EXPECT_THAT(exact.err, Not(HasSubstr("warning")));
   const Result curve = RunCli("force-curve -q --json --set force_curve.start=\"30 nm\" --set force_curve.retract_end=\"60 nm\"" +
                               electrostatics);
