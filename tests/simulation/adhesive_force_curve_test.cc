@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <memory>
+#include <string>
 
 #include "common/physical_constants.h"
 #include "contact/contact_model.h"
@@ -38,7 +39,7 @@ SlaveParams Params(contact::ContactModel model, double stiffness, double resonan
   c.reduced_modulus = kModulus;
   c.effective_radius = kRadius;
   c.work_of_adhesion = kWork;
-  c.equilibrium_separation = 0.2e-9;  // λ ≈ 1.1 for maugis_dugdale
+  c.equilibrium_separation = 0.2e-9;  // m, λ ≈ 1.1 for maugis_dugdale
   p.cantilever.stiffness = stiffness;
   p.cantilever.resonance_frequency = resonance_frequency;
   p.cantilever.quality_factor = 30.0;
@@ -109,27 +110,38 @@ constexpr double kSoftStiffness = 0.2;  // N/m
 constexpr double kIssueTolerance = 5e-3;
 
 TEST(AdhesiveForceCurveTest, JkrSoftLeverPullsOffAtLoadControlledForce) {
-  const double expected = 1.5 * kPi * kRadius * kWork;
-  const SlaveParams params = Params(contact::ContactModel::kJkr, kSoftStiffness, 10e3);
-  ExpectJumpInNeckAndPullOff(RunCurve(SlaveModelKind::kQuasiStatic, params, expected), params, expected, kIssueTolerance,
-                             "quasi_static");
-  ExpectJumpInNeckAndPullOff(RunCurve(SlaveModelKind::kDynamic, params, expected), params, expected, kIssueTolerance,
-                             "dynamic");
+  // W = 0.04 J/m²: contact forms beyond a0; 0.15 J/m² > A/(8πa0²) = 0.098 J/m²: van der Waals is weaker than JKR's
+  // −(4/3)πRW, the contact forms at a0 with an indentation offset.
+  for (const double work : {kWork, 0.15}) {
+    SlaveParams params = Params(contact::ContactModel::kJkr, kSoftStiffness, 10e3);
+    params.tip_sample.contact.work_of_adhesion = work;
+    const double expected = 1.5 * kPi * kRadius * work;
+    const std::string what = "W " + std::to_string(work);
+    ExpectJumpInNeckAndPullOff(RunCurve(SlaveModelKind::kQuasiStatic, params, expected), params, expected,
+                               kIssueTolerance, (what + " quasi_static").c_str());
+    ExpectJumpInNeckAndPullOff(RunCurve(SlaveModelKind::kDynamic, params, expected), params, expected,
+                               kIssueTolerance, (what + " dynamic").c_str());
+  }
 }
 
 TEST(AdhesiveForceCurveTest, MaugisDugdaleSoftLeverPullsOffAtItsLambda) {
-  const SlaveParams params = Params(contact::ContactModel::kMaugisDugdale, kSoftStiffness, 10e3);
-  const double lambda = contact::CalcMaugisParameter(params.tip_sample.contact);
-  ASSERT_GT(lambda, 0.5);
-  ASSERT_LT(lambda, 3.0);
-  const double expected = -contact::CalcPullOffForce(params.tip_sample.contact);
-  // Between DMT's 2πRW and JKR's 1.5πRW, as Maugis' curve is.
-  ASSERT_GT(expected, 1.5 * kPi * kRadius * kWork);
-  ASSERT_LT(expected, 2.0 * kPi * kRadius * kWork);
-  ExpectJumpInNeckAndPullOff(RunCurve(SlaveModelKind::kQuasiStatic, params, expected), params, expected, kIssueTolerance,
-                             "quasi_static");
-  ExpectJumpInNeckAndPullOff(RunCurve(SlaveModelKind::kDynamic, params, expected), params, expected, kIssueTolerance,
-                             "dynamic");
+  // λ ≈ 1.1, and λ ≈ 0.46 where Maugis' displacement-stable branch ends at a → 0 (its δ̄ minimum at zero radius).
+  for (const double z0 : {0.2e-9, 0.5e-9}) {
+    SlaveParams params = Params(contact::ContactModel::kMaugisDugdale, kSoftStiffness, 10e3);
+    params.tip_sample.contact.equilibrium_separation = z0;
+    const double lambda = contact::CalcMaugisParameter(params.tip_sample.contact);
+    ASSERT_GT(lambda, 0.3);
+    ASSERT_LT(lambda, 3.0);
+    const double expected = -contact::CalcPullOffForce(params.tip_sample.contact);
+    // Between DMT's 2πRW and JKR's 1.5πRW, as Maugis' curve is.
+    ASSERT_GT(expected, 1.5 * kPi * kRadius * kWork);
+    ASSERT_LT(expected, 2.0 * kPi * kRadius * kWork);
+    const std::string what = "lambda " + std::to_string(lambda);
+    ExpectJumpInNeckAndPullOff(RunCurve(SlaveModelKind::kQuasiStatic, params, expected), params, expected,
+                               kIssueTolerance, (what + " quasi_static").c_str());
+    ExpectJumpInNeckAndPullOff(RunCurve(SlaveModelKind::kDynamic, params, expected), params, expected,
+                               kIssueTolerance, (what + " dynamic").c_str());
+  }
 }
 
 TEST(AdhesiveForceCurveTest, JkrStiffLeverLeavesAtItsFold) {
