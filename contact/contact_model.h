@@ -76,7 +76,8 @@ double CalcMinimumIndentation(const ContactParams& params);
 double CalcContactRadiusFromLoad(const ContactParams& params, double load);
 
 /// Hysteresis of the contact branch, owned by the caller: the contact forms when δ reaches 0 on approach and
-/// breaks when δ falls below CalcMinimumIndentation on retraction.
+/// breaks when δ falls below CalcMinimumIndentation on retraction. (The gap-based composite joined to van der
+/// Waals has its own gap rule, TipSampleContact::UpdateContactBranch in contact/tip_sample_contact.h.)
 struct ContactBranchState {
   bool in_contact = false;
 };

@@ -36,11 +36,13 @@
 /// inside it so that the branch solvers still converge there). A slave leaves the branch earlier where it loses
 /// stability (the fold ∂F/∂d = k_c of its lever; the load-controlled pull-off −(3/2)πRW for JKR, the minimum of
 /// F̄ for M–D, on a soft lever). At d_r the contact law ends with a step to the outside law (the neck breaks).
-/// For hertz and dmt d_f = d_r = a0 and the branch state does not matter.
+/// For hertz and dmt d_f = d_r = a0 and the branch state does not matter; jkr with W = 0 is the Hertz law and is
+/// joined like hertz.
 ///
 /// Sign: F < 0 attractive. Units: N and N/m (gradient = ∂F/∂gap), gaps and δ in m. T = double or ceres::Jet; the
 /// matching constants (d_f, δ_s, d_r, F_vdW(d_f)) are doubles, so Jets differentiate with respect to the gap only.
-/// Validity: that of the contact law (contact_model.h) and of the van der Waals law; the matching needs an
+/// Validity: that of the contact law (contact_model.h; JKR for λ > 5, Maugis–Dugdale for any λ on the adhesion map
+/// of Johnson & Greenwood, JCIS 192, 326 (1997)) and of the van der Waals law; the matching needs an
 /// attractive van der Waals law that increases monotonically to 0 with the gap (all laws of van_der_waals.h).
 
 #include "common/force_gradient.h"

@@ -151,18 +151,42 @@ TEST(AdhesiveForceCurveTest, JkrStiffLeverLeavesAtItsFold) {
   ASSERT_LT(-fold.force, 0.95 * 1.5 * kPi * kRadius * kWork);
   const SlaveParams params = Params(contact::ContactModel::kJkr, stiffness, 300e3);
 
-  // The whole curve runs; its largest adhesion is still the load-controlled minimum, passed stably before the fold.
+  // The whole curve runs in both models; its largest adhesion is still the load-controlled minimum, passed stably
+  // before the fold.
   const double load_controlled = 1.5 * kPi * kRadius * kWork;
+  const double formation_gap = std::sqrt(kHamaker / (8 * kPi * kWork));  // van der Waals = −(4/3)πRW there
   const ForceCurveResult r = RunCurve(SlaveModelKind::kQuasiStatic, params, -fold.force);
   ASSERT_EQ(r.status, SlaveStatus::kOk) << r.message;
   EXPECT_NEAR(r.summary.pull_off_force_N, load_controlled, kIssueTolerance * load_controlled);
+  const ForceCurveResult dynamic = RunCurve(SlaveModelKind::kDynamic, params, -fold.force);
+  ASSERT_EQ(dynamic.status, SlaveStatus::kOk) << dynamic.message;
+  EXPECT_NEAR(dynamic.summary.pull_off_force_N, load_controlled, kIssueTolerance * load_controlled);
+  // The dynamic plant switches modes at the formation gap d_f (force continuous: −(4/3)πRW on both sides) and at
+  // the end of the neck d_r (the step onto van der Waals). The root sits the switching hysteresis ε = 1e-18 m beyond
+  // the surface, plus CVODE's root location (~100 ulp of t ≈ 1e-16 s, < 1e-19 m at these tip speeds): 2e-18 m. The
+  // force then differs across the switch by the one-sided gradients (< 100 N/m here) times ε: 2e-16 N.
+  const double root_gap_tolerance = 2e-18, root_force_tolerance = 2e-16;
+  const contact::TipSampleContact model(params.tip_sample);
+  int made = 0, lost = 0;
+  for (const SlaveEvent& e : dynamic.events) {
+    if (e.type == SlaveEventType::kContactMade) {
+      ++made;
+      EXPECT_NEAR(e.gap_before, formation_gap, root_gap_tolerance);
+      EXPECT_NEAR(e.force_before, e.force_after, root_force_tolerance);
+      EXPECT_NEAR(e.force_after, -4.0 / 3.0 * kPi * kRadius * kWork, 1e-6 * kPi * kRadius * kWork);
+    } else if (e.type == SlaveEventType::kContactLost) {
+      ++lost;
+      EXPECT_NEAR(e.gap_before, model.release_gap(), root_gap_tolerance);
+    }
+  }
+  EXPECT_EQ(made, 1);
+  EXPECT_EQ(lost, 1);
 
   // Where it leaves: retract in steps of ΔZ and compare with the independent fold. The equilibrium there is
   // Z_fold = d_fold − F_fold/k_c with d_fold = d_f − δ_fold and d_f = √(A/(8πW)) (van der Waals equal to JKR's
   // −(4/3)πRW at δ = 0). The jump must come at the first step at or past Z_fold (tolerance ΔZ). Near a fold the
   // force varies as the square root of the distance to it, so the last stable force is off by
   // k_c·√(2ΔZ·k_c/|∂²F/∂d²|); at ΔZ = 0.01 pm that is ≈ 0.2 % here (∂²F/∂d² ≈ 5e11 N/m² at this fold): 0.5 % bar.
-  const double formation_gap = std::sqrt(kHamaker / (8 * kPi * kWork));
   const double fold_piezo = formation_gap - fold.indentation - fold.force / stiffness;
   QuasiStaticSlave slave(params.tip_sample, stiffness);
   QuasiStaticState state;
