@@ -94,6 +94,8 @@ InteractionSetup BuildInteractionSetup(const config::Scenario& scenario) {
   electrostatic.bias_voltage = scenario.GetQuantity("interaction.electrostatic.bias");
   electrostatic.contact_potential = scenario.GetQuantity("interaction.electrostatic.contact_potential");
   electrostatic.relative_permittivity = scenario.GetQuantity("interaction.electrostatic.relative_permittivity");
+  interaction.viscous.sample_viscosity = scenario.GetQuantity("interaction.contact.viscosity");
+  interaction.viscous_enabled = interaction.viscous.sample_viscosity > 0.0;
   interaction.SetTipRadius(tip_radius);
   interaction.SetContactDistance(a0);
 

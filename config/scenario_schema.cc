@@ -214,6 +214,10 @@ std::vector<KeySpec> MakeSchema() {
            "Reduced modulus E*; auto = from tip and sample Young's moduli and Poisson ratios."),
       Auto("interaction.contact.work_of_adhesion", d::kStiffness, ValueRule::kPositive,
            "Work of adhesion W; auto = A/(12π·a0²), consistent with the Hamaker constant."),
+      Quantity("interaction.contact.viscosity", d::kViscosity, ValueRule::kNonNegative, "1e5 Pa*s",
+               "Kelvin–Voigt contact viscosity η: damping force −η·√(R(a0 − d))·ḋ in contact (gap d < a0), "
+               "felt by the dynamic slave only; the default damps the contact mode of the reference lever "
+               "critically (docs/models.md); 0 = no contact dissipation (the tip bounces after jump-in)."),
       // --- slave plant ---
       Choice("slave.model", {"quasi_static", "dynamic"},
              "Slave model: quasi-static equilibrium with jump detection, or the cantilever ODE integrated with "

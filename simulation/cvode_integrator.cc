@@ -75,7 +75,7 @@ void Check(int flag, const char* call) {
 
 }  // namespace
 
-void CvodeOptions::ValidateOrThrow(int size) const {
+void CvodeOptions::ValidateOrThrow(int size, int num_roots) const {
   const common::Validator v("cvode");
   v.Positive("relative_tolerance", relative_tolerance, "");
   v.Require(static_cast<int>(absolute_tolerances.size()) == size, "absolute_tolerances.size",
@@ -91,6 +91,9 @@ void CvodeOptions::ValidateOrThrow(int size) const {
   v.InClosedRange("max_order", max_order, "", 0, method == CvodeMethod::kBdf ? 5 : 12);
   v.Require(state_names.empty() || static_cast<int>(state_names.size()) == size, "state_names.size",
             static_cast<double>(state_names.size()), "", "0 or the number of states");
+  v.Require(root_directions.empty() || static_cast<int>(root_directions.size()) == num_roots, "root_directions.size",
+            static_cast<double>(root_directions.size()), "", "0 or the number of root functions");
+  for (const int direction : root_directions) v.InClosedRange("root_directions[i]", direction, "", -1, 1);
 }
 
 struct CvodeIntegrator::Impl {
@@ -260,7 +263,7 @@ CvodeIntegrator::CvodeIntegrator(const OdeSystem& system, const CvodeOptions& op
   v.Require(system.rhs != nullptr, "rhs", 0.0, "", "set");
   v.NonNegative("num_roots", system.num_roots, "");
   v.Require(system.num_roots == 0 || system.roots != nullptr, "roots", 0.0, "", "set when num_roots > 0");
-  options.ValidateOrThrow(system.size);
+  options.ValidateOrThrow(system.size, system.num_roots);
 
   Impl& m = *impl_;
   m.system = system;
@@ -309,6 +312,10 @@ CvodeIntegrator::CvodeIntegrator(const OdeSystem& system, const CvodeOptions& op
   if (system.num_roots > 0) {
     Check(CVodeRootInit(mem, system.num_roots, &Impl::Roots), "CVodeRootInit");
     Check(CVodeSetNoInactiveRootWarn(mem), "CVodeSetNoInactiveRootWarn");
+    if (!options.root_directions.empty()) {
+      std::vector<int> directions = options.root_directions;
+      Check(CVodeSetRootDirection(mem, directions.data()), "CVodeSetRootDirection");
+    }
   }
 }
 

@@ -62,9 +62,13 @@ struct CvodeOptions {
   int max_order = 0;                        ///< 0 = CVODE's default (5 for BDF, 12 for Adams)
   bool stability_limit_detection = false;   ///< BDF only (CVodeSetStabLimDet)
   std::vector<std::string> state_names;     ///< for messages; empty = y0, y1, …
+  /// Per root function: +1 reports only crossings with g increasing, −1 only decreasing, 0 both
+  /// (CVodeSetRootDirection); empty = 0 for every root.
+  std::vector<int> root_directions;
 
-  /// Throws common::ValidationError ("cvode.relative_tolerance (0) must be > 0") for a system of `size` states.
-  void ValidateOrThrow(int size) const;
+  /// Throws common::ValidationError ("cvode.relative_tolerance (0) must be > 0") for a system of `size` states
+  /// and `num_roots` root functions.
+  void ValidateOrThrow(int size, int num_roots = 0) const;
 };
 
 enum class IntegratorStatus {

@@ -14,7 +14,15 @@ DynamicSlave::DynamicSlave(const SlaveParams& params, const DynamicSlaveOptions&
     : plant_(MakePlant(params)),
       integrator_(plant_->MakeOdeSystem(), plant_->MakeCvodeOptions(options)),
       equilibrium_(params.tip_sample, params.cantilever.stiffness),
-      options_(options) {}
+      options_(options) {
+  plant_->SetRestVelocity(options.position_tolerance * plant_->cantilever().angular_frequency());
+}
+
+void DynamicSlave::IncludeInExtrema(double t, std::span<const double> y, SlaveTickExtrema* extrema) const noexcept {
+  const double piezo = plant_->params().piezo.ideal ? plant_->CommandAt(t) : y[SlavePlant::kPiezoPosition];
+  const double gap = y[SlavePlant::kTipPosition];
+  extrema->Include(t, piezo, gap, gap - piezo);
+}
 
 SlaveStatus DynamicSlave::Reset(double piezo_position, bool neck_formed, SlaveOutput* output) noexcept {
   message_[0] = '\0';
@@ -56,6 +64,7 @@ SlaveStatus DynamicSlave::Advance(double piezo_command, double dt, SlaveOutput* 
   const double t_end = time_ + dt;
   plant_->SetCommandRamp(time_, command_, t_end, piezo_command);
   const std::span<double> y(y_.data(), static_cast<std::size_t>(plant_->size()));
+  IncludeInExtrema(time_, y, &output->extrema);
   int events_in_tick = 0;
   double t = time_;
   for (;;) {
@@ -74,6 +83,8 @@ SlaveStatus DynamicSlave::Advance(double piezo_command, double dt, SlaveOutput* 
     int num_events = 0;
     const int changed = plant_->ApplyRoots(roots, t, y, &events, &num_events);
     for (int i = 0; i < num_events; ++i) output->AddEvent(events[static_cast<std::size_t>(i)]);
+    // Every root stop is a state of the trajectory; the g3/g4 roots are the interior minima themselves.
+    IncludeInExtrema(t, y, &output->extrema);
     if (changed > 0) {
       ++num_mode_changes_;
       if (integrator_.Reinitialize(t, y) != IntegratorStatus::kOk) {
@@ -95,6 +106,7 @@ SlaveStatus DynamicSlave::Advance(double piezo_command, double dt, SlaveOutput* 
   time_ = t_end;
   command_ = piezo_command;
   output->state = plant_->MakeState(t_end, y);
+  IncludeInExtrema(t_end, y, &output->extrema);
   return SlaveStatus::kOk;
 }
 

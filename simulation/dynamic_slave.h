@@ -9,11 +9,16 @@
 /// Options (DynamicSlaveOptions, slave_model.h): BDF by default — the contact stiffness (Hertz, ~100 N/m against
 /// k_c ~ 0.1 N/m) makes the problem stiff in contact, and BDF's damping of unresolved ringing lets it take steps
 /// longer than the cantilever period during slow quasi-static motion; Adams is available for free flight.
-/// Absolute tolerances: `position_tolerance` (m) for Z, z_t and x_t, × the mode's ω for the velocities.
+/// Absolute tolerances: `position_tolerance` (m, default 1e-15) for Z, z_t and x_t, × the mode's ω for the
+/// velocities: indentations are ~0.1 nm and the summaries (docs/force-curve.md) are wanted to 1e-4 of them.
 /// Reset uses the quasi-static equilibrium at the initial piezo position, at rest.
+/// SlaveOutput::extrema: the minima of gap and deflection over the tick, taken at the tick's start and end and at
+/// every root stop; the plant's roots g3 (ḋ = 0 in contact) and g4 (δ̇ = 0) stop at the interior minima, so the
+/// extrema do not depend on the tick length (to the integration tolerance).
 
 #include <array>
 #include <memory>
+#include <span>
 #include <string_view>
 
 #include "simulation/cvode_integrator.h"
@@ -42,6 +47,8 @@ class DynamicSlave final : public SlaveModel {
   long num_mode_changes() const noexcept { return num_mode_changes_; }
 
  private:
+  void IncludeInExtrema(double t, std::span<const double> y, SlaveTickExtrema* extrema) const noexcept;
+
   std::unique_ptr<SlavePlant> plant_;  // heap: its address is the OdeSystem context
   CvodeIntegrator integrator_;
   QuasiStaticSlave equilibrium_;

@@ -22,8 +22,10 @@ void ForceCurveParams::ValidateOrThrow() const {
 
 namespace {
 
+// Quasi-static jumps, and the dynamic model's fold of the static branch (a root of the plant, tick-independent).
 bool IsJumpIn(const SlaveEvent& e) {
-  return e.type == SlaveEventType::kJumpToContact || e.type == SlaveEventType::kJump;
+  return e.type == SlaveEventType::kJumpToContact || e.type == SlaveEventType::kJump ||
+         e.type == SlaveEventType::kFoldReached;
 }
 
 }  // namespace
@@ -71,16 +73,21 @@ ForceCurveResult RunForceCurve(SlaveModel& slave, const ForceCurveParams& params
     return result;
   }
   record(output.state);
-  SlaveState previous = output.state;
   double command = params.start;
   long tick_index = 0;
+  double simulated_time = 0.0;
   bool jump_found = false;
   for (;;) {
     const bool approach = segment == ForceCurveSegment::kApproach;
+    const double previous_command = command;
     command = approach ? std::max(params.end, command - step) : std::min(params.retract_end, command + step);
-    status = slave.Advance(command, params.tick, &output);
+    // A move clipped at end/retract_end takes proportionally less time, so the command is the same ramp at
+    // `speed` whatever the tick (dt > 0: the segment turns as soon as the command reaches its end).
+    const double dt = params.tick * std::min(1.0, std::abs(command - previous_command) / step);
+    status = slave.Advance(command, dt, &output);
     if (status != SlaveStatus::kOk) break;
     ++tick_index;
+    simulated_time += dt;
     const SlaveState& s = output.state;
     for (int i = 0; i < output.num_events; ++i) {
       const SlaveEvent& e = output.events[static_cast<std::size_t>(i)];
@@ -104,31 +111,22 @@ ForceCurveResult RunForceCurve(SlaveModel& slave, const ForceCurveParams& params
           neck_event = e;
         }
       }
-      // The quasi-static model reports its jumps as events; the fold test below is for the dynamic model. Reaching
-      // contact is a jump only if the tip outran the piezo (a stiff lever walks into contact at the piezo's pace).
-      const bool fell_into_contact =
-          (previous.gap - s.gap) > 1.5 * std::abs(previous.piezo_position - s.piezo_position);
-      const double before = previous.force_gradient - k;
+      // The quasi-static model reports its jumps as events; the dynamic one its fold (kFoldReached, above).
       const double after = s.force_gradient - k;
-      if (neck_pull_in && (s.in_contact || after >= 0.0)) {
+      if (slave.kind() == SlaveModelKind::kQuasiStatic && neck_pull_in && (s.in_contact || after >= 0.0)) {
         jump_found = true;
         summary.jump_in_piezo_position_m = neck_event.piezo_position;
         summary.jump_in_gap_m = neck_event.gap_before;
         summary.jump_in_force_N = neck_event.force_before;
-      } else if (slave.kind() == SlaveModelKind::kDynamic && !previous.in_contact && before < 0.0 &&
-                 (after >= 0.0 || (s.in_contact && fell_into_contact))) {
-        // The fold of the static branch lies between the two ticks: interpolate on ∂F/∂d − k_c (if the tip is
-        // already in contact at the end of the tick, the previous tick is the best estimate).
-        const double w = (!s.in_contact && after > before) ? -before / (after - before) : 0.0;
-        jump_found = true;
-        summary.jump_in_piezo_position_m = previous.piezo_position + w * (s.piezo_position - previous.piezo_position);
-        summary.jump_in_gap_m = previous.gap + w * (s.gap - previous.gap);
-        summary.jump_in_force_N = previous.tip_sample_force + w * (s.tip_sample_force - previous.tip_sample_force);
       }
     }
     consider_pull_off(s.deflection, s.piezo_position);
     summary.max_indentation_m = std::max(summary.max_indentation_m, tip_sample.CalcIndentation(s.gap));
-    previous = s;
+    if (output.extrema.valid) {  // the dynamic model's minima between the ticks
+      consider_pull_off(output.extrema.min_deflection, output.extrema.min_deflection_piezo_position);
+      summary.max_indentation_m =
+          std::max(summary.max_indentation_m, tip_sample.CalcIndentation(output.extrema.min_gap));
+    }
 
     const bool triggered = approach && params.trigger_force && s.cantilever_force >= *params.trigger_force;
     const bool turn = approach && (triggered || command <= params.end);
@@ -140,7 +138,7 @@ ForceCurveResult RunForceCurve(SlaveModel& slave, const ForceCurveParams& params
   }
   const auto wall_end = std::chrono::steady_clock::now();
   summary.num_ticks = tick_index;
-  summary.simulated_time_s = static_cast<double>(tick_index) * params.tick;
+  summary.simulated_time_s = simulated_time;
   summary.wall_time_s = std::chrono::duration<double>(wall_end - wall_start).count();
   summary.real_time_factor = summary.wall_time_s > 0.0 ? summary.simulated_time_s / summary.wall_time_s : 0.0;
   summary.max_indentation_m = std::max(summary.max_indentation_m, 0.0);

@@ -3,18 +3,22 @@
 /// `trigger_force`), then retract to `retract_end`, at constant `speed`, with either slave model
 /// [models.md §8: zero line, attractive regime, jump-to-contact, contact line, retraction, jump-off-contact].
 ///
-/// The piezo command is a ramp advanced by `tick` per call of SlaveModel::Advance; a sample is recorded every
-/// `output_interval` (rounded to whole ticks), at the turning point and at the end.
-/// Summary:
+/// The piezo command is a ramp advanced by `tick` per call of SlaveModel::Advance (the last move of each segment,
+/// clipped at `end`/`retract_end`, by the proportionally shorter time, so the ramp is the same for every tick); a
+/// sample is recorded every `output_interval` (rounded to whole ticks), at the turning point and at the end.
+/// Summary (events and extrema come from the slave, not from the sample grid, so for the dynamic model they do
+/// not depend on `tick` or `output_interval` beyond the integration tolerance):
 ///   jump-in      quasi-static: the first jump event on approach (Z where the branch vanished, the last stable gap
-///                before the jump and the force there). Dynamic: the first point on approach where the
-///                out-of-contact force gradient reaches k_c (the fold of the static branch, where the tip starts
-///                to fall; linearly interpolated between ticks), or a neck formation that pulls the tip in. Absent
-///                (std::nullopt) when the approach shows no instability (stiff levers).
-///   pull-off     the largest adhesive cantilever force k_c·|δ| (δ < 0) on retraction, over samples and event
-///                states (the contact-lost / jump-off state is exact), and the piezo position where it occurred.
-///   max indentation  max(δ(d), 0) over the ticks: the contact law's indentation (a0 − d for hertz/dmt, d_f + δ_s − d
-///                for jkr/maugis_dugdale, contact/tip_sample_contact.h).
+///                before the jump and the force there). Dynamic: the first kFoldReached event on approach — the
+///                root of ∂F_ts/∂d − k_c out of contact (the fold of the static branch, where the tip starts to
+///                fall), or a neck formation that lifts ∂F_ts/∂d past k_c: actual stage Z, gap and F_ts there (for
+///                a neck: F_ts without the neck). Absent (std::nullopt) when the approach shows no instability
+///                (stiff levers).
+///   pull-off     the largest adhesive cantilever force −k_c·δ (δ < 0) on retraction, over samples, event states
+///                and (dynamic) the deflection minima between ticks (root δ̇ = 0), and the stage Z there.
+///   max indentation  max(δ(d), 0) over the curve, δ(d) the contact law's indentation (a0 − d for hertz/dmt,
+///                d_f + δ_s − d for jkr/maugis_dugdale, contact/tip_sample_contact.h): ticks and (dynamic) the gap
+///                minima between ticks (root ḋ = 0 in contact), so the impact peak after jump-in is included.
 ///   real-time factor simulated time / wall time.
 /// Units SI. Force sign: cantilever force k_c·δ < 0 when the tip is pulled down (adhesion).
 

@@ -38,6 +38,8 @@ std::string_view SlaveEventTypeName(SlaveEventType type) {
       return "neck_formed";
     case SlaveEventType::kNeckRuptured:
       return "neck_ruptured";
+    case SlaveEventType::kFoldReached:
+      return "fold_reached";
   }
   return "unknown";
 }

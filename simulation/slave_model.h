@@ -81,6 +81,10 @@ enum class SlaveEventType {
   kContactLost,     ///< dynamic: the gap crossed the release gap d_r upward (a0 for hertz/dmt)
   kNeckFormed,      ///< the capillary neck formed (gap ≤ formation gap on approach)
   kNeckRuptured,    ///< the capillary neck ruptured (gap ≥ rupture distance)
+  /// dynamic: out of contact, ∂F_ts/∂d − k_c crossed 0 upward (the fold of the static branch, where the tip
+  /// starts to fall), found by a root function; also emitted at a neck formation that lifts ∂F_ts/∂d from below
+  /// to at least k_c. `force_before` is F_ts just before (for a neck: without the neck).
+  kFoldReached,
 };
 std::string_view SlaveEventTypeName(SlaveEventType type);
 
@@ -98,10 +102,39 @@ struct SlaveEvent {
   double force_after = 0.0;     ///< N
 };
 
+/// Extrema of the gap and of the deflection over one tick, including the instants between the tick's ends
+/// (dynamic model: root functions ḋ = 0 in contact and δ̇ = 0 locate the interior minima, plus the tick's start,
+/// end and event states), SI. `valid` is false when the model does not provide them (quasi-static).
+struct SlaveTickExtrema {
+  bool valid = false;
+  double min_gap = 0.0;                       ///< smallest d, m
+  double min_gap_time = 0.0;                  ///< s
+  double min_gap_piezo_position = 0.0;        ///< Z there, m
+  double min_deflection = 0.0;                ///< most negative δ (largest adhesive k_c·|δ|), m
+  double min_deflection_time = 0.0;           ///< s
+  double min_deflection_piezo_position = 0.0; ///< Z there, m
+
+  /// Takes the state (t, Z, d, δ) into the minima (starting them when not valid yet).
+  void Include(double time, double piezo_position, double gap, double deflection) noexcept {
+    if (!valid || gap < min_gap) {
+      min_gap = gap;
+      min_gap_time = time;
+      min_gap_piezo_position = piezo_position;
+    }
+    if (!valid || deflection < min_deflection) {
+      min_deflection = deflection;
+      min_deflection_time = time;
+      min_deflection_piezo_position = piezo_position;
+    }
+    valid = true;
+  }
+};
+
 /// Output of one tick: the state at its end and the events inside it.
 struct SlaveOutput {
   static constexpr int kMaxEvents = 16;
   SlaveState state{};
+  SlaveTickExtrema extrema{};  ///< over the tick, start and end included
   std::array<SlaveEvent, kMaxEvents> events{};
   int num_events = 0;          ///< events stored (≤ kMaxEvents)
   int num_events_dropped = 0;  ///< events beyond kMaxEvents (counted, not stored)
@@ -109,6 +142,7 @@ struct SlaveOutput {
   void ClearEvents() noexcept {
     num_events = 0;
     num_events_dropped = 0;
+    extrema.valid = false;
   }
   void AddEvent(const SlaveEvent& event) noexcept {
     if (num_events < kMaxEvents) {
@@ -145,7 +179,7 @@ class SlaveModel {
 struct DynamicSlaveOptions {
   bool use_adams = false;             ///< BDF (default) or Adams–Moulton
   double relative_tolerance = 1e-7;
-  double position_tolerance = 1e-13;  ///< m, absolute tolerance of Z, z_tip and x; velocities get ×ω of the mode
+  double position_tolerance = 1e-15;  ///< m, absolute tolerance of Z, z_tip and x; velocities get ×ω of the mode
   double max_step = 0.0;              ///< s; 0 = unlimited
   /// BDF order limit. 2 by default: BDF orders > 2 are not stable near the imaginary axis (stack.md N2), where the
   /// lightly damped contact mode sits (~370 kHz for k_c = 0.1 N/m on SiO₂, damping only ω0/2Q); with orders 3–5 the

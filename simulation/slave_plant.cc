@@ -43,6 +43,7 @@ SlavePlant::SlavePlant(const SlaveParams& params)
   if (interaction.viscous_enabled) {
     viscosity_root_r_ = interaction.viscous.sample_viscosity * std::sqrt(interaction.van_der_waals.tip_radius);
   }
+  rest_velocity_ = DynamicSlaveOptions{}.position_tolerance * cantilever_.angular_frequency();
   piezo_omega_ = 2.0 * common::kPi * params_.piezo.natural_frequency;
   piezo_zeta_ = params_.piezo.damping_ratio;
 }
@@ -163,7 +164,7 @@ OdeStatus SlavePlant::CalcJacobian(double /*t*/, std::span<const double> y, std:
   return OdeStatus::kOk;
 }
 
-OdeStatus SlavePlant::CalcRoots(double /*t*/, std::span<const double> y, std::span<double> g) const noexcept {
+OdeStatus SlavePlant::CalcRoots(double t, std::span<const double> y, std::span<double> g) const noexcept {
   // Each surface is shifted by ±ε towards the far side of the current mode, so that right after a switch the new
   // mode's root function is 2ε away from zero (CVODE refuses a root that is exactly zero at and just after a
   // restart, which happens when the tip creeps through a0 at pm/s speeds).
@@ -175,7 +176,15 @@ OdeStatus SlavePlant::CalcRoots(double /*t*/, std::span<const double> y, std::sp
     g[0] = 1.0;
   }
   g[1] = modes_.in_contact ? gap - (release_gap_ + eps) : gap - (formation_gap_ - eps);
+  g[kFoldRoot] = modes_.in_contact ? 1.0 : CalcFoldFunction(gap, y[kTipVelocity]);
+  g[kGapMinimumRoot] = modes_.in_contact ? y[kTipVelocity] - rest_velocity_ : 1.0;
+  const double piezo_velocity = params_.piezo.ideal ? CommandRateAt(t) : y[kPiezoVelocity];
+  g[kDeflectionMinimumRoot] = y[kTipVelocity] - piezo_velocity - rest_velocity_;
   return OdeStatus::kOk;
+}
+
+double SlavePlant::CalcFoldFunction(double gap, double gap_rate) const noexcept {
+  return CalcTipForce(gap, gap_rate).gradient - cantilever_.stiffness();
 }
 
 int SlavePlant::ApplyRoots(std::span<const int> roots, double t, std::span<const double> y,
@@ -197,12 +206,23 @@ int SlavePlant::ApplyRoots(std::span<const int> roots, double t, std::span<const
     modes_ = after;
     e.force_after = CalcTipForce(gap, y[kTipVelocity]).force;
   };
+  // The fold root is out of contact by construction: recorded first, in the mode it was found in.
+  if (roots[kFoldRoot] > 0 && !modes_.in_contact) record(SlaveEventType::kFoldReached, modes_);
   if (has_neck_model_ && roots[0] != 0) {
     const Modes before = modes_;
     if (!modes_.neck.formed && roots[0] < 0) {
       modes_.neck.formed = true;
       ++changed;
       record(SlaveEventType::kNeckFormed, before);
+      if (!modes_.in_contact) {
+        const Modes after = modes_;
+        modes_ = before;
+        const double fold_before = CalcFoldFunction(gap, y[kTipVelocity]);
+        modes_ = after;
+        if (fold_before < 0.0 && CalcFoldFunction(gap, y[kTipVelocity]) >= 0.0) {
+          record(SlaveEventType::kFoldReached, before);
+        }
+      }
     } else if (modes_.neck.formed && roots[0] > 0) {
       modes_.neck.formed = false;
       ++changed;
@@ -250,6 +270,7 @@ CvodeOptions SlavePlant::MakeCvodeOptions(const DynamicSlaveOptions& o) const {
                                  o.position_tolerance * tip_omega};
   options.state_scales = {s.length, s.velocity, s.length, s.velocity};
   options.state_names = {"piezo_position", "piezo_velocity", "tip_position", "tip_velocity"};
+  options.root_directions = {0, 0, 1, 1, 1};
   if (size_ == 6) {
     options.absolute_tolerances.push_back(o.position_tolerance);
     options.absolute_tolerances.push_back(o.position_tolerance * cantilever_.lateral_angular_frequency());

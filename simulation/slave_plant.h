@@ -26,6 +26,16 @@
 ///   g1 = d − (d_f − ε) out of contact (contact made when decreasing), d − (d_r + ε) in contact (lost when
 ///        increasing)
 /// with ε = kSwitchingHysteresis, so that a restart never starts exactly on the new mode's surface.
+/// Three more root functions change no mode; they make the summaries of a curve independent of the tick
+/// (only the crossing direction noted is reported, CVodeSetRootDirection):
+///   g2 = ∂F_ts/∂d − k_c out of contact (1 in contact), increasing: the fold of the static branch, kFoldReached
+///   g3 = ḋ − v_rest in contact (1 out of contact), increasing: a minimum of the gap (maximum indentation)
+///   g4 = δ̇ − v_rest = ḋ − Ż − v_rest, increasing: a minimum of the deflection (maximum adhesive cantilever force)
+/// v_rest (SetRestVelocity, m/s; default DynamicSlaveOptions::position_tolerance × ω0) is the tip-velocity
+/// tolerance: at rest, or in steady free flight (δ̇ ≡ 0), g3/g4 stay at −v_rest instead of wandering through zero
+/// in round-off (CVODE refuses a root function that is zero at and just after a root). The root then lies v_rest
+/// past the true minimum, which misplaces the minimum by v_rest²/(2|ẍ|) = tolerance²/(2·amplitude) for a swing
+/// at ω0: nothing at any physical amplitude.
 /// ApplyRoots switches the modes; the caller then restarts CVODE (CVodeReInit) if a mode changed. A trial state
 /// more than 0.1·a0 on the wrong side of its mode's surface is refused as kRecoverable (CVODE shortens the step),
 /// so a double crossing within one step cannot go unnoticed.
@@ -53,7 +63,14 @@ class SlavePlant {
     kLateralPosition = 4,
     kLateralVelocity = 5,
   };
-  static constexpr int kNumRoots = 2;
+  enum Root : int {
+    kNeckRoot = 0,
+    kContactRoot = 1,
+    kFoldRoot = 2,
+    kGapMinimumRoot = 3,
+    kDeflectionMinimumRoot = 4,
+  };
+  static constexpr int kNumRoots = 5;
   static constexpr int kMaxSize = 6;
   /// ε, m: the switching surfaces carry a hysteresis of ±ε (1e-18 m, far below any physical length here).
   static constexpr double kSwitchingHysteresis = 1e-18;
@@ -79,6 +96,9 @@ class SlavePlant {
   const contact::TipSampleContact& tip_sample() const noexcept { return contact_; }
   const actuators::CantileverDynamics& cantilever() const noexcept { return cantilever_; }
 
+  /// v_rest of g3/g4, m/s (> 0).
+  void SetRestVelocity(double rest_velocity) noexcept { rest_velocity_ = rest_velocity; }
+
   const Modes& modes() const noexcept { return modes_; }
   void SetModes(const Modes& modes) noexcept { modes_ = modes; }
 
@@ -100,8 +120,12 @@ class SlavePlant {
   common::ForceGradient<double> CalcPhysicalForce(bool neck_formed, bool in_contact, double gap,
                                                   double gap_rate) const noexcept;
 
-  /// Applies the crossings reported by CVODE (+1 increasing, −1 decreasing) at (t, y). Writes up to two events to
-  /// `events` (time, piezo, gap, deflection and the force before/after); returns how many modes changed.
+  /// ∂F_ts/∂d − k_c out of contact in the current mode (N/m): ≥ 0 past the fold of the static branch.
+  double CalcFoldFunction(double gap, double gap_rate) const noexcept;
+
+  /// Applies the crossings reported by CVODE (+1 increasing, −1 decreasing) at (t, y). Writes the events to
+  /// `events` (time, piezo, gap, deflection and the force before/after; a neck formation that lifts the fold
+  /// function from < 0 to ≥ 0 adds a kFoldReached); returns how many modes changed.
   int ApplyRoots(std::span<const int> roots, double t, std::span<const double> y,
                  std::array<SlaveEvent, kNumRoots>* events, int* num_events) noexcept;
 
@@ -127,6 +151,7 @@ class SlavePlant {
   double rupture_distance_ = 0.0;
   bool has_neck_model_ = false;
   double viscosity_root_r_ = 0.0;  // η√R when the viscous term is enabled, else 0
+  double rest_velocity_ = 0.0;
   double piezo_omega_ = 0.0;
   double piezo_zeta_ = 0.0;
   double ramp_t0_ = 0.0;

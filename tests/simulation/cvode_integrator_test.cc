@@ -164,6 +164,30 @@ TEST(CvodeIntegratorTest, FindsRootsAndInterpolates) {
   EXPECT_GT(integrator.summary().num_steps, steps);
 }
 
+// With root_directions = {+1} only the upward zero crossing of x0 cos ωt (at 3π/(2ω)) stops the integrator; the
+// downward one at π/(2ω) passes. Root tolerance as in the test above.
+TEST(CvodeIntegratorTest, RootDirectionFiltersCrossings) {
+  Oscillator osc;
+  osc.zeta = 0.0;
+  CvodeOptions options = Options(osc.omega, CvodeMethod::kBdf, 1e-10, 1e-16);
+  options.root_directions = {1};
+  CvodeIntegrator integrator(osc.System(true), options);
+  std::vector<double> y = {1e-9, 0.0};
+  ASSERT_EQ(integrator.Reinitialize(0.0, y), IntegratorStatus::kOk);
+  double t = 0.0;
+  ASSERT_EQ(integrator.Advance(1.0 / 13e3, true, y, &t), IntegratorStatus::kRootFound);
+  const double tolerance =
+      static_cast<double>(integrator.summary().num_steps) * (1e-10 * 1e-9 + 1e-16) / (1e-9 * osc.omega);
+  EXPECT_NEAR(t, 3 * kPi / (2 * osc.omega), tolerance);
+  std::vector<int> roots(1);
+  integrator.RootsFound(roots);
+  EXPECT_EQ(roots[0], 1);
+  options.root_directions = {2};
+  EXPECT_THROW(CvodeIntegrator(osc.System(true), options), common::ValidationError);
+  options.root_directions = {1, 1};
+  EXPECT_THROW(CvodeIntegrator(osc.System(true), options), common::ValidationError);
+}
+
 // A NaN from the right-hand side is reported with the time, the state and CVODE's flag name.
 TEST(CvodeIntegratorTest, NanFromRhsIsReportedNotHidden) {
   Oscillator osc;

@@ -28,4 +28,24 @@ inline SlaveParams Slave(double stiffness, bool capillary, double f0 = 13e3, dou
   return p;
 }
 
+/// A second DMT-M pair away from every default (A, R, a0, E*, lever, Q), capillary off, for the dynamic-summary
+/// tests: A = 9e-20 J, R = 12 nm, a0 = 0.2 nm, E* = 70 GPa; k_c = 0.15 N/m, f0 = 20 kHz, Q = 30; Kelvin–Voigt
+/// contact viscosity η (Pa·s), 0 = elastic contact.
+inline SlaveParams OffDefaultSlave(double contact_viscosity = 0.0) {
+  SlaveParams p;
+  p.tip_sample.interaction.viscous_enabled = contact_viscosity > 0.0;
+  p.tip_sample.interaction.viscous.sample_viscosity = contact_viscosity;
+  p.tip_sample.interaction.van_der_waals.hamaker_constant = 9e-20;
+  p.tip_sample.interaction.SetTipRadius(12e-9);
+  p.tip_sample.interaction.SetContactDistance(0.2e-9);
+  p.tip_sample.interaction.capillary_enabled = false;
+  p.tip_sample.contact.model = contact::ContactModel::kHertz;
+  p.tip_sample.contact.reduced_modulus = 70e9;
+  p.tip_sample.contact.effective_radius = 12e-9;
+  p.cantilever.stiffness = 0.15;
+  p.cantilever.resonance_frequency = 20e3;
+  p.cantilever.quality_factor = 30.0;
+  return p;
+}
+
 }  // namespace nanoteleop::simulation::testing

@@ -110,7 +110,10 @@ TEST_P(FreeCantileverTest, MatchesClosedForm) {
   double max_error = 0.0;
   for (int i = 1; i <= 100; ++i) {
     double t = 0.0;
-    ASSERT_EQ(integrator.Advance(i * 2e-5, false, y, &t), IntegratorStatus::kOk) << integrator.summary().message();
+    IntegratorStatus status = IntegratorStatus::kRootFound;
+    // The plant's deflection-minimum root (g4) stops once per swing; those stops change nothing here.
+    while (status == IntegratorStatus::kRootFound) status = integrator.Advance(i * 2e-5, false, y, &t);
+    ASSERT_EQ(status, IntegratorStatus::kOk) << integrator.summary().message();
     const auto exact = actuators::CalcDampedOscillatorResponse(omega, 1.0 / (2 * q), z + x0, 0.0, u, t);
     max_error = std::max(max_error, std::abs(y[2] - exact.position));
   }
