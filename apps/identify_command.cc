@@ -406,7 +406,9 @@ CLI::App* AddIdentifyCommand(CLI::App& app, IdentifyCommandOptions& options) {
   command->add_option("--half-angle", options.half_angle, "Cone / four-sided pyramid half-angle, e.g. \"20 deg\".");
   command->add_option("--face-angle", options.face_angle, "Three-sided pyramid face angle, e.g. \"35 deg\".");
   command->add_option("--poisson-ratio", options.poisson_ratio, "Sample Poisson ratio ν (default 0.5).");
-  command->add_option("--baseline", options.baseline, "fixed (after baseline removal, default) or free.")
+  command->add_option("--baseline", options.baseline,
+                      "Contact models: fixed (after baseline removal, default) or free; vdw-approach always fits its "
+                      "offset and tilt.")
       ->check(CLI::IsMember({"fixed", "free"}));
   command->add_option("--contact-point", options.contact_point,
                       "Contact-point estimator: baseline-deviation (default), threshold, piecewise-fit, gradient.");

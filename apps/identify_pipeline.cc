@@ -239,6 +239,23 @@ IdentifyOutcome IdentifyForceCurve(identification::AfmCurve curve, const std::st
     fit.loss.kind = options.loss;
     if (options.loss != RobustLoss::kNone) fit.loss.scale = 2.5 * sigma;
     outcome.fit = FitVdwApproach(outcome.x_m, outcome.force_N, fit);
+    if (fit.lever_stiffness > 0.0) {
+      // The model's own range: a point closer than the fold of the static branch, where dF/ds = A·R/(3d³) reaches
+      // k_c, is no equilibrium (the tip was already falling: a dynamic curve's snap-in, or noise on the last point),
+      // and the deflection-noise weighting would give it the largest weight. Such trailing points are dropped and
+      // the fit repeated; a quasi-static curve ends at the fold and loses none.
+      for (int pass = 0; pass < 3; ++pass) {
+        const double fold_gap = std::cbrt(outcome.fit.Value("hamaker_constant") * fit.tip_radius /
+                                          (3.0 * fit.lever_stiffness));
+        const double surface = outcome.fit.Value("surface_offset");
+        std::size_t kept = outcome.x_m.size();
+        while (kept > 0 && outcome.x_m[kept - 1] - surface < fold_gap) --kept;
+        if (kept == outcome.x_m.size() || kept < static_cast<std::size_t>(fit.min_points)) break;
+        outcome.x_m.resize(kept);
+        outcome.force_N.resize(kept);
+        outcome.fit = FitVdwApproach(outcome.x_m, outcome.force_N, fit);
+      }
+    }
     AddForceCurveDiagnostics(pre.baseline.noise_N, {}, &outcome.fit);  // its residuals are weighted already
     outcome.contact_point_m = outcome.fit.Value("surface_offset");
     outcome.contact_point_stderr_m = outcome.fit.StdErr("surface_offset");

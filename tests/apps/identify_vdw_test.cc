@@ -116,6 +116,37 @@ TEST(IdentifyVdwTest, SimulatedCurvesRecoverTheHamakerConstant) {
   }
 }
 
+// The fold of the static branch (fit window by the model's own range): a sample closer than the fold gap
+// d_f = (AR/(3k_c))^{1/3} is no equilibrium (a dynamic curve's last point as the tip starts to fall: measured 2 %
+// below the law at 0.98 d_f with `force-curve --model dynamic`). Such a point, inserted just before the jump-in
+// of a quasi-static curve, must not move A: within 1e-6 relative of the clean curve's fit (both recover A to
+// ≈ 2e-9, numerical floor of the first test). Kept, it carries the largest weight of the fit and moves A by 7 %.
+TEST(IdentifyVdwTest, APointBeyondTheFoldIsNotFitted) {
+  const Lever lever{2.1e-19, 35e-9, 0.08};
+  const std::string path = SimulateForceCurve(lever, "60 nm");
+  const IdentifyOptions options = VdwOptions(lever);
+  identification::AfmCurve curve = identification::ReadAfmCurve(path, options.reader);
+  std::remove(path.c_str());
+  const double clean = IdentifyForceCurve(curve, "clean", options).fit.Value("hamaker_constant");
+  identification::AfmSegment& approach = curve.segments[0];
+  std::size_t jump = 1;
+  for (std::size_t i = 1; i < approach.size(); ++i) {
+    if (approach.force_N[i - 1] - approach.force_N[i] > approach.force_N[jump - 1] - approach.force_N[jump]) jump = i;
+  }
+  const double fold_gap = std::cbrt(lever.hamaker_J * lever.radius_m / (3.0 * lever.stiffness_N_per_m));
+  const double gap = 0.98 * fold_gap;  // the simulation's surface is at tip position 0
+  const double force = 0.98 * -lever.hamaker_J * lever.radius_m / (6.0 * gap * gap);
+  const auto at = static_cast<std::ptrdiff_t>(jump);
+  approach.force_N.insert(approach.force_N.begin() + at, force);
+  approach.deflection_m.insert(approach.deflection_m.begin() + at, force / lever.stiffness_N_per_m);
+  approach.tip_position_m.insert(approach.tip_position_m.begin() + at, gap);
+  approach.height_piezo_m.insert(approach.height_piezo_m.begin() + at, gap - force / lever.stiffness_N_per_m);
+  if (!approach.time_s.empty()) approach.time_s.insert(approach.time_s.begin() + at, approach.time_s[jump]);
+  const IdentifyOutcome o = IdentifyForceCurve(curve, "with a fallen point", options);
+  EXPECT_NEAR(o.fit.Value("hamaker_constant"), clean, 1e-6 * clean);
+  EXPECT_GT(o.x_m.back(), fold_gap) << "the fitted window ends before the fold";
+}
+
 // With seeded deflection noise (3 pm on k = 0.12 N/m: σ_F = 0.36 pN against a 60 pN jump-in) on a 60 nm approach
 // of A = 1.4e-19 J, R = 28 nm: the reported σ must cover the Monte-Carlo spread (monte_carlo_stats.h: coverage
 // within 3σ >= 97 % and mean σ within 20 % of the spread in Release, wider bands for Debug's 20 trials), the mean
