@@ -149,6 +149,7 @@ int RunForceCurveCommand(const ForceCurveOptions& options) {
         {"cantilever_resonance_frequency_Hz", setup.slave.cantilever.resonance_frequency},
         {"num_samples", result.samples.size()},
         {"num_events", result.events.size()},
+        {"num_events_dropped", summary.num_events_dropped},
         {"warnings", warnings},
     };
     if (result.status != simulation::SlaveStatus::kOk) json["error"] = result.message;

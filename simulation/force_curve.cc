@@ -89,6 +89,7 @@ ForceCurveResult RunForceCurve(SlaveModel& slave, const ForceCurveParams& params
     ++tick_index;
     simulated_time += dt;
     const SlaveState& s = output.state;
+    summary.num_events_dropped += output.num_events_dropped;
     for (int i = 0; i < output.num_events; ++i) {
       const SlaveEvent& e = output.events[static_cast<std::size_t>(i)];
       result.events.push_back(e);

@@ -69,6 +69,9 @@ struct ForceCurveSummary {
   double simulated_time_s = 0.0;
   double real_time_factor = 0.0;
   long num_ticks = 0;
+  /// Events the slave found but a tick could not store (more than SlaveOutput::kMaxEvents in one tick, e.g. an
+  /// undamped tip bouncing during a long tick): missing from ForceCurveResult::events.
+  long num_events_dropped = 0;
 };
 
 struct ForceCurveResult {

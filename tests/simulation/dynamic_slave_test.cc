@@ -69,6 +69,18 @@ TEST(DynamicSlaveTest, ContactViscosityStopsTheBouncingAfterJumpIn) {
               made_elastic, bouncing.summary.max_indentation_m * 1e9, made_damped,
               settled.summary.max_indentation_m * 1e9, max_load * 1e9, press_indentation * 1e9);
   EXPECT_GE(made_elastic, 5);
+  // Every event is counted whatever the tick: a 1 ms tick (2 nm of travel) holds ~100 bounces, more than a tick
+  // stores (SlaveOutput::kMaxEvents), and reports the rest as dropped. Same curve, so the same total; ±2 allows a
+  // grazing contact that the two step sequences resolve differently.
+  EXPECT_EQ(bouncing.summary.num_events_dropped, 0);
+  ForceCurveParams long_ticks = curve;
+  long_ticks.tick = long_ticks.output_interval = 1e-3;
+  DynamicSlave elastic_long(testing::OffDefaultSlave(0.0));
+  const ForceCurveResult coarse = RunForceCurve(elastic_long, long_ticks);
+  ASSERT_EQ(coarse.status, SlaveStatus::kOk) << coarse.message;
+  EXPECT_GT(coarse.summary.num_events_dropped, 0);
+  EXPECT_NEAR(static_cast<double>(coarse.events.size()) + static_cast<double>(coarse.summary.num_events_dropped),
+              static_cast<double>(bouncing.events.size()), 2.0);
   EXPECT_GT(bouncing.summary.max_indentation_m, press_indentation);
   EXPECT_EQ(made_damped, 1);
   EXPECT_LE(settled.summary.max_indentation_m, 1.02 * press_indentation);
