@@ -70,7 +70,8 @@ int RunForcesCommand(const ForcesOptions& options) {
 
   if (!options.quiet) std::cerr << DescribeInteraction(setup, *model);
   if (!gaps.empty()) {
-    for (const std::string& warning : CalcInteractionWarnings(setup.params, *std::max_element(gaps.begin(), gaps.end()))) {
+    const double max_gap = *std::max_element(gaps.begin(), gaps.end());
+    for (const std::string& warning : CalcInteractionWarnings(setup.params, max_gap)) {
       std::cerr << "nanoteleop: warning: " << warning << "\n";
     }
   }

@@ -20,6 +20,7 @@
 #include "runner/log_writer.h"
 #include "runner/runner.h"
 #include "runner/sweep.h"
+#include "runner/teleoperation.h"
 
 namespace nanoteleop::runner {
 namespace {
@@ -132,6 +133,27 @@ TEST_F(RunnerTest, WarnsOnceWhenTheProximityElectrostaticLawLeavesItsValidity) {
   EXPECT_THAT(warning, ::testing::HasSubstr("up to a gap of " + common::FormatQuantity(*proximity.max_gap_m, "m")));
   EXPECT_TRUE(run("exact", "sphere_plane_exact", true).second["warnings"].empty());
   EXPECT_TRUE(run("off", "sphere_plane", false).second["warnings"].empty());
+}
+
+// The same warning from the teleoperation loop (runner/session_loop.h tracks the gap of every tick): the reference
+// touch starts the tip a few nm above the sample, beyond R/5 = 3 nm of a 15 nm tip; 0.3 s of it suffice.
+TEST_F(RunnerTest, TeleoperationWarnsFromTheGapsOfItsTicks) {
+  if (!TeleoperationAvailable()) GTEST_SKIP() << "session/ is not part of this build";
+  config::Scenario scenario(config::ScenarioSchema());
+  scenario.LoadYamlFile(std::string(NANOTELEOP_SOURCE_DIR) + "/experiments/teleoperated_touch.yaml");
+  scenario.ApplySet("run.duration=0.3 s");
+  scenario.ApplySet("tip.radius=15 nm");
+  scenario.ApplySet("interaction.electrostatic.enabled=true");
+  scenario.ApplySet("interaction.electrostatic.bias=0.2 V");
+  RunOptions options;
+  options.out_dir = Dir("touch");
+  const RunResult result = RunExperiment(scenario, options);
+  ASSERT_TRUE(result.ok) << result.message;
+  ASSERT_TRUE(result.max_gap_m.has_value());
+  EXPECT_GT(*result.max_gap_m, 3e-9);
+  const nlohmann::json summary = nlohmann::json::parse(ReadFile(fs::path(options.out_dir) / "summary.json"));
+  ASSERT_EQ(summary["warnings"].size(), 1u) << summary.dump();
+  EXPECT_THAT(std::string(summary["warnings"][0]), HasSubstr("beyond R/5 = 3 nm for R = 15 nm"));
 }
 
 // The auto values stay auto (they reproduce the run) and carry what they resolved to as a comment: the default
