@@ -105,7 +105,7 @@ TEST(ContactStiffnessTest, JkrMatchesTheParametricCurve) {
 // (CalcMaugisDugdaleContact, which solves for Ā at a given δ̄ instead of at a given F̄) at the operating point's
 // indentation must give back the load, and its force chord over δ ± h (h = 1e-4·δ_s) the stiffness. The chord's
 // O(h²) truncation is ~1e-8 relative and both solvers converge to ~1e-12: tolerances 1e-9 (load, relative to πWR)
-// and 1e-6 (stiffness). λ = 0.3, 1 and 3 (transition regime), loads tensile, zero and compressive.
+// and 1e-6 (stiffness). λ = 0.20, 0.51 and 1.18 (transition regime), loads tensile, zero and compressive.
 TEST(ContactStiffnessTest, MaugisDugdaleMatchesTheDisplacementSolution) {
   const double e = 10e9, r = 25e-9, w = 0.12;
   for (double z0 : {0.9e-9, 0.35e-9, 0.15e-9}) {

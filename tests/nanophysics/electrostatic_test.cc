@@ -162,7 +162,7 @@ TEST(ElectrostaticTest, ProximityLawExcessOverTheExactSeries) {
 }
 
 // The once-per-run warning: only for the proximity law, only beyond d = R/5, and it names the gap, R/5 and the
-// proximity law's excess there (R = 25 nm, largest gap 40 nm: exact excess computed by the series, 116 %).
+// proximity law's excess there (R = 25 nm, largest gap 40 nm: excess computed by the series, 166 %).
 TEST(ElectrostaticTest, ProximityWarningBeyondAFifthOfTheRadius) {
   ElectrostaticParams p = Params(ElectrostaticGeometry::kSpherePlane);
   p.tip_radius = 25e-9;
