@@ -138,8 +138,12 @@ int RunForceCurveCommand(const ForceCurveOptions& options) {
         {"jump_in_piezo_position_m", OptionalNumber(summary.jump_in_piezo_position_m)},
         {"jump_in_gap_m", OptionalNumber(summary.jump_in_gap_m)},
         {"jump_in_force_N", OptionalNumber(summary.jump_in_force_N)},
-        {"pull_off_force_N", summary.pull_off_force_N},
-        {"pull_off_piezo_position_m", summary.pull_off_piezo_position_m},
+        {"pull_off_force_N", OptionalNumber(summary.pull_off_force_N)},
+        {"pull_off_piezo_position_m", OptionalNumber(summary.pull_off_piezo_position_m)},
+        {"pull_off_status", simulation::PullOffStatusName(summary.pull_off_status)},
+        {"pull_off_branch_end", summary.pull_off_branch_end
+                                    ? nlohmann::json(simulation::PullOffBranchEndName(*summary.pull_off_branch_end))
+                                    : nlohmann::json(nullptr)},
         {"max_indentation_m", summary.max_indentation_m},
         {"trigger_reached", summary.trigger_reached},
         {"wall_time_s", summary.wall_time_s},
@@ -165,8 +169,16 @@ int RunForceCurveCommand(const ForceCurveOptions& options) {
     } else {
       std::cerr << "no jump-in; ";
     }
-    std::cerr << "pull-off " << common::FormatQuantity(summary.pull_off_force_N, "N") << " at piezo "
-              << common::FormatQuantity(summary.pull_off_piezo_position_m, "m") << "; max indentation "
+    if (summary.pull_off_force_N) {
+      std::cerr << "pull-off " << common::FormatQuantity(*summary.pull_off_force_N, "N") << " at piezo "
+                << common::FormatQuantity(*summary.pull_off_piezo_position_m, "m");
+      if (summary.pull_off_branch_end) {
+        std::cerr << " (" << simulation::PullOffBranchEndName(*summary.pull_off_branch_end) << ")";
+      }
+    } else {
+      std::cerr << "no pull-off (" << simulation::PullOffStatusName(summary.pull_off_status) << ")";
+    }
+    std::cerr << "; max indentation "
               << common::FormatQuantity(summary.max_indentation_m, "m") << "; real-time factor "
               << common::FormatQuantity(summary.real_time_factor, "") << "\n";
   }

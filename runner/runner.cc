@@ -159,8 +159,9 @@ RunResult RunForceCurveExperiment(const config::Scenario& scenario, const RunOpt
   if (sequence > 0) run.max_gap_m = max_gap;
   const auto& s = result.summary;
   std::optional<double> jump_piezo, jump_gap, jump_force;
-  double pull_off = sample_pull_off;
-  double pull_off_piezo = 0.0;
+  // An interrupted run reports the largest adhesion its samples saw, without a position.
+  std::optional<double> pull_off = sample_pull_off;
+  std::optional<double> pull_off_piezo;
   if (!run.interrupted) {
     jump_piezo = s.jump_in_piezo_position_m;
     jump_gap = s.jump_in_gap_m;
@@ -174,11 +175,15 @@ RunResult RunForceCurveExperiment(const config::Scenario& scenario, const RunOpt
       {"jump_in_gap_m", jump_gap},
       {"jump_in_force_N", jump_force},
       {"pull_off_force_N", pull_off},
-      {"pull_off_piezo_position_m", run.interrupted ? std::nullopt : std::optional<double>(pull_off_piezo)},
+      {"pull_off_piezo_position_m", pull_off_piezo},
       {"adhesion_energy_J", adhesion_energy},
       {"max_indentation_m", std::max(max_indentation, 0.0)},
   };
   for (const auto& value : run.summary) summary[value.name] = ToJson(value.value);
+  summary["pull_off_status"] = run.interrupted ? "interrupted" : simulation::PullOffStatusName(s.pull_off_status);
+  summary["pull_off_branch_end"] = !run.interrupted && s.pull_off_branch_end
+                                       ? nlohmann::json(simulation::PullOffBranchEndName(*s.pull_off_branch_end))
+                                       : nlohmann::json(nullptr);
   summary["trigger_reached"] = !run.interrupted && s.trigger_reached;
   summary["simulated_time_s"] = simulated;
   summary["model"] = models.setup.kind == simulation::SlaveModelKind::kDynamic ? "dynamic" : "quasi_static";

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <optional>
 
 #include "common/validation.h"
 
@@ -18,6 +19,32 @@ void ForceCurveParams::ValidateOrThrow() const {
   v.Positive("speed", speed, "m/s");
   v.Positive("tick", tick, "s");
   v.Require(output_interval >= tick, "output_interval", output_interval, "s", ">= tick");
+}
+
+std::string_view PullOffStatusName(PullOffStatus status) {
+  switch (status) {
+    case PullOffStatus::kReleased:
+      return "released";
+    case PullOffStatus::kNeverReleased:
+      return "never released within retract_end";
+    case PullOffStatus::kNoContact:
+      return "no contact";
+    case PullOffStatus::kIncomplete:
+      return "incomplete";
+  }
+  return "incomplete";
+}
+
+std::string_view PullOffBranchEndName(PullOffBranchEnd end) {
+  switch (end) {
+    case PullOffBranchEnd::kFold:
+      return "fold";
+    case PullOffBranchEnd::kKink:
+      return "kink";
+    case PullOffBranchEnd::kNoJump:
+      return "no jump";
+  }
+  return "no jump";
 }
 
 namespace {
@@ -59,13 +86,18 @@ ForceCurveResult RunForceCurve(SlaveModel& slave, const ForceCurveParams& params
     result.samples.push_back(sample);
     if (on_sample) on_sample(sample);
   };
+  double pull_off_force = 0.0;
+  double pull_off_piezo = 0.0;
   auto consider_pull_off = [&](double deflection, double piezo) {
     const double adhesive = -k * deflection;
-    if (segment == ForceCurveSegment::kRetract && adhesive > summary.pull_off_force_N) {
-      summary.pull_off_force_N = adhesive;
-      summary.pull_off_piezo_position_m = piezo;
+    if (segment == ForceCurveSegment::kRetract && adhesive > pull_off_force) {
+      pull_off_force = adhesive;
+      pull_off_piezo = piezo;
     }
   };
+  // Contact history for the pull-off status: touched at all, and how the tip last left contact on retraction.
+  bool touched = false;
+  std::optional<PullOffBranchEnd> release;
 
   if (status != SlaveStatus::kOk) {
     result.status = status;
@@ -73,6 +105,8 @@ ForceCurveResult RunForceCurve(SlaveModel& slave, const ForceCurveParams& params
     return result;
   }
   record(output.state);
+  touched = output.state.in_contact;
+  bool in_contact_now = output.state.in_contact;
   double command = params.start;
   long tick_index = 0;
   double simulated_time = 0.0;
@@ -101,7 +135,15 @@ ForceCurveResult RunForceCurve(SlaveModel& slave, const ForceCurveParams& params
       }
       consider_pull_off(e.deflection_before, e.piezo_position);
       consider_pull_off(e.deflection_after, e.piezo_position);
+      if (e.type == SlaveEventType::kJumpToContact || e.type == SlaveEventType::kContactMade) touched = true;
+      if (!approach && e.type == SlaveEventType::kJumpOffContact) {
+        release = e.branch_ended_at_kink ? PullOffBranchEnd::kKink : PullOffBranchEnd::kFold;
+      } else if (!approach && e.type == SlaveEventType::kContactLost) {
+        release = PullOffBranchEnd::kNoJump;
+      }
     }
+    touched = touched || s.in_contact;
+    in_contact_now = s.in_contact;
     if (approach && !jump_found) {
       bool neck_pull_in = false;
       SlaveEvent neck_event;
@@ -143,6 +185,17 @@ ForceCurveResult RunForceCurve(SlaveModel& slave, const ForceCurveParams& params
   summary.wall_time_s = std::chrono::duration<double>(wall_end - wall_start).count();
   summary.real_time_factor = summary.wall_time_s > 0.0 ? summary.simulated_time_s / summary.wall_time_s : 0.0;
   summary.max_indentation_m = std::max(summary.max_indentation_m, 0.0);
+  const bool released = touched && segment == ForceCurveSegment::kRetract && !in_contact_now;
+  if (released) {
+    summary.pull_off_status = PullOffStatus::kReleased;
+    summary.pull_off_force_N = pull_off_force;
+    summary.pull_off_piezo_position_m = pull_off_piezo;
+    if (slave.kind() == SlaveModelKind::kQuasiStatic) summary.pull_off_branch_end = release;
+  } else {
+    summary.pull_off_status = status != SlaveStatus::kOk ? PullOffStatus::kIncomplete
+                              : !touched                   ? PullOffStatus::kNoContact
+                                                           : PullOffStatus::kNeverReleased;
+  }
   result.status = status;
   if (status != SlaveStatus::kOk) result.message = std::string(slave.failure_message());
   return result;

@@ -8,14 +8,25 @@
 /// sample is recorded every `output_interval` (rounded to whole ticks), at the turning point and at the end.
 /// Summary (events and extrema come from the slave, not from the sample grid, so for the dynamic model they do
 /// not depend on `tick` or `output_interval` beyond the integration tolerance):
-///   jump-in      quasi-static: the first jump event on approach (Z where the branch vanished, the last stable gap
-///                before the jump and the force there). Dynamic: the first kFoldReached event on approach — the
+///   jump-in      quasi-static: the first jump event on approach, located at the fold itself (see
+///                quasi_static_slave.h): Z where the branch vanished, the last stable gap and the force there,
+///                independent of the piezo grid. Dynamic: the first kFoldReached event on approach — the
 ///                root of ∂F_ts/∂d − k_c out of contact (the fold of the static branch, where the tip starts to
 ///                fall), or a neck formation that lifts ∂F_ts/∂d past k_c: actual stage Z, gap and F_ts there (for
 ///                a neck: F_ts without the neck). Absent (std::nullopt) when the approach shows no instability
 ///                (stiff levers).
 ///   pull-off     the largest adhesive cantilever force −k_c·δ (δ < 0) on retraction, over samples, event states
 ///                and (dynamic) the deflection minima between ticks (root δ̇ = 0), and the stage Z there.
+///                Quasi-statically the extremes are event states and exact: the end of the contact branch (a smooth
+///                fold, or the kink at d = a0 of a DMT-M contact on a soft lever, where F = −2πRW) or, without a
+///                jump, the crossing of a0. Only reported when the tip was released (pull_off_status); otherwise
+///                std::nullopt.
+///   pull-off status  released: the tip was out of contact at the end of the curve after touching the sample
+///                (both models); never released within retract_end: still in contact at retract_end; no contact:
+///                the tip never touched the sample; incomplete: the slave failed before the tip was released.
+///   pull-off branch end  quasi-static and released only: fold (a smooth fold, ∂F_ts/∂d = k_c), kink (the contact
+///                branch ended at a kink of F_ts, d = a0 for DMT-M: ∂F_ts/∂d steps past k_c there, no fold exists),
+///                no jump (the branch crossed a0 continuously: stiff lever; the pull-off is the force at a0).
 ///   max indentation  max(δ(d), 0) over the curve, δ(d) the contact law's indentation (a0 − d for hertz/dmt,
 ///                d_f + δ_s − d for jkr/maugis_dugdale, contact/tip_sample_contact.h): ticks and (dynamic) the gap
 ///                minima between ticks (root ḋ = 0 in contact), so the impact peak after jump-in is included.
@@ -25,6 +36,7 @@
 #include <functional>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "simulation/slave_model.h"
@@ -57,12 +69,22 @@ struct ForceCurveSample {
   ForceCurveSegment segment = ForceCurveSegment::kApproach;
 };
 
+enum class PullOffStatus { kReleased, kNeverReleased, kNoContact, kIncomplete };
+/// "released", "never released within retract_end", "no contact", "incomplete".
+std::string_view PullOffStatusName(PullOffStatus status);
+
+enum class PullOffBranchEnd { kFold, kKink, kNoJump };
+/// "fold", "kink", "no jump".
+std::string_view PullOffBranchEndName(PullOffBranchEnd end);
+
 struct ForceCurveSummary {
   std::optional<double> jump_in_piezo_position_m;
   std::optional<double> jump_in_gap_m;
   std::optional<double> jump_in_force_N;
-  double pull_off_force_N = 0.0;           ///< magnitude, ≥ 0
-  double pull_off_piezo_position_m = 0.0;
+  std::optional<double> pull_off_force_N;           ///< magnitude, ≥ 0; only when released
+  std::optional<double> pull_off_piezo_position_m;  ///< only when released
+  PullOffStatus pull_off_status = PullOffStatus::kNoContact;
+  std::optional<PullOffBranchEnd> pull_off_branch_end;  ///< quasi-static and released only
   double max_indentation_m = 0.0;
   bool trigger_reached = false;
   double wall_time_s = 0.0;

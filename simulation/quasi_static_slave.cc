@@ -40,6 +40,9 @@ struct QuasiStaticSlave::Solver {
   double z;
   bool neck;
   bool contact;  // the contact-branch state the force law is evaluated in
+  /// Sign of the piezo motion that led here (0: none); the jump direction when the branch is lost exactly at a
+  /// fold, where r = r' = 0 gives no direction.
+  int motion = 0;
   int evaluations = 0;
 
   struct Eval {
@@ -182,11 +185,12 @@ struct QuasiStaticSlave::Solver {
   /// bracket; the root must be stable.
   bool Jump(double from, double* d) {
     const Eval e0 = At(from);
-    const int s0 = Sign(e0.r);
-    if (s0 == 0) {
+    int s0 = Sign(e0.r);
+    if (s0 == 0 && (e0.rp > 0.0 || motion == 0)) {
       *d = from;
       return e0.rp > 0.0;
     }
+    if (s0 == 0) s0 = -motion;  // beyond a fold r takes the sign that drives the tip along the motion
     const double direction = s0 > 0 ? -1.0 : 1.0;
     double a = from;
     double step = 1e-12;
@@ -206,6 +210,116 @@ struct QuasiStaticSlave::Solver {
       }
       travelled += step;
       a = b;
+      step = std::min(2.0 * step, s.options_.max_search_step);
+    }
+    return false;
+  }
+
+  /// An equilibrium candidate on a branch: the gap, F_ts there and the stability r' = k_c − ∂F_ts/∂d; the piezo
+  /// position that holds it is Z(d) = d − F_ts(d)/k_c.
+  struct BranchPoint {
+    double gap = 0.0;
+    double force = 0.0;
+    double stability = 0.0;
+  };
+
+  BranchPoint Point(double d) {
+    ++evaluations;
+    const common::ForceGradient<double> f = s.CalcForce(neck, contact, d);
+    return {d, f.force, s.stiffness_ - f.gradient};
+  }
+
+  double PiezoAt(const BranchPoint& p) const { return p.gap - p.force / s.stiffness_; }
+
+  /// The last stable point of a smooth fold between `lo` (r' > 0) and `hi` (r' ≤ 0) of one smooth piece of F_ts:
+  /// regula falsi (Illinois) on r', bisection when an estimate is not strictly inside. Returns the stable end.
+  BranchPoint LocateFold(BranchPoint lo, BranchPoint hi) {
+    double weight_lo = 1.0, weight_hi = 1.0;
+    int last_side = 0;
+    for (int i = 0; i < 4 * s.options_.max_iterations; ++i) {
+      if (std::abs(hi.gap - lo.gap) <= Tolerance(lo.gap)) break;
+      const double f_lo = weight_lo * lo.stability;
+      const double f_hi = weight_hi * hi.stability;
+      double x = f_lo != f_hi ? (lo.gap * f_hi - hi.gap * f_lo) / (f_hi - f_lo) : 0.5 * (lo.gap + hi.gap);
+      if (!(std::min(lo.gap, hi.gap) < x && x < std::max(lo.gap, hi.gap))) x = 0.5 * (lo.gap + hi.gap);
+      const BranchPoint m = Point(x);
+      if (m.stability > 0.0) {
+        lo = m;
+        weight_lo = 1.0;
+        if (last_side == 1) weight_hi *= 0.5;
+        last_side = 1;
+      } else {
+        hi = m;
+        weight_hi = 1.0;
+        if (last_side == -1) weight_lo *= 0.5;
+        last_side = -1;
+      }
+    }
+    return lo;
+  }
+
+  /// Where the stable branch through `start` (an equilibrium of an earlier piezo position) ends when it is followed
+  /// in `direction` (+1: the piezo and the gap rise; −1: they fall) towards this solver's piezo position z: the
+  /// first point where Z(d) stops moving in `direction` — a smooth fold (r' = 0), or a kink of F_ts where r' on the
+  /// far side is ≤ 0 or F_ts steps against the motion (the tip then sits at the kink while Z crosses the step).
+  /// Marches in d with doubling steps, never across a kink. false when the branch reaches z first (it did not end
+  /// in this step) or the search gives up.
+  bool LocateBranchEnd(double start, int direction, BranchPoint* end, bool* at_kink) {
+    const double sense = direction > 0 ? 1.0 : -1.0;
+    BranchPoint a = Point(start);
+    if (!(a.stability > 0.0)) return false;
+    std::array<double, 3> kinks{};
+    const int num_kinks = Breakpoints(&kinks);
+    // The solver lost the branch at z, so it ends before z up to the resolution of that decision (a fold within
+    // ~1e-18 m of z in Z can be declared lost): a branch reaching 1e-9·|z| past z did not end in this step.
+    const double z_slack = 1e-9 * std::abs(z) + s.options_.gap_tolerance;
+    const auto beyond_z = [&](const BranchPoint& p) { return sense * (PiezoAt(p) - z) > z_slack; };
+    double step = std::max(std::abs(z - PiezoAt(a)), 1e-15);
+    double travelled = 0.0;
+    while (travelled < s.options_.max_search_distance) {
+      const double target = a.gap + sense * step;
+      int crossed = -1;
+      for (int k = 0; k < num_kinks; ++k) {
+        const double b = kinks[static_cast<std::size_t>(k)];
+        const bool crosses = direction > 0 ? (a.gap < b && target >= b) : (a.gap >= b && target < b);
+        if (crosses && (crossed < 0 || std::abs(b - a.gap) < std::abs(kinks[static_cast<std::size_t>(crossed)] - a.gap))) {
+          crossed = k;
+        }
+      }
+      if (crossed >= 0) {
+        const double b = kinks[static_cast<std::size_t>(crossed)];
+        const BranchPoint near = Point(direction > 0 ? Below(b) : b);
+        if (!(near.stability > 0.0)) {
+          *end = LocateFold(a, near);
+          *at_kink = false;
+          return true;
+        }
+        if (beyond_z(near)) return false;
+        const BranchPoint far = Point(direction > 0 ? b : Below(b));
+        if (sense * (PiezoAt(far) - PiezoAt(near)) < 0.0) {  // F_ts steps against the motion
+          *end = near;
+          *at_kink = true;
+          return true;
+        }
+        if (beyond_z(far)) return false;
+        if (!(far.stability > 0.0)) {
+          *end = far;
+          *at_kink = true;
+          return true;
+        }
+        travelled += std::abs(far.gap - a.gap);
+        a = far;
+        continue;
+      }
+      const BranchPoint p = Point(target);
+      if (!(p.stability > 0.0)) {
+        *end = LocateFold(a, p);
+        *at_kink = false;
+        return true;
+      }
+      if (beyond_z(p)) return false;
+      a = p;
+      travelled += step;
       step = std::min(2.0 * step, s.options_.max_search_step);
     }
     return false;
@@ -241,6 +355,7 @@ QuasiStaticSlave::QuasiStaticSlave(const contact::TipSampleContactParams& tip_sa
   contact_gap_ = contact_.contact_gap();
   const nanophysics::CapillaryModel* capillary = contact_.interaction().capillary();
   rupture_distance_ = capillary && capillary->can_form_neck() ? capillary->rupture_distance() : 0.0;
+  formation_gap_ = capillary && capillary->can_form_neck() ? capillary->formation_gap() : 0.0;
 }
 
 namespace {
@@ -265,6 +380,55 @@ SlaveEventType JumpType(bool before_contact, bool after_contact) {
 }
 
 }  // namespace
+
+bool QuasiStaticSlave::LocateJump(const QuasiStaticState& before, double piezo_position, SlaveEvent* event,
+                                  int* evaluations) const noexcept {
+  const int direction = piezo_position > before.piezo_position ? 1 : -1;
+  Solver branch{*this, piezo_position, before.neck.formed, before.in_contact};
+  Solver::BranchPoint end;
+  bool at_kink = false;
+  const bool located = branch.LocateBranchEnd(before.gap, direction, &end, &at_kink);
+  *evaluations += branch.evaluations;
+  if (!located || !Land(end.gap, end.force, direction, before.neck.formed, event, evaluations)) {
+    return false;
+  }
+  event->branch_ended_at_kink = at_kink;
+  return true;
+}
+
+bool QuasiStaticSlave::Land(double gap, double force, int direction, bool neck_formed, SlaveEvent* event,
+                            int* evaluations) const noexcept {
+  const double deflection = force / stiffness_;
+  const double piezo = gap - deflection;
+  Solver landing{*this, piezo, neck_formed, false};  // a jump lands on the out-of-contact law (see Solve)
+  landing.motion = direction;
+  // March from just past the end, where the residual's sign points towards the other branch.
+  const double start = gap * (1.0 + direction * 1e-6);
+  double landed = start;
+  const bool ok = landing.Jump(start, &landed);
+  *evaluations += landing.evaluations;
+  if (!ok) return false;
+  event->piezo_position = piezo;
+  event->gap_before = gap;
+  event->deflection_before = deflection;
+  event->force_before = force;
+  event->gap_after = landed;
+  event->deflection_after = landed - piezo;
+  event->force_after = CalcForce(neck_formed, contact_.UpdateContactBranch(false, landed), landed).force;
+  return true;
+}
+
+SlaveEvent QuasiStaticSlave::CrossingEvent(SlaveEventType type, double gap, double force_before,
+                                           double force_after) const noexcept {
+  SlaveEvent event;
+  event.type = type;
+  event.gap_before = event.gap_after = gap;
+  event.deflection_before = event.deflection_after = force_before / stiffness_;
+  event.piezo_position = gap - event.deflection_before;
+  event.force_before = force_before;
+  event.force_after = force_after;
+  return event;
+}
 
 QuasiStaticStatus QuasiStaticSlave::Initialize(double piezo_position, bool neck_formed,
                                                QuasiStaticState* state) const noexcept {
@@ -303,10 +467,20 @@ QuasiStaticStatus QuasiStaticSlave::Step(double piezo_position, QuasiStaticState
   double d_start = state->gap;
   bool any_jump = false;
   int evaluations = 0;
+  // A threshold the branch of the previous step crossed within this step without a jump (the contact-branch end,
+  // the neck's formation gap or rupture distance): the state there, where a jump the change causes starts.
+  struct Crossing {
+    bool located = false;
+    bool from_contact = false;
+    double gap = 0.0;
+    double force = 0.0;
+  } crossing;
+  const int motion = Sign(piezo_position - before.piezo_position);
   // At most: solve, then a re-solve after each neck change (formation, rupture) and after a contact-branch end
   // that leaves the tip off its equilibrium (the step at d_r).
   for (int pass = 0; pass < 5; ++pass) {
     Solver solver{*this, piezo_position, neck.formed, contact};
+    if (pass == 0) solver.motion = motion;
     double d = d_start;
     bool jumped = false;
     const bool ok = solver.Solve(d_start, &d, &jumped);
@@ -319,17 +493,24 @@ QuasiStaticStatus QuasiStaticSlave::Step(double piezo_position, QuasiStaticState
     const bool contact_after = contact_.UpdateContactBranch(solver.contact, d);
     if (jumped) {
       any_jump = true;
-      const common::ForceGradient<double> f0 = CalcForce(neck.formed, contact, d_start);
-      const common::ForceGradient<double> f1 = CalcForce(neck.formed, contact_after, d);
       SlaveEvent event;
-      event.type = JumpType(contact, contact_after);
-      event.piezo_position = piezo_position;
-      event.gap_before = d_start;
-      event.gap_after = d;
-      event.deflection_before = d_start - piezo_position;
-      event.deflection_after = d - piezo_position;
-      event.force_before = f0.force;
-      event.force_after = f1.force;
+      event.type = JumpType(crossing.located ? crossing.from_contact : contact, contact_after);
+      // The first pass follows the branch of the previous step: the jump happened where that branch ended, inside
+      // the step. Later passes jump where the threshold of the previous pass was crossed (F_ts steps there).
+      const bool located =
+          pass == 0 ? LocateJump(before, piezo_position, &event, &evaluations)
+                    : crossing.located && Land(crossing.gap, crossing.force, motion, neck.formed, &event,
+                                               &evaluations);
+      if (located && pass > 0) event.branch_ended_at_kink = true;
+      if (!located) {
+        event.piezo_position = piezo_position;
+        event.gap_before = d_start;
+        event.deflection_before = d_start - piezo_position;
+        event.force_before = CalcForce(neck.formed, contact, d_start).force;
+        event.gap_after = d;
+        event.deflection_after = d - piezo_position;
+        event.force_after = CalcForce(neck.formed, contact_after, d).force;
+      }
       add_event(event);
     }
     // The branch state changes where the two laws agree (below d_f, beyond d_r), except when the solve ended on
@@ -339,6 +520,17 @@ QuasiStaticStatus QuasiStaticSlave::Step(double piezo_position, QuasiStaticState
       Solver check{*this, piezo_position, neck.formed, contact_after};
       off_equilibrium = !check.IsEquilibrium(d);
       evaluations += check.evaluations;
+    }
+    if (pass == 0 && !jumped && contact_after != solver.contact) {
+      // The contact-side state at the branch threshold: d_r leaving, d_f entering.
+      const bool leaving = solver.contact;
+      const double threshold = leaving ? contact_.release_gap() : contact_.formation_gap();
+      crossing = {true, leaving, threshold,
+                  CalcForce(neck.formed, leaving, leaving ? Below(threshold) : threshold).force};
+      if (!off_equilibrium) {
+        add_event(CrossingEvent(leaving ? SlaveEventType::kContactLost : SlaveEventType::kContactMade, crossing.gap,
+                                crossing.force, CalcForce(neck.formed, !leaving, crossing.gap).force));
+      }
     }
     contact = contact_after;
     if (off_equilibrium) {
@@ -351,14 +543,25 @@ QuasiStaticStatus QuasiStaticSlave::Step(double piezo_position, QuasiStaticState
       if (result) result->num_force_evaluations = evaluations;
       return any_jump ? QuasiStaticStatus::kJumped : QuasiStaticStatus::kOk;
     }
-    SlaveEvent event;
-    event.type = updated.formed ? SlaveEventType::kNeckFormed : SlaveEventType::kNeckRuptured;
-    event.piezo_position = piezo_position;
-    event.gap_before = event.gap_after = d;
-    event.deflection_before = event.deflection_after = d - piezo_position;
-    event.force_before = CalcForce(neck.formed, contact, d).force;
-    event.force_after = CalcForce(updated.formed, contact, d).force;
-    add_event(event);
+    const SlaveEventType type = updated.formed ? SlaveEventType::kNeckFormed : SlaveEventType::kNeckRuptured;
+    const double threshold = updated.formed ? formation_gap_ : rupture_distance_;
+    if (pass == 0 && !jumped &&
+        (updated.formed ? before.gap > threshold && d <= threshold : before.gap < threshold && d >= threshold)) {
+      // On the branch, exactly at the threshold, with the force of the side the tip comes from.
+      crossing = {true, contact, threshold,
+                  CalcForce(neck.formed, contact, updated.formed ? threshold : Below(threshold)).force};
+      add_event(CrossingEvent(type, threshold, crossing.force, CalcForce(updated.formed, contact, threshold).force));
+    } else {
+      crossing.located = false;
+      SlaveEvent event;
+      event.type = type;
+      event.piezo_position = piezo_position;
+      event.gap_before = event.gap_after = d;
+      event.deflection_before = event.deflection_after = d - piezo_position;
+      event.force_before = CalcForce(neck.formed, contact, d).force;
+      event.force_after = CalcForce(updated.formed, contact, d).force;
+      add_event(event);
+    }
     neck = updated;
     d_start = d;
   }

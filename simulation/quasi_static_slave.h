@@ -15,10 +15,22 @@
 ///   - a sign change of r brackets the root, which is then polished by Newton with bisection fallback.
 /// When the branch is lost the tip jumps: the new equilibrium is searched in the direction the piezo demands by
 /// marching (steps doubling from 1 pm up to `max_search_step`) until r changes sign, then bracketing; it must be
-/// stable (r' > 0). The jump is reported with the gap, deflection and force before and after.
+/// stable (r' > 0).
+/// The jump event is exact, not a property of the piezo grid: the branch of the previous step is followed in d
+/// (Z(d) = d − F_ts(d)/k_c, dZ/dd = r'/k_c) to where it ends — a smooth fold r'(d) = 0 (regula falsi on r' to the
+/// gap tolerance, the stable side kept), or a kink of F_ts where r' on the far side is ≤ 0 or F_ts steps against
+/// the motion (a DMT-M contact on a soft lever ends at d = a0: `branch_ended_at_kink`). The event carries that
+/// last stable state (its Z, gap, δ = F_ts/k_c, F_ts) as "before" and the equilibrium the tip lands on at the same
+/// Z as "after"; the state at the end of the step is the equilibrium at the step's Z as before.
+/// A branch that enters or leaves the contact branch without a jump (levers stiffer than the largest attractive
+/// gradient) gives a kContactMade / kContactLost event at the threshold itself (d_f entering, d_r leaving; a0
+/// for hertz/dmt), with the force of the side the tip comes from.
 /// Capillary hysteresis: after an equilibrium is found the neck state is updated with the gap and its change
 /// (forms on approach at the formation gap, ruptures at the rupture distance); a change re-solves the
-/// equilibrium from the current gap (neck formation on a soft lever is itself a jump-to-contact).
+/// equilibrium from the current gap (neck formation on a soft lever is itself a jump-to-contact). When the branch
+/// crossed the threshold within the step, the neck event is the state at the threshold itself (d = g_f or D_rup,
+/// Z = d − F_ts/k_c with the force of the side the tip comes from), and a jump the change causes starts there
+/// (likewise a jump off the step at d_r).
 /// Contact state: the contact-branch state of contact/tip_sample_contact.h, kept in QuasiStaticState::in_contact
 /// like the neck: the law is evaluated in the current state (approaching: contact law below the formation gap
 /// d_f; in contact: contact law below the release gap d_r, through the JKR/Maugis–Dugdale neck), and after each
@@ -97,11 +109,24 @@ class QuasiStaticSlave {
 
  private:
   struct Solver;
+  /// Fills the jump of a step that left the branch of `before`: at the end of that branch (the fold or kink
+  /// inside the step), the landing equilibrium at the same Z. false if the end cannot be located.
+  bool LocateJump(const QuasiStaticState& before, double piezo_position, SlaveEvent* event,
+                  int* evaluations) const noexcept;
+  /// The jump from the last stable state (gap, F_ts = force; Z = gap − force/k_c) to the equilibrium found by
+  /// marching from just past `gap` in `direction` (±1, the piezo motion) at that Z with the given neck state.
+  /// false if none is found.
+  bool Land(double gap, double force, int direction, bool neck_formed, SlaveEvent* event,
+            int* evaluations) const noexcept;
+  /// A threshold crossed on the branch (contact-branch end, neck formation or rupture): the state at `gap` with
+  /// the force of the side the tip comes from (Z = gap − force_before/k_c).
+  SlaveEvent CrossingEvent(SlaveEventType type, double gap, double force_before, double force_after) const noexcept;
   contact::TipSampleContact contact_;
   double stiffness_;
   QuasiStaticOptions options_;
   double contact_gap_;
   double rupture_distance_;  // 0 without a capillary neck model
+  double formation_gap_;     // 0 without a capillary neck model
 };
 
 /// The quasi-static SlaveModel: an ideal piezo (Z = command at the end of each tick) and QuasiStaticSlave.

@@ -77,8 +77,8 @@ enum class SlaveEventType {
   kJumpToContact,   ///< quasi-static: the approach branch vanished, the tip jumped into contact
   kJumpOffContact,  ///< quasi-static: the contact branch vanished, the tip jumped off
   kJump,            ///< quasi-static: another jump between out-of-contact branches (e.g. at neck formation)
-  kContactMade,     ///< dynamic: the gap crossed the formation gap d_f downward (a0 for hertz/dmt)
-  kContactLost,     ///< dynamic: the gap crossed the release gap d_r upward (a0 for hertz/dmt)
+  kContactMade,     ///< the gap crossed the formation gap d_f downward (a0 for hertz/dmt); quasi-static: without a jump
+  kContactLost,     ///< the gap crossed the release gap d_r upward (a0 for hertz/dmt); quasi-static: without a jump
   kNeckFormed,      ///< the capillary neck formed (gap ≤ formation gap on approach)
   kNeckRuptured,    ///< the capillary neck ruptured (gap ≥ rupture distance)
   /// dynamic: out of contact, ∂F_ts/∂d − k_c crossed 0 upward (the fold of the static branch, where the tip
@@ -88,7 +88,8 @@ enum class SlaveEventType {
 };
 std::string_view SlaveEventTypeName(SlaveEventType type);
 
-/// A discontinuity: for quasi-static jumps the equilibrium before and after; for dynamic events the state is
+/// A discontinuity: for quasi-static jumps the last stable state where the branch ended (inside the step, at its
+/// own piezo position) and the equilibrium landed on at that Z; for contact and neck events the state is
 /// continuous (before = after) but the force may jump (neck formation).
 struct SlaveEvent {
   SlaveEventType type = SlaveEventType::kJump;
@@ -100,6 +101,8 @@ struct SlaveEvent {
   double deflection_after = 0.0;
   double force_before = 0.0;    ///< tip–sample force, N
   double force_after = 0.0;     ///< N
+  /// Quasi-static jumps: the branch ended at a kink of F_ts (e.g. d = a0), not at a smooth fold ∂F_ts/∂d = k_c.
+  bool branch_ended_at_kink = false;
 };
 
 /// Extrema of the gap and of the deflection over one tick, including the instants between the tick's ends

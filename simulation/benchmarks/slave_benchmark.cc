@@ -67,7 +67,7 @@ void BM_DynamicReferenceCurve(benchmark::State& state) {
     }
     simulated += r.summary.simulated_time_s;
     wall += r.summary.wall_time_s;
-    pull_off = r.summary.pull_off_force_N;
+    pull_off = r.summary.pull_off_force_N.value_or(0.0);
     steps += slave.integrator_summary().num_steps;
     failures += slave.integrator_summary().num_error_test_failures;
     ticks += r.summary.num_ticks;

@@ -136,7 +136,8 @@ TEST(CliTest, ForceCurveJsonHasTheContractKeys) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   for (const char* key : {"\"jump_in_piezo_position_m\"", "\"jump_in_gap_m\"", "\"jump_in_force_N\"",
                           "\"pull_off_force_N\"", "\"pull_off_piezo_position_m\"", "\"max_indentation_m\"",
-                          "\"wall_time_s\"", "\"simulated_time_s\"", "\"real_time_factor\""}) {
+                          "\"wall_time_s\"", "\"simulated_time_s\"", "\"real_time_factor\"",
+                          "\"pull_off_status\": \"released\"", "\"pull_off_branch_end\": \"kink\""}) {
     EXPECT_THAT(r.out, HasSubstr(key));
   }
   const std::string table = ReadFile(csv);
@@ -187,6 +188,21 @@ TEST(CliTest, ForceCurveWithoutJumpReportsNull) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_THAT(r.out, HasSubstr("\"jump_in_piezo_position_m\": null"));
   EXPECT_THAT(r.out, HasSubstr("\"jump_in_force_N\": null"));
+}
+
+// Issue 11 item 4: a retraction that ends before the pull-off (default pair, 0.2 N/m: released at a0 + 24.97 nN /
+// k_c = 125 nm; here 30 nm on a stiffer 0.5 N/m lever, release at 50 nm) reports no pull-off, in JSON and in text.
+TEST(CliTest, ForceCurveNeverReleasedReportsNullAndSaysWhy) {
+  const std::string set = " --set cantilever.stiffness=\"0.5 N/m\" --set force_curve.retract_end=\"30 nm\" "
+                          "--set force_curve.start=\"5 nm\"";
+  const Result r = RunCli("force-curve -q --json" + set);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("\"pull_off_force_N\": null"));
+  EXPECT_THAT(r.out, HasSubstr("\"pull_off_piezo_position_m\": null"));
+  EXPECT_THAT(r.out, HasSubstr("\"pull_off_status\": \"never released within retract_end\""));
+  const Result text = RunCli("force-curve --json" + set);
+  ASSERT_EQ(text.exit_code, 0) << text.err;
+  EXPECT_THAT(text.err, HasSubstr("no pull-off (never released within retract_end)"));
 }
 
 TEST(CliTest, ForceCurveRefusesInconsistentGeometry) {

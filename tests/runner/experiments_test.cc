@@ -59,30 +59,33 @@ TEST_F(ExperimentsTest, ApproachRetractPullOffWithinTwoPercentOfTheClosedForm) {
 }
 
 // Without the meniscus the jump-to-contact of a sphere–plane van der Waals law is at d = (AR/(3k))^{1/3},
-// Z = 1.5·d (models.md §8); the quasi-static curve reports the last stable point of its 0.05 nm grid.
-TEST_F(ExperimentsTest, ApproachRetractJumpInWithinOneStepWithoutCapillary) {
+// Z = 1.5·d, F = −k·d/2 (models.md §8); the quasi-static summary is the fold itself, not a point of the 0.05 nm
+// grid (it used to be the next grid point's Z with the previous one's gap). Tolerances: the fold gap to the
+// solver's 1e-17 m (+ 1e-13·d), F ∝ d⁻² to twice that relative; Z is stationary at the fold.
+TEST_F(ExperimentsTest, ApproachRetractJumpInAtTheFoldWithoutCapillary) {
   config::Scenario scenario = Experiment("approach_retract");
   scenario.ApplySet("interaction.capillary.enabled=false");
   scenario.ApplySet("force_curve.start=20 nm");
   scenario.ApplySet("force_curve.retract_end=60 nm");  // past the DMT pull-off at ≈ 2πRW/k_c = 40 nm
   const nlohmann::json summary = Run(scenario, "no_capillary");
   const double d = std::cbrt(6.5e-20 * 20e-9 / (3 * 0.2));  // 1.294 nm
-  const double step = 0.05e-9;
-  EXPECT_NEAR(Value(summary, "jump_in_piezo_position_m"), 1.5 * d, step);
-  // Near the fold Z(d) − Z_jtc ≈ (3/(2d))·(d − d_jtc)², so one piezo step above it the gap is at most
-  // sqrt(2d·step/3) above d_jtc.
-  EXPECT_GE(Value(summary, "jump_in_gap_m"), d);
-  EXPECT_LE(Value(summary, "jump_in_gap_m"), d + std::sqrt(2 * d * step / 3));
-  // Pull-off is then DMT alone: 2πRW = 7.96 nN.
+  const double gap_tolerance = 1e-17 + 1e-13 * d;
+  EXPECT_NEAR(Value(summary, "jump_in_piezo_position_m"), 1.5 * d, 1e-12 * d);
+  EXPECT_NEAR(Value(summary, "jump_in_gap_m"), d, gap_tolerance);
+  EXPECT_NEAR(Value(summary, "jump_in_force_N"), -0.2 * d / 2, 2.02 * gap_tolerance / d * 0.2 * d / 2);
+  // Pull-off is then DMT alone, at the kink a0 where the contact branch ends: 2πRW = 7.96 nN to rounding.
   const double W = apps::BuildInteractionSetup(scenario).work_of_adhesion;
-  EXPECT_NEAR(Value(summary, "pull_off_force_N"), 2 * kPi * 20e-9 * W, 0.02 * 2 * kPi * 20e-9 * W);
+  EXPECT_NEAR(Value(summary, "pull_off_force_N"), 2 * kPi * 20e-9 * W, 1e-12 * 2 * kPi * 20e-9 * W);
+  EXPECT_EQ(summary.at("pull_off_status"), "released");
+  EXPECT_EQ(summary.at("pull_off_branch_end"), "kink");
 }
 
 // Humidity (three of the nine points of the note). The scenario's rough tip (sphere R = 20 nm with a 5 nm
 // asperity protruding h = 0.5 nm) holds the meniscus force 2πγ·max(rΣ, R(Σ − h/r_K)) in contact (docs/models.md
-// "Capillary"), so pull-off = 2πRW + that rises with RH: the closed form within 2 % at each point (the tolerance of
-// the approach_retract pull-off: contact compliance and the 0.05 nm grid), and the values the note prints within
-// half a unit of their last digit.
+// "Capillary"), so pull-off = 2πRW + that rises with RH. The quasi-static pull-off is the state where the contact
+// branch ends (the kink at a0), not a grid sample, so it is the closed form to 1e-6 (the gas constant and the
+// molar volume are written here to fewer digits than common/physical_constants.h has: ≤ 1e-10), and the values
+// the note prints within half a unit of their last digit.
 TEST_F(ExperimentsTest, HumiditySweepPullOffRisesWithHumidityAsTheRoughTipClosedForm) {
   config::Scenario scenario = Experiment("humidity_sweep");
   std::vector<SweepAxis> axes = {ParseVary(config::ScenarioSchema(), "environment.relative_humidity=10%:90%:3")};
@@ -100,13 +103,13 @@ TEST_F(ExperimentsTest, HumiditySweepPullOffRisesWithHumidityAsTheRoughTipClosed
   const double sum_cos = 2 * std::cos(20 * kPi / 180);
   const double kelvin_length = gamma * 18e-6 / (8.314462618 * 298.15);  // γV_m/(R_gT) = 0.523 nm
   const double humidity[] = {0.1, 0.5, 0.9};
-  const double note_pull_off_nN[] = {12.22, 18.97, 24.06};  // experiments/humidity_sweep.md
+  const double note_pull_off_nN[] = {12.21, 18.96, 24.05};  // experiments/humidity_sweep.md
   const std::size_t pull_off = column("pull_off_force_N");
   for (std::size_t i = 0; i < 3; ++i) {
     const double r_k = kelvin_length / std::abs(std::log(humidity[i]));
     const double meniscus = 2 * kPi * gamma * std::max(r * sum_cos, R * (sum_cos - h / r_k));
-    const double expected = 2 * kPi * R * W + meniscus;  // 12.21, 18.97, 24.05 nN
-    EXPECT_NEAR(*sweep.rows[i][pull_off], expected, 0.02 * expected) << humidity[i];
+    const double expected = 2 * kPi * R * W + meniscus;  // 12.209, 18.965, 24.051 nN
+    EXPECT_NEAR(*sweep.rows[i][pull_off], expected, 1e-6 * expected) << humidity[i];
     EXPECT_NEAR(*sweep.rows[i][pull_off] / 1e-9, note_pull_off_nN[i], 0.005) << humidity[i];
   }
   EXPECT_LT(*sweep.rows[0][pull_off], *sweep.rows[1][pull_off]);

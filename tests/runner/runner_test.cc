@@ -85,6 +85,8 @@ TEST_F(RunnerTest, WritesLogSummaryAndResolvedScenario) {
     EXPECT_TRUE(summary.contains(key)) << key;
   }
   EXPECT_EQ(summary["interrupted"], false);
+  EXPECT_EQ(summary["pull_off_status"], "released");
+  EXPECT_EQ(summary["pull_off_branch_end"], "kink");
   EXPECT_EQ(summary["scenario_file"], "short.yaml");
   EXPECT_EQ(summary["seed"], 1);
   EXPECT_EQ(summary["log_rows"], result.rows);
@@ -282,6 +284,8 @@ TEST_F(RunnerTest, StopFlagEndsTheRunCleanlyWithAReadableLogAndAnInterruptedSumm
   const nlohmann::json summary = nlohmann::json::parse(ReadFile(fs::path(options.out_dir) / "summary.json"));
   EXPECT_EQ(summary["interrupted"], true);
   EXPECT_EQ(summary["status"], "interrupted");
+  EXPECT_EQ(summary["pull_off_status"], "interrupted");
+  EXPECT_TRUE(summary["pull_off_piezo_position_m"].is_null());
   // The interrupted prefix replays.
   const ReplayReport report = ReplayExperiment(options.out_dir);
   EXPECT_TRUE(report.match) << report.message;

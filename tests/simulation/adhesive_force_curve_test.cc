@@ -100,12 +100,13 @@ void ExpectJumpInNeckAndPullOff(const ForceCurveResult& r, const SlaveParams& pa
     }
   }
   EXPECT_GT(neck_samples, 10) << what;
-  EXPECT_NEAR(r.summary.pull_off_force_N, expected_pull_off, tolerance * expected_pull_off) << what;
+  ASSERT_EQ(r.summary.pull_off_status, PullOffStatus::kReleased) << what;
+  EXPECT_NEAR(*r.summary.pull_off_force_N, expected_pull_off, tolerance * expected_pull_off) << what;
 }
 
 // The issue's bar: the model's own pull-off within 0.5 %. On this 0.2 N/m lever the fold lies 5e-5 relative
-// above the load-controlled minimum (JkrFold(0.2)), and the jump event's state is a 10 pm piezo tick late, which
-// adds ≤ k_c·10 pm = 2e-12 N (4e-4 relative): both inside 0.5 %. The dynamic tip follows the branch quasi-statically at 1 µm/s.
+// above the load-controlled minimum (JkrFold(0.2)); the quasi-static jump event is the branch end itself (the
+// dynamic one a tick state, ≤ k_c·10 pm = 2e-12 N late, 4e-4 relative): both inside 0.5 %. The dynamic tip follows the branch quasi-statically at 1 µm/s.
 constexpr double kSoftStiffness = 0.2;  // N/m
 constexpr double kIssueTolerance = 5e-3;
 
@@ -157,10 +158,13 @@ TEST(AdhesiveForceCurveTest, JkrStiffLeverLeavesAtItsFold) {
   const double formation_gap = std::sqrt(kHamaker / (8 * kPi * kWork));  // van der Waals = −(4/3)πRW there
   const ForceCurveResult r = RunCurve(SlaveModelKind::kQuasiStatic, params, -fold.force);
   ASSERT_EQ(r.status, SlaveStatus::kOk) << r.message;
-  EXPECT_NEAR(r.summary.pull_off_force_N, load_controlled, kIssueTolerance * load_controlled);
+  ASSERT_EQ(r.summary.pull_off_status, PullOffStatus::kReleased);
+  EXPECT_EQ(r.summary.pull_off_branch_end, PullOffBranchEnd::kFold);
+  EXPECT_NEAR(*r.summary.pull_off_force_N, load_controlled, kIssueTolerance * load_controlled);
   const ForceCurveResult dynamic = RunCurve(SlaveModelKind::kDynamic, params, -fold.force);
   ASSERT_EQ(dynamic.status, SlaveStatus::kOk) << dynamic.message;
-  EXPECT_NEAR(dynamic.summary.pull_off_force_N, load_controlled, kIssueTolerance * load_controlled);
+  ASSERT_EQ(dynamic.summary.pull_off_status, PullOffStatus::kReleased);
+  EXPECT_NEAR(*dynamic.summary.pull_off_force_N, load_controlled, kIssueTolerance * load_controlled);
   // The dynamic plant switches modes at the formation gap d_f (force continuous: −(4/3)πRW on both sides) and at
   // the end of the neck d_r (the step onto van der Waals). The root sits the switching hysteresis ε = 1e-18 m beyond
   // the surface, plus CVODE's root location (~100 ulp of t ≈ 1e-16 s, < 1e-19 m at these tip speeds): 2e-18 m. The
@@ -209,6 +213,14 @@ TEST(AdhesiveForceCurveTest, JkrStiffLeverLeavesAtItsFold) {
   EXPECT_GE(z, fold_piezo - 1e-18);  // 1e-18 m: rounding of the fold's own Z
   EXPECT_LT(z, fold_piezo + fine);
   EXPECT_NEAR(last_stable_force, fold.force, kIssueTolerance * std::abs(fold.force));
+  // The jump event is the fold itself, located between the steps (a smooth fold on the contact branch): against
+  // the independent bisection in the contact radius, to the solver's gap tolerance 1e-17 m (+ 1e-13·d) times
+  // ∂F/∂d = k_c there, and Z stationary at the fold (rounding).
+  const SlaveEvent& off = step.events[0];
+  EXPECT_FALSE(off.branch_ended_at_kink);
+  EXPECT_NEAR(off.force_before, fold.force, 2 * stiffness * (1e-17 + 1e-13 * formation_gap) + 1e-12 * std::abs(fold.force));
+  EXPECT_NEAR(off.gap_before, formation_gap - fold.indentation, 2e-17 + 1e-13 * formation_gap);
+  EXPECT_NEAR(off.piezo_position, fold_piezo, 1e-17);
   EXPECT_FALSE(state.in_contact);
   EXPECT_GE(state.gap, slave.tip_sample().release_gap());
 }

@@ -85,7 +85,7 @@ TEST(DynamicSlaveTest, ContactViscosityStopsTheBouncingAfterJumpIn) {
   EXPECT_EQ(made_damped, 1);
   EXPECT_LE(settled.summary.max_indentation_m, 1.02 * press_indentation);
   // The damper acts only through ḋ: the slow retraction still releases at the full 2πRW (2 %, ForceCurveTest).
-  EXPECT_NEAR(settled.summary.pull_off_force_N, kA * kR / (6 * kA0 * kA0), 0.02 * kA * kR / (6 * kA0 * kA0));
+  EXPECT_NEAR(settled.summary.pull_off_force_N.value_or(0.0), kA * kR / (6 * kA0 * kA0), 0.02 * kA * kR / (6 * kA0 * kA0));
 }
 
 // DMT-M potential (closed form, F = −dU/dd): −AR/(6d) out of contact; −AR/(6a0) − (AR/(6a0²))·δ + (8/15)E*√R·δ^{5/2}

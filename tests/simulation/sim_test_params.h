@@ -6,18 +6,23 @@
 
 namespace nanoteleop::simulation::testing {
 
-/// DMT-M (F_vdW saturated at a0 + Hertz): A = 6.5e-20 J, R = 20 nm, E* = 52 GPa, a0 = 0.165 nm.
-inline contact::TipSampleContactParams DmtM(bool capillary) {
+/// DMT-M (F_vdW saturated at a0 + Hertz) with Hamaker constant A (J), tip radius R (m), reduced modulus E* (Pa),
+/// a0 = 0.165 nm.
+inline contact::TipSampleContactParams DmtM(double hamaker, double radius, double reduced_modulus,
+                                            bool capillary = false) {
   contact::TipSampleContactParams p;
-  p.interaction.van_der_waals.hamaker_constant = 6.5e-20;
-  p.interaction.SetTipRadius(20e-9);
+  p.interaction.van_der_waals.hamaker_constant = hamaker;
+  p.interaction.SetTipRadius(radius);
   p.interaction.SetContactDistance(0.165e-9);
   p.interaction.capillary_enabled = capillary;
   p.contact.model = contact::ContactModel::kHertz;  // F_vdW(a0) + Hertz = DMT-M exactly
-  p.contact.reduced_modulus = 52e9;
-  p.contact.effective_radius = 20e-9;
+  p.contact.reduced_modulus = reduced_modulus;
+  p.contact.effective_radius = radius;
   return p;
 }
+
+/// The V2/V3 set: A = 6.5e-20 J, R = 20 nm, E* = 52 GPa.
+inline contact::TipSampleContactParams DmtM(bool capillary) { return DmtM(6.5e-20, 20e-9, 52e9, capillary); }
 
 inline SlaveParams Slave(double stiffness, bool capillary, double f0 = 13e3, double q = 50.0) {
   SlaveParams p;
