@@ -18,6 +18,7 @@ nanoteleop_add_library(identification
 if(NANOTELEOP_BUILD_TESTS AND TARGET nanoteleop_identification)
   add_executable(identification_benchmarks benchmarks/fit_benchmark.cc)
   target_link_libraries(identification_benchmarks PRIVATE nanoteleop::identification benchmark::benchmark)
-  target_compile_definitions(identification_benchmarks PRIVATE NANOTELEOP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  target_compile_definitions(identification_benchmarks PRIVATE
+    NANOTELEOP_AFM_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data/afm")
   nanoteleop_set_warnings(identification_benchmarks)
 endif()

@@ -1,7 +1,7 @@
 // Google Benchmark of the Hertz-paraboloid fit alone and of one real force curve end to end (issue 6 performance
 // bar: read + preprocess + contact point + Hertz fit <= 0.5 ms per curve). Not a ctest; target
-// identification_benchmarks (docs/performance.md). The end-to-end cases read ../shared/data/afm (NANOTELEOP_AFM_DIR
-// overrides it) and are skipped when the files are absent.
+// identification_benchmarks (docs/performance.md). The end-to-end cases read tests/data/afm (NANOTELEOP_AFM_DIR
+// overrides it); a case whose file is absent ends with an error, the others still run.
 #include <benchmark/benchmark.h>
 
 #include <cstdlib>
@@ -59,10 +59,10 @@ BENCHMARK(BM_HertzFit)
 
 std::string AfmFile(const char* name) {
   const char* dir = std::getenv("NANOTELEOP_AFM_DIR");
-  return std::string(dir != nullptr ? dir : NANOTELEOP_SOURCE_DIR "/../shared/data/afm") + "/" + name;
+  return std::string(dir != nullptr ? dir : NANOTELEOP_AFM_DATA_DIR) + "/" + name;
 }
 
-/// The file's path, or "" after marking the benchmark skipped when the file is absent.
+/// The file's path, or "" after ending the benchmark with an error when the file is absent.
 std::string AfmFileOrSkip(benchmark::State& state, const char* name) {
   const std::string path = AfmFile(name);
   if (std::ifstream(path).good()) return path;

@@ -14,7 +14,6 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <filesystem>
 #include <string>
 
 #include "common/random.h"
@@ -168,10 +167,8 @@ TEST(ContactPoint, RefusesBadOptions) {
 }
 
 TEST(ContactPoint, RealJpkFileHasNoContact) {
-  // The modified JPK file of ../shared/data/afm ends out of range before the surface (z-end-out-of-range).
-  const std::string path =
-      std::string(NANOTELEOP_SHARED_DIR) + "/data/afm/fmt-jpk-fd_single-modified_2023.jpk-force";
-  if (!std::filesystem::exists(path)) GTEST_SKIP() << "shared AFM data not available";
+  // The modified JPK file of tests/data/afm ends out of range before the surface (z-end-out-of-range).
+  const std::string path = std::string(NANOTELEOP_AFM_DATA_DIR) + "/fmt-jpk-fd_single-modified_2023.jpk-force";
   ReaderOptions options;
   options.spring_constant_N_per_m = 12.0;
   const PreprocessedCurve curve = Preprocess(ReadAfmCurve(path, options));
@@ -179,8 +176,7 @@ TEST(ContactPoint, RealJpkFileHasNoContact) {
 }
 
 TEST(ContactPoint, RealIbwCurve) {
-  const std::string path = std::string(NANOTELEOP_SHARED_DIR) + "/data/afm/fmt-igor-fd_U3_3_p10004.ibw";
-  if (!std::filesystem::exists(path)) GTEST_SKIP() << "shared AFM data not available";
+  const std::string path = std::string(NANOTELEOP_AFM_DATA_DIR) + "/fmt-igor-fd_U3_3_p10004.ibw";
   const PreprocessedCurve curve = Preprocess(ReadAfmCurve(path));
   const ContactPoint cp = CalcContactPoint(curve);
   // The deflection leaves the baseline between samples 4100 and 4150 (visible in the raw Defl column).

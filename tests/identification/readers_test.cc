@@ -1,4 +1,4 @@
-// Reader checks against the real instrument files of ../shared/data/afm (facts from SOURCES.md, as asserted by the
+// Reader checks against the real instrument files of tests/data/afm (facts from SOURCES.md, as asserted by the
 // afmformats test suite). Tolerances: SOURCES.md gives force[0] values to 16 digits (they are the same IEEE
 // arithmetic chain, raw·multiplier + offset, ·sensitivity, ·k), so 1e-12 relative allows only a few roundings
 // of reordered arithmetic; values printed with 7-8 digits are checked at rtol 1e-7 as SOURCES.md states; values
@@ -8,7 +8,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <filesystem>
 #include <string>
 
 #include "identification/readers.h"
@@ -17,13 +16,8 @@ namespace nanoteleop::identification {
 namespace {
 
 std::string AfmData(const std::string& name) {
-  return std::string(NANOTELEOP_SHARED_DIR) + "/data/afm/" + name;
+  return std::string(NANOTELEOP_AFM_DATA_DIR) + "/" + name;
 }
-
-#define SKIP_IF_NO_DATA(file)                                                                  \
-  if (!std::filesystem::exists(AfmData(file))) {                                               \
-    GTEST_SKIP() << "shared AFM data not available at " << AfmData(file);                      \
-  }
 
 std::string ErrorOf(const std::string& path, const ReaderOptions& options) {
   try {
@@ -40,7 +34,6 @@ constexpr char kAfmWorkshop[] = "fmt-afm-workshop-fd_single_2021-01-15.csv";
 constexpr char kTab[] = "fmt-tab-fd_version_0.13.3.tab";
 
 TEST(JpkReader, RefusesWithoutSpringConstant) {
-  SKIP_IF_NO_DATA(kJpk);
   const std::string message = ErrorOf(AfmData(kJpk), {});
   EXPECT_NE(message.find("spring constant"), std::string::npos) << message;
   EXPECT_EQ(message.rfind(std::string(kJpk) + ": ", 0), 0u) << message;
@@ -49,7 +42,6 @@ TEST(JpkReader, RefusesWithoutSpringConstant) {
 }
 
 TEST(JpkReader, ForceWithUserSpringConstantAndFileSensitivity) {
-  SKIP_IF_NO_DATA(kJpk);
   ReaderOptions options;
   options.spring_constant_N_per_m = 12.0;
   const AfmCurve curve = ReadAfmCurve(AfmData(kJpk), options);
@@ -75,7 +67,6 @@ TEST(JpkReader, ForceWithUserSpringConstantAndFileSensitivity) {
 }
 
 TEST(JpkReader, ForceWithUserSpringConstantAndSensitivity) {
-  SKIP_IF_NO_DATA(kJpk);
   ReaderOptions options;
   options.spring_constant_N_per_m = 10.0;
   options.sensitivity_m_per_V = 0.05;
@@ -98,7 +89,6 @@ TEST(JpkReader, RefusesCorruptArchive) {
 }
 
 TEST(IbwReader, SourcesFacts) {
-  SKIP_IF_NO_DATA(kIbw);
   const AfmCurve curve = ReadAfmCurve(AfmData(kIbw), {});
   const AfmMetadata& meta = curve.metadata;
   EXPECT_EQ(*meta.sensitivity_m_per_V, 2.0364e-07);
@@ -125,7 +115,6 @@ TEST(IbwReader, SourcesFacts) {
 }
 
 TEST(IbwReader, UserSensitivityRescalesDeflection) {
-  SKIP_IF_NO_DATA(kIbw);
   const AfmCurve file = ReadAfmCurve(AfmData(kIbw), {});
   ReaderOptions options;
   options.sensitivity_m_per_V = 2 * 2.0364e-07;
@@ -137,7 +126,6 @@ TEST(IbwReader, UserSensitivityRescalesDeflection) {
 }
 
 TEST(IbwReader, RefusesTruncatedAndCorrupt) {
-  SKIP_IF_NO_DATA(kIbw);
   std::string bytes;
   {
     std::FILE* f = std::fopen(AfmData(kIbw).c_str(), "rb");
@@ -162,7 +150,6 @@ TEST(IbwReader, RefusesTruncatedAndCorrupt) {
 }
 
 TEST(AfmWorkshopReader, RefusesWithoutCalibration) {
-  SKIP_IF_NO_DATA(kAfmWorkshop);
   const std::string no_k = ErrorOf(AfmData(kAfmWorkshop), {});
   EXPECT_NE(no_k.find("spring constant missing"), std::string::npos) << no_k;
   ReaderOptions only_k;
@@ -173,7 +160,6 @@ TEST(AfmWorkshopReader, RefusesWithoutCalibration) {
 }
 
 TEST(AfmWorkshopReader, SourcesFacts) {
-  SKIP_IF_NO_DATA(kAfmWorkshop);
   ReaderOptions options;
   options.spring_constant_N_per_m = 20.0;
   options.sensitivity_m_per_V = 1e-8;
@@ -191,7 +177,6 @@ TEST(AfmWorkshopReader, SourcesFacts) {
 }
 
 TEST(TabReader, SourcesFacts) {
-  SKIP_IF_NO_DATA(kTab);
   const AfmCurve curve = ReadAfmCurve(AfmData(kTab), {});
   EXPECT_EQ(curve.metadata.imaging_mode.value_or(""), "force-distance");
   const std::vector<double> force = ConcatenateChannel(curve, AfmChannel::kForce);
