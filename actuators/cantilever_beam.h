@@ -1,5 +1,5 @@
 #pragma once
-/// Rectangular AFM cantilever as an Euler–Bernoulli clamped–free beam, and its thermal noise [models.md §7].
+/// Rectangular AFM cantilever as an Euler–Bernoulli clamped–free beam, and its thermal noise [docs/models.md §7].
 ///
 /// Geometry: length L, width w, thickness t (m); Young's modulus E (Pa), Poisson ratio ν, density ρ (kg/m³);
 /// tip height above the beam's lower face (m); tip mass M (kg, at the free end, point mass).
@@ -29,7 +29,7 @@ struct CantileverBeamParams {
   double width = 50e-6;        ///< w, m (> 0).
   double thickness = 2e-6;     ///< t, m (> 0).
   double youngs_modulus = 169e9;  ///< E, Pa (> 0). Si ⟨110⟩.
-  double poisson_ratio = 0.3;  ///< ν, in (−1, 0.5]. 0.3 gives G = 65 GPa, the reference scenario (models.md §12).
+  double poisson_ratio = 0.3;  ///< ν, in (−1, 0.5]. 0.3 gives G = 65 GPa, the reference scenario (docs/models.md §12).
   double density = 2330.0;     ///< ρ, kg/m³ (> 0).
   double tip_height = 15e-6;   ///< m (>= 0), apex to the beam's lower face.
   double tip_mass = 0.0;       ///< M, kg (>= 0).

@@ -1,11 +1,11 @@
 #pragma once
 /// Point-mass (single-mode) dynamics of an AFM cantilever: a vertical (flexural) mode and a lateral (torsional)
-/// mode, each a damped harmonic oscillator driven by its base and by the tip force [models.md §8].
+/// mode, each a damped harmonic oscillator driven by its base and by the tip force [docs/models.md §8].
 ///
 /// Equations (per mode, SI):
 ///   m*·z̈ + c·(ż − ε·ż_base) + k·(z − z_base) = F_tip           vertical mode (z = tip position)
 ///   m_l·ẍ + c_l·(ẋ − ε·ẋ_base) + k_l·(x − x_base) = F_lateral    lateral mode (x = tip apex lateral position)
-///   m* = k/ω0²,  c = m*·ω0/Q,  ω0 = 2π·f0    (the effective mass reproduces k and f0; models.md §7)
+///   m* = k/ω0²,  c = m*·ω0/Q,  ω0 = 2π·f0    (the effective mass reproduces k and f0; docs/models.md §7)
 /// ε = 0 (default, `DampingReference::kAbsolute`: air damping acts on the absolute tip velocity, pyDAMPF's
 /// ÿ = −ω0²y − (ω0/Q)ẏ + F/m) or ε = 1 (`kRelativeToBase`: internal damping of the deflection rate; then a base
 /// moving at constant speed leaves no velocity-proportional deflection offset c·v/k).
@@ -15,7 +15,7 @@
 /// of a thin clamped–free strip f_l = (t/(2Lw))·√(G/ρ) (Saint-Venant torsion J = wt³/3, polar inertia of the
 /// cross-section ρ·w³t/12; no tip inertia), e.g. 235 kHz for the 450 × 50 × 2 µm Si lever.
 /// Validity: one mode per direction (f ≪ second flexural mode), small deflections, linear damping.
-/// Reference: pyDAMPF `derivs()`; Garcia & Perez, Surf. Sci. Rep. 47, 197 (2002); models.md §7–§8.
+/// Reference: pyDAMPF `derivs()`; Garcia & Perez, Surf. Sci. Rep. 47, 197 (2002); docs/models.md §7–§8.
 
 #include "actuators/cantilever_beam.h"
 
@@ -26,9 +26,9 @@ enum class DampingReference {
   kRelativeToBase,  ///< c·(ż − ż_base)
 };
 
-/// Plain aggregate, SI. Defaults: the reference contact lever of models.md §12 (0.2 N/m, 13 kHz, Q = 50 in air);
+/// Plain aggregate, SI. Defaults: the reference contact lever of docs/models.md §12 (0.2 N/m, 13 kHz, Q = 50 in air);
 /// the lateral defaults are the 450 × 50 × 2 µm beam's torsional values rounded (k_l ≈ 75 N/m, 235 kHz); Q_l = 100
-/// is an assumption (models.md gives no torsional Q).
+/// is an assumption (docs/models.md §12 gives no torsional Q).
 struct CantileverDynamicsParams {
   double stiffness = 0.2;              ///< k, N/m (> 0)
   double resonance_frequency = 13e3;   ///< f0, Hz (> 0)

@@ -1,6 +1,6 @@
 #pragma once
 /// AFM cantilever as a force sensor: optical-lever (optical beam deflection, OBD) read-out of the normal deflection
-/// and of the torsion (friction) channel, detector noise, ADC quantisation [models.md §7].
+/// and of the torsion (friction) channel, detector noise, ADC quantisation [docs/models.md §7].
 ///
 /// Normal channel:
 ///   end slope of an end-loaded beam     θ = 3δ/(2L)                           rad   (CalcEndSlope)
@@ -24,8 +24,8 @@
 /// Units: SI (m, N, rad, V, N/m); ADC codes are integers.
 /// Validity: quasi-static read-out (the photodiode sees the static slope–deflection relation; no detector
 /// bandwidth, no dynamic mode-shape correction, cf. the 0.817 OBD factor in cantilever_beam.h), small angles,
-/// linear photodiode response inside the ADC range. Reference: models.md §7 (OBD, InvOLS, k·S_def·ΔV);
-/// Meyer & Amer, APL 53, 1045 (1988); default parameters models.md §12 (InvOLS 50 nm/V, 16-bit ADC, k 0.2 N/m).
+/// linear photodiode response inside the ADC range. Reference: docs/models.md §7 (OBD, InvOLS, k·S_def·ΔV);
+/// Meyer & Amer, APL 53, 1045 (1988); default parameters docs/models.md §12 (InvOLS 50 nm/V, 16-bit ADC, k 0.2 N/m).
 ///
 /// Models constant, state outside: the params are validated once; the per-sample read-out is noexcept and does not
 /// allocate; the detector-noise generators live in `CantileverSensorState`, owned by the caller.

@@ -1,5 +1,5 @@
 #pragma once
-/// Creep (drift after a step) of open-loop piezo actuators [models.md §6 "Creep", V13].
+/// Creep (drift after a step) of open-loop piezo actuators [docs/models.md §6 "Creep", V13].
 ///
 /// Logarithmic law [PI (Physik Instrumente) piezo tutorial]:
 ///   ΔL(t) = ΔL(t0)·[1 + γ·log10(t/t0)],   t0 = 0.1 s,   γ ≈ 0.01–0.02 ("1–2 % per time decade")
@@ -29,7 +29,7 @@
 
 namespace nanoteleop::actuators {
 
-/// Defaults: models.md §12, γ = 0.015.
+/// Defaults: docs/models.md §12, γ = 0.015.
 struct LogCreepParams {
   double creep_factor = 0.015;   ///< γ, dimensionless per decade, in [0, 0.1].
   double reference_time = 0.1;   ///< t0, s, > 0.

@@ -1,5 +1,5 @@
 #pragma once
-/// Second-order actuator dynamics per axis [models.md §6 "Dynamics", §12]:
+/// Second-order actuator dynamics per axis [docs/models.md §6 "Dynamics", §12]:
 ///   G(s) = X(s)/U(s) = ω_n²/(s² + 2ζω_n·s + ω_n²),   ẍ = ω_n²·(u − x) − 2ζω_n·ẋ
 ///   u: commanded/quasi-static position (m), x: position (m), v = ẋ (m/s), ω_n = 2π·f_n; unit DC gain.
 /// Exact zero-order-hold discretisation for a fixed step dt: with e = x − u (u held over the step),

@@ -1,6 +1,6 @@
 #pragma once
 /// Static (quasi-static, linear) geometry of piezo actuators: multilayer stacks and tube scanners
-/// [models.md §6; linear constitutive law S = s^E·T + d·E, D = d·T + ε^T·E, IEEE Std 176].
+/// [docs/models.md §6; linear constitutive law S = s^E·T + d·E, D = d·T + ε^T·E, IEEE Std 176].
 ///
 /// Stack (n layers in series mechanically, in parallel electrically, field along the poling axis 3):
 ///   free stroke                 ΔL0 = n·d33·V                                   m
@@ -32,7 +32,7 @@ struct PiezoCeramic {
   double d31;  ///< m/V, < 0 for PZT.
 };
 
-/// The ceramics of models.md §6 (Navy types; manufacturers' typical values).
+/// The ceramics of docs/models.md §6 (Navy types; manufacturers' typical values).
 inline constexpr PiezoCeramic kPzt5H{"PZT-5H", 593e-12, -274e-12};
 inline constexpr PiezoCeramic kPzt5A{"PZT-5A", 374e-12, -171e-12};
 inline constexpr PiezoCeramic kPzt4{"PZT-4", 289e-12, -123e-12};
@@ -62,7 +62,7 @@ double CalcStackStrokeAgainstSpring(const PiezoStackParams& params, double volta
 /// ΔL0 − F/k_p, m: extension from the unloaded 0 V length under a constant compressive force F (N, > 0 pushes).
 double CalcStackExtensionUnderLoad(const PiezoStackParams& params, double voltage, double compressive_force);
 
-/// Tube scanner. Defaults: the models.md §6 example, PZT-5H, L = 25.4 mm (1"), D = 6.35 mm (1/4"),
+/// Tube scanner. Defaults: the docs/models.md §6 example, PZT-5H, L = 25.4 mm (1"), D = 6.35 mm (1/4"),
 /// h = 0.508 mm (0.020").
 struct PiezoTubeParams {
   double length = 25.4e-3;          ///< L, m, > 0.

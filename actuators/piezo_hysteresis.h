@@ -1,6 +1,6 @@
 #pragma once
 /// Rate-independent hysteresis of piezo actuators: Bouc–Wen and Prandtl–Ishlinskii (PI), with the exact
-/// inverse PI operator for feed-forward compensation [models.md §6, V12, V14].
+/// inverse PI operator for feed-forward compensation [docs/models.md §6, V12, V14].
 ///
 /// Bouc–Wen, classical piezo form, n = 1 [Low & Guo, IEEE T-Mech 1995; Rakotondrabe, IEEE T-ASE 8(2) 2011]:
 ///   x = d_p·u − h,       ḣ = A·d_p·u̇ − B·|u̇|·h − Γ·u̇·|h|
@@ -43,7 +43,7 @@ namespace nanoteleop::actuators {
 
 // ----- Bouc–Wen -------------------------------------------------------------------------------------------------
 
-/// Defaults: V14 (models.md §6, §12 "Bouc–Wen 12.5 %").
+/// Defaults: V14 (docs/models.md §6, §12 "Bouc–Wen 12.5 %").
 struct BoucWenParams {
   double piezo_gain = 0.1e-6;  ///< d_p, m/V, > 0.
   double a = 0.3;              ///< A, dimensionless, >= 0.

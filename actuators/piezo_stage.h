@@ -1,6 +1,6 @@
 #pragma once
 /// XYZ piezo nanopositioning stage: per-axis range limits, open-loop or closed-loop operation, fixed-rate
-/// per-tick stepping [models.md §6, §12, V12].
+/// per-tick stepping [docs/models.md §6, §12, V12].
 ///
 /// Per axis (positions in m along the axis, voltages in V; the stage reports piezo extension, the plant maps it
 /// to the sample-frame Z of docs/conventions.md):
@@ -16,10 +16,10 @@
 ///   plant          x_h = d_p·u − h (Bouc–Wen, piezo_hysteresis.h) → x_c = creep chain[x_h] (Kelvin–Voigt chain
 ///                  fitted at construction to the log law of γ, piezo_creep.h; γ = 0: none)
 ///                  → x = G[x_c], G(s) = ω_n²/(s² + 2ζω_n s + ω_n²) (exact ZOH, piezo_dynamics.h)
-///   ideal closed loop  x = G[p_c]: the §12 reference model "closed-loop stage = 2nd order", no hysteresis/creep.
+///   ideal closed loop  x = G[p_c]: the §12 reference stage (closed loop as a second-order system), no hysteresis/creep.
 /// Order within a tick (dt fixed at construction): the controller reads the sensor at the start of the tick,
 /// the voltage is held over [t, t + dt] (ZOH), and the outputs are the plant at t + dt.
-/// Defaults (models.md §12): XY 0–100 µm, Z 0–10 µm; −20…120 V (usual low-voltage amplifier range, headroom for
+/// Defaults (docs/models.md §12): XY 0–100 µm, Z 0–10 µm; −20…120 V (usual low-voltage amplifier range, headroom for
 /// the closed loop); d_p = range/100 V, so a 0–100 V cycle gives the V14 Bouc–Wen loop (12.5 %); creep γ = 0.015;
 /// XY dynamics 500 Hz, ζ = 0.7, Z 2 kHz, ζ = 0.7. With the explicit closed loop the overall bandwidth is set by
 /// the PI gains (default crossover ≈ 100 Hz XY, 400 Hz Z), below the mechanical mode.
@@ -42,7 +42,7 @@ namespace nanoteleop::actuators {
 enum class PiezoAxisMode : std::uint8_t {
   kOpenLoop,          ///< Voltage from the feed-forward only; hysteresis and creep show.
   kClosedLoop,        ///< Sensor + discrete PI around the open-loop plant.
-  kIdealClosedLoop,   ///< x = G[p_c] only (models.md §12 reference stage).
+  kIdealClosedLoop,   ///< x = G[p_c] only (docs/models.md §12 reference stage).
 };
 
 /// Bits of StageOutput::flags (per axis).

@@ -1,12 +1,12 @@
 #pragma once
-/// Thermal (Brownian) noise of the cantilever's first mode as a damped harmonic oscillator [models.md §7, §8].
+/// Thermal (Brownian) noise of the cantilever's first mode as a damped harmonic oscillator [docs/models.md §7, §8].
 ///
-/// Model (point-mass cantilever, models.md §8):   m·ẍ + (m·ω0/Q)·ẋ + k·x = F_th(t) + F(t)
+/// Model (point-mass cantilever, docs/models.md §8):   m·ẍ + (m·ω0/Q)·ẋ + k·x = F_th(t) + F(t)
 ///   m = k/ω0² (effective mass), ω0 = 2π·f0, F_th white with one-sided PSD (fluctuation–dissipation)
 ///       S_F = 4·k_B·T·(m·ω0/Q) = 4·k_B·T·k/(ω0·Q)           N²/Hz
 ///   displacement PSD (one-sided, continuous time)
 ///       S_x(f) = S_F / (k²·[(1 − (f/f0)²)² + (f/(f0·Q))²])    m²/Hz,   ∫0^∞ S_x df = k_B·T/k (equipartition)
-///   low-frequency force noise density √S_F = √(4k_BT·k/(ω0·Q)) (models.md §7: 20 fN/√Hz for k = 0.1 N/m,
+///   low-frequency force noise density √S_F = √(4k_BT·k/(ω0·Q)) (docs/models.md §7: 20 fN/√Hz for k = 0.1 N/m,
 ///   f0 = 13 kHz, Q = 50; computed by cantilever_beam.h's CalcThermalForceNoiseDensity).
 ///
 /// Two ways to put it in a simulation:
@@ -27,7 +27,7 @@
 /// Validity: first flexural mode only (the all-modes ⟨δ²⟩ differs by χ = 0.971, cantilever_beam.h); linear
 /// oscillator; Q > 0 (under-, critically and over-damped all handled); white thermal force (no colored
 /// hydrodynamic damping). Reference: Hutter & Bechhoefer, RSI 64, 1868 (1993); Gillespie, Phys. Rev. E 54, 2084
-/// (1996) (exact OU updates); models.md §7.
+/// (1996) (exact OU updates); docs/models.md §7.
 ///
 /// Models constant, state outside: the params and discretisations are immutable after construction; the caller
 /// owns `ThermalOscillatorState` and the `common::RandomGenerator` (a substream, e.g. `Split(StreamId("thermal"))`).
@@ -40,7 +40,7 @@
 namespace nanoteleop::actuators {
 
 struct ThermalNoiseParams {
-  double spring_constant = 0.2;         ///< k, N/m (> 0). Contact lever of models.md §12.
+  double spring_constant = 0.2;         ///< k, N/m (> 0). Contact lever of docs/models.md §12.
   double resonance_frequency = 13e3;    ///< f0, Hz (> 0).
   double quality_factor = 50.0;         ///< Q (> 0), dimensionless; 50 in air, ~2 in liquid.
   double temperature = common::kRoomTemperature;  ///< T, K (> 0).

@@ -108,7 +108,7 @@ std::vector<KeySpec> MakeSchema() {
            "Sample Poisson ratio; auto = from sample.material."),
       Auto("sample.radius", d::kLength, ValueRule::kPositive,
            "Radius of a spherical sample (a particle); auto = a flat sample. Required by model = sphere_sphere."),
-      // --- particle pushing (experiment.kind = particle_pushing; contact/particle_pushing.h, models.md §4) ---
+      // --- particle pushing (experiment.kind = particle_pushing; contact/particle_pushing.h, docs/models.md §4) ---
       Quantity("particle.radius", d::kLength, ValueRule::kPositive, "14 nm", "Radius R_p of the pushed particle."),
       Text("particle.material", "gold",
            "Particle material from the material table (Hamaker constant, modulus, density, water contact angle)."),
@@ -149,7 +149,7 @@ std::vector<KeySpec> MakeSchema() {
       Quantity("cantilever.quality_factor", d::kDimensionless, ValueRule::kPositive, "50",
                "Quality factor Q of the first mode (≈ 50 in air, 1–5 in liquid, ≥ 1000 in vacuum)."),
       Auto("cantilever.length", d::kLength, ValueRule::kPositive,
-           "Beam length L; with width and thickness it gives k_c and f0 (models.md §7); auto = not given."),
+           "Beam length L; with width and thickness it gives k_c and f0 (docs/models.md §7); auto = not given."),
       Auto("cantilever.width", d::kLength, ValueRule::kPositive, "Beam width w (with cantilever.length)."),
       Auto("cantilever.thickness", d::kLength, ValueRule::kPositive, "Beam thickness t (with cantilever.length)."),
       Text("cantilever.material", "silicon", "Beam material (Young's modulus, density) for the geometry form."),
@@ -256,7 +256,7 @@ std::vector<KeySpec> MakeSchema() {
       Quantity("master.encoder_resolution", d::kLength, ValueRule::kPositive, "0.055 mm",
                "Position resolution of the device's encoders (Phantom Omni class)."),
       Choice("master.control_mode", {"open_loop_impedance", "closed_loop_impedance", "closed_loop_admittance"},
-             "How the device renders force (models.md §10.1); sets its Z-width."),
+             "How the device renders force (docs/models.md §10.1); sets its Z-width."),
       Quantity("master.force_gain", d::kDimensionless, ValueRule::kNonNegative, "2",
                "Force-feedback gain K_F of closed-loop impedance control (handle force sensor)."),
       // --- operator ---
@@ -271,7 +271,7 @@ std::vector<KeySpec> MakeSchema() {
       Quantity("scaling.force", d::kDimensionless, ValueRule::kPositive, "1e8",
                "Force scale α_f: master newtons per tip newton (1e8: 1 nN at the tip is 0.1 N at the hand)."),
       Choice("controller.architecture", {"force_reflecting", "position_position", "four_channel", "virtual_coupling"},
-             "Scaled bilateral controller (models.md §9.3)."),
+             "Scaled bilateral controller (docs/models.md §9.3)."),
       Quantity("controller.virtual_damping", d::kDamping, ValueRule::kNonNegative, "0.2 N*s/m",
                "Virtual damping b_v added on the master by the force-reflecting servo."),
       Quantity("controller.force_filter_cutoff", d::kFrequency, ValueRule::kPositive, "200 Hz",

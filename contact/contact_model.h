@@ -45,7 +45,8 @@ std::string_view ContactModelName(ContactModel model);
 std::optional<ContactModel> ParseContactModel(std::string_view name);
 
 /// Effective parameters of one contact. Build from materials and radii with MakeContactParams.
-/// Defaults: Si tip (169 GPa, 0.22) of R = 20 nm on fused SiO₂ (72 GPa, 0.17), W = 0.0633 J/m² (V3), DMT.
+/// Defaults: Si tip (169 GPa, 0.22) of R = 20 nm on fused SiO₂ (72 GPa, 0.17), DMT, W = 0.0633 J/m²
+/// (docs/models.md V3).
 struct ContactParams {
   ContactModel model = ContactModel::kDmt;
   double reduced_modulus = 52.3e9;          ///< E*, Pa (> 0).

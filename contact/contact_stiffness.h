@@ -1,6 +1,6 @@
 #pragma once
 /// The normal contact stiffness of every selectable contact law at an operating load [Johnson, Contact Mechanics
-/// §4.2, §5.5; Maugis, JCIS 150, 243 (1992); models.md §3, §9.2, V7].
+/// §4.2, §5.5; Maugis, JCIS 150, 243 (1992); docs/models.md §3, §9.2, V7].
 ///
 /// Operating point: the contact carries the external (cantilever) load F (N, > 0 compressive) on the branch that is
 /// stable under load control, and k_n = dF/dδ (N/m) is the slope of the model's own load–indentation curve there —

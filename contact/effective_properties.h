@@ -1,7 +1,7 @@
 #pragma once
 /// Effective (composite) elastic and geometric quantities of a contact between two bodies.
 ///
-/// Equations [models.md §3; K. L. Johnson, Contact Mechanics (CUP 1985) §4.2 and §7.1]:
+/// Equations [docs/models.md §3; K. L. Johnson, Contact Mechanics (CUP 1985) §4.2 and §7.1]:
 ///   1/E* = (1 − ν1²)/E1 + (1 − ν2²)/E2      reduced (contact) modulus E*, Pa
 ///   G    = E/(2(1 + ν))                     shear modulus of one body, Pa
 ///   1/G* = (2 − ν1)/G1 + (2 − ν2)/G2        effective shear modulus of tangential (lateral) stiffness, Pa

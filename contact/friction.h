@@ -1,5 +1,5 @@
 #pragma once
-/// Nanoscale friction laws [models.md §4].
+/// Nanoscale friction laws [docs/models.md §4].
 ///
 /// Bowden–Tabor, single asperity [Bowden & Tabor 1950; Carpick & Salmeron, Chem. Rev. 97, 1163 (1997)]:
 ///   F_f = τ·A_c = τ·π·a²           τ interfacial shear strength (Pa), a contact radius (m) from Hertz/DMT/JKR/MD.
@@ -18,13 +18,13 @@
 namespace nanoteleop::contact {
 
 struct BowdenTaborParams {
-  double shear_strength = 100e6;  ///< τ, Pa (> 0). Default 100 MPa (ambient air, models.md §12).
+  double shear_strength = 100e6;  ///< τ, Pa (> 0). Default 100 MPa (ambient air, docs/models.md §12).
   /// Messages read "bowden_tabor.shear_strength (-100 MPa) must be > 0".
   void ValidateOrThrow() const;
 };
 
 struct AmontonsDerjaguinParams {
-  double friction_coefficient = 0.3;  ///< μ, dimensionless (>= 0). Default 0.3 (models.md §12).
+  double friction_coefficient = 0.3;  ///< μ, dimensionless (>= 0). Default 0.3 (docs/models.md §12).
   /// Messages read "amontons_derjaguin.friction_coefficient (-0.3) must be >= 0".
   void ValidateOrThrow() const;
 };

@@ -1,7 +1,7 @@
 #pragma once
 /// Hertz and DMT sphere-on-flat (or sphere–sphere via the effective radius) contact laws.
 ///
-/// Hertz [H. Hertz 1882; Johnson, Contact Mechanics §4.2; models.md §3]:
+/// Hertz [H. Hertz 1882; Johnson, Contact Mechanics §4.2; docs/models.md §3]:
 ///   a³ = 3FR/(4E*),  δ = a²/R,  F(δ) = (4/3)E*·√R·δ^{3/2},  k_n = dF/dδ = 2aE*,  p0 = 3F/(2πa²).
 /// DMT [Derjaguin, Muller & Toporov, JCIS 53, 314 (1975); Maugis' reading]: the Hertz profile plus a constant
 /// adhesive load acting outside the contact:
@@ -11,7 +11,7 @@
 /// δ indentation (m, > 0 compresses), a contact radius (m), F load (N, > 0 repulsive), k_n (N/m).
 /// Sign: F > 0 pushes the bodies apart; the DMT adhesion −2πRW is attractive.
 /// Branch: contact exists for δ >= 0; for δ < 0 these functions return `in_contact = false` and zeros (the DMT
-/// attraction outside contact belongs to the van der Waals law of a DMT-M composite, models.md §2.4).
+/// attraction outside contact belongs to the van der Waals law of a DMT-M composite, docs/models.md §2.4).
 /// Validity: a ≪ R, linear elastic; DMT for a Maugis parameter λ < 0.1 (stiff, weakly adhering contacts).
 /// Templates: T = double or ceres::Jet (every argument may carry derivatives).
 

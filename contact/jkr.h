@@ -1,6 +1,6 @@
 #pragma once
 /// JKR adhesive elastic contact of spheres [Johnson, Kendall & Roberts, Proc. R. Soc. A 324, 301 (1971);
-/// Johnson, Contact Mechanics §5.5; models.md §3].
+/// Johnson, Contact Mechanics §5.5; docs/models.md §3].
 ///
 /// Parametric in the contact radius a (m):
 ///   δ(a) = a²/R − √(2πWa/E*)                    indentation, m
@@ -8,7 +8,7 @@
 ///   a³(F) = (R/K)[F + 3πWR + √(6πWRF + (3πWR)²)]  stable (large-a) root under load control
 ///   zero-load radius a0 = (6πWR²/K)^{1/3}
 ///   pull-off, load control:         F_c = −(3/2)πWR at a_c = a0/4^{1/3}
-///   pull-off, displacement control: F = −(5/6)πWR at a_d = a0/36^{1/3}, δ_d = −3a_d²/R  [models.md: moderate]
+///   pull-off, displacement control: F = −(5/6)πWR at a_d = a0/36^{1/3}, δ_d = −3a_d²/R  [docs/models.md §3: moderate]
 /// K = (4/3)E*; E* (Pa), R (m), W (J/m²).
 /// Stiffness: dF/dδ = (dF/da)/(dδ/da) with dF/da = 4E*a²/R − (3/2)√(8πWE*a), dδ/da = 2a/R − (1/2)√(2πW/(E*a)).
 ///

@@ -3,7 +3,7 @@
 /// (COS) approximations.
 ///
 /// Transition parameters [Tabor, JCIS 58, 2 (1977); Maugis, JCIS 150, 243 (1992); Johnson & Greenwood,
-/// JCIS 192, 326 (1997); models.md §3]:
+/// JCIS 192, 326 (1997); docs/models.md §3]:
 ///   Tabor  μ = (R·W²/(E*²·z0³))^{1/3}
 ///   Maugis λ = 2σ0·(R/(πWK²))^{1/3},  K = (4/3)E*.
 ///   The Dugdale stress σ0 is matched to the maximum stress of the Lennard-Jones surface law,
@@ -28,14 +28,14 @@
 /// Numerics: double only. Each call solves from scratch (no cached state): ~100 evaluations of atan/sqrt.
 /// Validity of the implementation: 1e-3 <= λ <= 1e3 (outside, use DMT or JKR; ContactParams enforces it).
 ///
-/// COS approximations [Carpick, Ogletree & Salmeron, JCIS 211, 395 (1999); models.md §3]:
+/// COS approximations [Carpick, Ogletree & Salmeron, JCIS 211, 395 (1999); docs/models.md §3]:
 ///   α from λ = −0.924·ln(1 − 1.02α)  (α = 0 DMT, α → 0.98 JKR)
 ///   pull-off coefficient χ(λ) = −F_c/(πWR) = 7/4 − (1/4)(4.04λ^{1/4} − 1)/(4.04λ^{1/4} + 1)  (2 at λ = 0, 1.5 at ∞)
 ///   a(F) = a0·[(α + √(1 − F/F_c))/(1 + α)]^{2/3}, a0 = zero-load radius, F_c < 0 the pull-off force.
 /// Finding of the tests (maugis_dugdale_test.cc): the χ(λ) formula as printed here agrees with the minimum of
 /// the full Maugis F̄ only near λ ≈ 1 (0.1 % at λ = 1); it is 15 % low at λ = 0.1 (1.653 vs 1.951) and 4 % high at
 /// λ = 3 (1.579 vs 1.517). Its λ^{1/4} approach to both limits is far slower than Maugis'. Predictive code here
-/// therefore takes F_c and a0 from the full solution; the χ(λ) formula is kept for comparison with models.md.
+/// therefore takes F_c and a0 from the full solution; the χ(λ) formula is kept for comparison (docs/models.md §3).
 
 #include <optional>
 #include <string_view>

@@ -4,7 +4,7 @@
 ///
 /// Reference: Sitti & Hashimoto, "Controlled pushing of nanoparticles: modeling and experiments", IEEE/ASME T-Mech
 /// 5(2):199–211 (2000) [L: scope and the three modes]; the mode conditions below are the reconstruction of
-/// models.md §4 [R], written out as a rigid-body balance in the vertical plane of the push.
+/// docs/models.md §4 [R], written out as a rigid-body balance in the vertical plane of the push.
 ///
 /// Geometry (vertical plane through the push direction x, z up from the substrate). Particle radius R_p, centre at
 /// height R_p; spherical tip apex radius R_t, apex at height h above the substrate, touching the particle's side.
@@ -21,13 +21,13 @@
 ///   JKR:  a³ = (R/K)[L + 3πWR + √(6πWRL + (3πWR)²)],  pull-off F_adh = (3/2)πWR      (contact/jkr.h)
 ///   DMT:  a³ = (R/K)(L + 2πWR),                       pull-off F_adh = 2πWR          (contact/hertz.h)
 ///   K = (4/3)E*, R the pair's effective radius (R_p on the substrate, R_tR_p/(R_t + R_p) tip on particle).
-///   The meniscus of each pair, F_cap = 2πRγ(cosθ1 + cosθ2) (R ≫ r_K limit, models.md §2.2), is an added load.
-/// Critical pushes (Bowden–Tabor shear τ·π·a² per interface, models.md §4):
+///   The meniscus of each pair, F_cap = 2πRγ(cosθ1 + cosθ2) (R ≫ r_K limit, docs/models.md §2.2), is an added load.
+/// Critical pushes (Bowden–Tabor shear τ·π·a² per interface, docs/models.md §4):
 ///   sliding  F_slide = τ_ps·π·a_ps²                                   a_ps = a(L_ps)
 ///   rolling  moment about the front edge of the particle–substrate contact (x = a_ps):
 ///            F·z_P = (a_ps + R_p·cos θ)·V + a_ps·(F_adh,ps + F_cap,ps + m·g)
 ///            F_roll = [(a_ps + R_p·cos θ)·V + a_ps·(F_adh,ps + F_cap,ps + m·g)]/z_P
-///            (models.md's rough form F·R_p = (F_N + F_adh)·a_ps is the case θ = 0, V = 0)
+///            (the rough form F·R_p = (F_N + F_adh)·a_ps of docs/models.md §4 is the case θ = 0, V = 0)
 ///   sticking (the tip slips up over the particle, the particle stays): the smallest F > 0 with
 ///            F·sin θ − V·cos θ = τ_tp·π·a_tp(N_tp + F_cap,tp)²
 ///            (a unique root: the left side is linear in F, the right grows like F^{2/3}); +∞ when sin θ ≤ 0.
@@ -82,11 +82,11 @@ std::string_view ToString(PushingMode mode);
 
 /// One contact interface (tip–particle or particle–substrate), SI.
 struct PushingInterface {
-  double reduced_modulus = 62.6e9;   ///< E*, Pa (> 0). Default Au on Si (models.md §3 table).
+  double reduced_modulus = 62.6e9;   ///< E*, Pa (> 0). Default Au on Si (docs/models.md §3 table).
   double effective_radius = 14e-9;   ///< R, m (> 0).
   double work_of_adhesion = 0.157;   ///< W, J/m² (>= 0). Default √(A_Au·A_Si)/(12π·D0²).
   double capillary_force = 0.0;      ///< F_cap, N (>= 0), meniscus load added to the normal load.
-  double shear_strength = 100e6;     ///< τ, Pa (> 0). Default 100 MPa (models.md §12).
+  double shear_strength = 100e6;     ///< τ, Pa (> 0). Default 100 MPa (docs/models.md §12).
 };
 
 /// The constant model of one pushing configuration. Plain aggregate, SI; build it with MakeParticlePushingParams.

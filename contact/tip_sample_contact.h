@@ -19,7 +19,7 @@
 /// (infinitely short-ranged adhesion) and the Maugis–Dugdale outside-contact regime needs the Dugdale zone beyond
 /// the contact [Greenwood, Proc. R. Soc. A 453, 1277 (1997); Barthel, J. Phys. D 41, 163001 (2008)]; here the
 /// outside law is the project's van der Waals term, and the contact law is joined to it so that the force is
-/// continuous where the contact forms. This matching is nanoteleop's documented choice (docs/models.md), not a
+/// continuous where the contact forms. This matching is nanoteleop's documented choice (docs/models.md §3), not a
 /// result of those papers: the contact snaps in where the outside attraction equals the contact law's own force
 /// at the start of its branch. With F_c(δ) the contact branch and F_c(0) its force at
 /// δ = 0 (JKR −(4/3)πRW [Johnson, Kendall & Roberts, Proc. R. Soc. A 324, 301 (1971)]; M–D from Maugis,

@@ -1,6 +1,6 @@
 # Pushing a 14 nm-radius gold particle on silicon along an L-shaped path through the scaled bilateral loop, the
 # operator guided by a path-guidance virtual fixture; sliding, rolling or sticking is decided by the contact and
-# friction models (Sitti & Hashimoto 2000; models.md §4; contact/particle_pushing.h).
+# friction models (Sitti & Hashimoto 2000; docs/models.md §4; contact/particle_pushing.h).
 # See experiments/particle_pushing.md. Run: nanoteleop run experiments/particle_pushing.yaml
 experiment:
   kind: particle_pushing

@@ -1,6 +1,6 @@
 # The operator approaches, touches and leaves a silicon-dioxide surface with a silicon tip through the scaled
 # force-reflecting controller and feels the scaled force curve (Sitti & Hashimoto's experiment).
-# The session is the reference touch of session/touch_scenario.h (models.md §12 defaults); see
+# The session is the reference touch of session/touch_scenario.h (docs/models.md §12 defaults); see
 # experiments/teleoperated_touch.md. Run: nanoteleop run experiments/teleoperated_touch.yaml
 experiment:
   kind: teleoperation

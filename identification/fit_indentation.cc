@@ -738,7 +738,7 @@ FitResult EstimateHamakerFromJumpIn(double lever_stiffness, double jump_in_defle
   FitResult result;
   result.model = "vdw-jump-in";
   result.converged = true;
-  result.termination = "closed form A = 24 k |delta_jtc|^3 / R (models.md V22)";
+  result.termination = "closed form A = 24 k |delta_jtc|^3 / R (docs/models.md V22)";
   result.num_points = 1;
   result.num_free = 1;
   result.noise_known = true;

@@ -1,7 +1,7 @@
 #pragma once
 /// Fits of force–indentation (force–distance) curves: elastic modulus, contact point, adhesion (contact
-/// models of models_indentation.h) and the Hamaker constant from the approach before jump-in (models.md
-/// §2.1, §8, V22).
+/// models of models_indentation.h) and the Hamaker constant from the approach before jump-in
+/// (docs/models.md §2.1, §8, V22).
 ///
 /// Input convention (plain arrays, SI; the readers/preprocessing deliver them):
 ///   indentation_m[i]  provisional indentation ι (m), increasing into the sample: e.g. −(tip position) or
@@ -113,7 +113,7 @@ struct VdwApproachFitOptions {
 FitResult FitVdwApproach(std::span<const double> separation_m, std::span<const double> force_N,
                          const VdwApproachFitOptions& options);
 
-/// Hamaker constant from the jump-in deflection (models.md §8, V22): A = 24·k·|δ_jtc|³/R, with the first-order
+/// Hamaker constant from the jump-in deflection (docs/models.md §8, V22): A = 24·k·|δ_jtc|³/R, with the first-order
 /// propagated standard error (σ_A/A)² = (3σ_δ/δ)² + (σ_k/k)² + (σ_R/R)². k (N/m) > 0, δ_jtc (m) ≠ 0 (either
 /// sign), R (m) > 0, stderrs >= 0. Result model "vdw-jump-in", one parameter hamaker_constant (J); the inputs
 /// appear as fixed parameters. Valid for a soft lever (d_jtc above the contact distance, no capillary neck).

@@ -1,5 +1,5 @@
 #pragma once
-/// Identification of open-loop piezo models from lab logs (models.md §6; actuators/piezo_hysteresis.h,
+/// Identification of open-loop piezo models from lab logs (docs/models.md §6; actuators/piezo_hysteresis.h,
 /// actuators/piezo_creep.h).
 ///
 /// `piezo-bouc-wen`: d_p (m/V), A, B (1/V), Γ (1/V) and a displacement offset x0 (m) from a voltage–displacement

@@ -1,6 +1,6 @@
 #pragma once
 /// `cantilever-thermal`: spring constant and resonance of an AFM cantilever from its thermal noise
-/// [models.md §7; Hutter & Bechhoefer, RSI 64, 1868 (1993); Butt & Jaschke, Nanotechnology 6, 1 (1995);
+/// [docs/models.md §7; Hutter & Bechhoefer, RSI 64, 1868 (1993); Butt & Jaschke, Nanotechnology 6, 1 (1995);
 /// Sader, Chon & Mulvaney, RSI 70, 3967 (1999); Sader, J. Appl. Phys. 84, 64 (1998)].
 ///
 /// 1. Spectrum: one-sided PSD by Welch's method [Welch, IEEE Trans. Audio Electroacoust. 15, 70 (1967)]: Hann
@@ -20,7 +20,7 @@
 ///    Welch bins are not independent; without it the stderr would be ~30 % low.
 /// 4. Spring constant by equipartition: k = χ·k_B·T/⟨z²⟩ with the fitted SHO area (the white floor excluded):
 ///    χ = 0.817 for an optical-lever (OBD) signal calibrated statically (default), 0.971 for a true first-mode
-///    end displacement, 1 for a point-mass oscillator (actuators/cantilever_beam.h constants, models.md §7).
+///    end displacement, 1 for a point-mass oscillator (actuators/cantilever_beam.h constants, docs/models.md §7).
 ///    Derived "spring_constant" (N/m) carries a propagated stderr from the (P, Q, f0) covariance.
 /// 5. Optional Sader method (rectangular beam in a fluid): k = 0.1906·ρ_f·b²·L·Q·Γ_i(Re)·ω_f², ω_f = 2πf0,
 ///    Re = ρ_f·ω_f·b²/(4η), Γ_i the imaginary part of Γ(Re) = Ω(Re)·Γ_circ(Re):

@@ -2,7 +2,7 @@
 /// Capillary (water meniscus) force between the tip apex and a flat sample, with neck hysteresis. The tip is a
 /// smooth sphere of radius R (default) or a sphere carrying one hemispherical asperity at its apex (rough tip).
 ///
-/// Equations [models.md §2.2]:
+/// Equations [docs/models.md §2.2]:
 ///   Kelvin radius          r_K = γ·V_m/(R_g·T·|ln RH|)                          (m; 0.78 nm at 50 % RH, 20 °C)
 ///   meniscus height        h_m = r_K·(cosθ1 + cosθ2) = r_K·Σ                     (= neck formation gap g_f)
 ///   contact force, smooth  F0  = 2πRγΣ                                          (N; 4πRγcosθ for equal angles)
@@ -53,8 +53,8 @@
 /// (2009) 48 (sphere–plane at distance D, constant Kelvin radius); Rabinovich et al., "Capillary forces between
 /// surfaces with nanoscale roughness", Adv. Colloid Interface Sci. 96 (2002) 213 (sphere with a nanoscale
 /// asperity); Xiao & Qian, Langmuir 16 (2000) 8153 (RH dependence of AFM tip adhesion); Kelvin equation
-/// (SklogWiki); pyDAMPF `pyDAMPF.f90` subroutine `capilar` (hysteresis and D_c = 13.8·a0); docs/models.md
-/// "Capillary"; models.md §2.2, V4, V5.
+/// (SklogWiki); pyDAMPF `pyDAMPF.f90` subroutine `capilar` (hysteresis and D_c = 13.8·a0);
+/// docs/models.md §2.2, V4, V5 and "Capillary".
 
 #include <cmath>
 #include <string_view>
@@ -74,7 +74,7 @@ std::string_view ToString(CapillaryDistanceLaw law);
 /// Inverse of ToString; throws common::ValidationError listing the known names.
 CapillaryDistanceLaw ParseCapillaryDistanceLaw(std::string_view name);
 
-/// Plain aggregate, SI. Defaults: models.md §12 (water, θ = 20° on both surfaces, RH 40 %, R = 20 nm, 25 °C).
+/// Plain aggregate, SI. Defaults: docs/models.md §12 (water, θ = 20° on both surfaces, RH 40 %, R = 20 nm, 25 °C).
 struct CapillaryParams {
   double surface_tension = common::kWaterSurfaceTension25C;  ///< γ of the liquid, N/m
   double tip_contact_angle = 20.0 * common::kPi / 180.0;     ///< θ1, rad, in [0, π]

@@ -1,7 +1,7 @@
 #pragma once
 /// Electrostatic force between a conducting tip and a grounded conducting sample held at a potential difference.
 ///
-/// Equations (V = V_bias − V_cpd, d = gap, ε = ε0·εr) [models.md §2.3; Hudlet et al., Eur. Phys. J. B 2, 5 (1998);
+/// Equations (V = V_bias − V_cpd, d = gap, ε = ε0·εr) [docs/models.md §2.3; Hudlet et al., Eur. Phys. J. B 2, 5 (1998);
 /// Smythe, Static and Dynamic Electricity §5.08; Jackson, Classical Electrodynamics §2.3]:
 ///   kSpherePlane (default; proximity limit d ≪ R):  F = −π·ε·R·V²/d,              ∂F/∂d = π·ε·R·V²/d²
 ///   kSpherePlaneHudlet (apex sphere, any d):        F = −π·ε·R²·V²/(d(d + R)),
@@ -20,8 +20,7 @@
 ///     sum, at most kSpherePlaneSeriesMaxTerms terms, which suffices for d/R ≥ kMinExactGapPerRadius = 1e-7
 ///     (α ≥ 4.5e-4; ValidateOrThrow requires it at the cutoff a0, the smallest gap evaluated).
 ///   kParallelPlates (area A_p):                     F = −ε·A_p·V²/(2d²),          ∂F/∂d = ε·A_p·V²/d³
-/// Sign convention: F < 0 (attractive) for any V ≠ 0 — the force depends on V² only. models.md prints the
-/// parallel-plate magnitude without a sign; it is attractive.
+/// Sign convention: F < 0 (attractive) for any V ≠ 0 — the force depends on V² only.
 /// Units: voltages V, εr dimensionless, R and d m, A_p m², F N, gradient N/m.
 /// Validity: perfectly conducting tip apex and sample, uniform dielectric between them (εr, no ionic screening);
 /// the cone and cantilever add a long-range term not included here. The proximity form overestimates the
@@ -29,7 +28,7 @@
 /// Contact cutoff: the gap is clamped to ≥ a0 (`cutoff_distance`, 0.165 nm) exactly like the vdW force: for
 /// d < a0 the force keeps its value at a0 and the gradient is 0 (avoids the 1/d singularity in contact).
 /// Reference: Hudlet, Saint Jean, Guthmann & Berger, Eur. Phys. J. B 2, 5–10 (1998); Smythe (1968) §5.08;
-/// models.md §2.3, V20.
+/// docs/models.md §2.3, V20.
 
 #include <cmath>
 #include <optional>
@@ -53,7 +52,7 @@ std::string_view ToString(ElectrostaticGeometry geometry);
 /// Inverse of ToString; throws common::ValidationError listing the known names.
 ElectrostaticGeometry ParseElectrostaticGeometry(std::string_view name);
 
-/// Plain aggregate, SI. Defaults reproduce V20 (R = 20 nm, V = 1 V); models.md §12 has no electrostatic default.
+/// Plain aggregate, SI. Defaults reproduce V20 (R = 20 nm, V = 1 V); docs/models.md §12 has no electrostatic default.
 struct ElectrostaticParams {
   ElectrostaticGeometry geometry = ElectrostaticGeometry::kSpherePlane;
   double bias_voltage = 1.0;           ///< V_bias applied to the tip, V

@@ -4,7 +4,7 @@
 /// crossover). These are configuration-time helpers on double: they validate their arguments and throw
 /// common::ValidationError (never call them per tick).
 ///
-/// Equations [models.md §1, §2.1, §8]:
+/// Equations [docs/models.md §1, §2.1, §8]:
 ///   A12  ≈ √(A11·A22)                                         (Berthelot / geometric mixing; bodies in vacuum)
 ///   A132 ≈ (√A11 − √A33)(√A22 − √A33)                        (bodies 1, 2 across medium 3; sign-correct:
 ///                                                              negative, i.e. repulsive, when A33 lies between)
@@ -21,7 +21,7 @@
 /// Validity: combining rules are approximate (±30 %; Tolias 2020 finds the geometric rule accurate for metals in
 /// vacuum and water). Tabor–Winterton assumes a single UV absorption frequency, ε3 and n3 of the medium.
 /// References: Israelachvili, Intermolecular and Surface Forces, 3rd ed., §13.3–13.6; Walstra (Berthelot form);
-/// Das et al., Nanotechnology 18, 035501 (2007); models.md §1, §2.1, §8, §11.
+/// Das et al., Nanotechnology 18, 035501 (2007); docs/models.md §1, §2.1, §8, §11.
 
 #include "common/physical_constants.h"
 

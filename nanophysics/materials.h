@@ -5,17 +5,17 @@
 /// density ρ kg/m³; surface_energy γ J/m²; water_contact_angle θ rad.
 ///
 /// `surface_energy` is the *dispersive* value consistent with the Hamaker constant, γ = A/(24π·D0²) with
-/// D0 = 0.165 nm (models.md §2.1), not a measured total surface energy: it is what makes W = 2γ = A/(12π·D0²)
+/// D0 = 0.165 nm (docs/models.md §2.1), not a measured total surface energy: it is what makes W = 2γ = A/(12π·D0²)
 /// reproduce the DMT-M pull-off AR/(6·D0²) = 2πRW, so vdW adhesion and DMT/JKR contact models agree.
 /// (For water this gives 0.018 J/m², not the 0.072 N/m liquid–vapour tension used by the capillary model.)
 ///
-/// Values: models.md §2.1 (Hamaker table, recommended defaults), §2.2 (contact angles), §3 (E, ν, ρ). Entries
+/// Values: docs/models.md §2.1 (Hamaker table, recommended defaults), §2.2 (contact angles), §3 (E, ν, ρ). Entries
 /// marked "moderate" carry a literature spread of ±30 % (bulk Si, HOPG, W). `water` has no elastic properties
 /// (E = 0, ν = 0.5 as an incompressible liquid) and cannot be used in CalcReducedModulus.
 ///
 /// Combining rules: CalcCombinedHamakerConstant(tip, sample) = √(A_tip·A_sample) (geometric rule, across vacuum or
 /// air); CalcReducedModulus: 1/E* = (1−ν1²)/E1 + (1−ν2²)/E2 (Hertz/DMT/JKR effective modulus, Pa).
-/// Reference: models.md §2.1, §3 (reduced-modulus check table: Si tip on Si 88.8 GPa, on SiO₂ 52.3 GPa, ...).
+/// Reference: docs/models.md §2.1, §3 (reduced-modulus check table: Si tip on Si 88.8 GPa, on SiO₂ 52.3 GPa, ...).
 
 #include <span>
 #include <string_view>

@@ -2,7 +2,7 @@
 /// Short-range tip–sample laws and the composite tip–sample interaction used by the cantilever models.
 ///
 /// Equations (d = gap, a0 = contact distance, R = tip radius, A = Hamaker constant, E* = reduced modulus)
-/// [models.md §2.4, §3, §8]:
+/// [docs/models.md §2.4, §3, §8]:
 ///   DMT-M (VEDA/dForce/pyDAMPF):  d ≥ a0:  F = −AR/(6d²),                          ∂F/∂d = AR/(3d³)
 ///                                 d < a0:  F = −AR/(6a0²) + (4/3)E*√R·(a0 − d)^{3/2}, ∂F/∂d = −2E*√R·√(a0 − d)
 ///     pull-off (adhesion maximum) AR/(6a0²) = 2πRW with W = A/(12π·a0²) — DMT's pull-off exactly (V3).
@@ -17,7 +17,7 @@
 ///     opposes the motion (ḋ < 0, pressing in, gives F > 0). ∂F/∂d = η·√R·ḋ/(2√(a0 − d)) (unbounded as d → a0⁻;
 ///     the force itself is continuous), damping coefficient c = −∂F/∂ḋ = η·√(R(a0 − d)).
 ///
-/// Composite [models.md §2.4, "recommended composite"]: F_ts = F_vdW (clamped at a0) + F_repulsion (DMT-M Hertz
+/// Composite [docs/models.md §2.4, "Recommended composite"]: F_ts = F_vdW (clamped at a0) + F_repulsion (DMT-M Hertz
 /// term or LJ σ⁶ term) + F_cap (hysteretic, neck state passed in) + F_el + F_DL + F_visc, each reported separately
 /// in InteractionForces. With kDmtM the vdW part saturating at a0 and the Hertz term together are exactly the
 /// DMT-M law above.
@@ -27,7 +27,7 @@
 /// Validity: DMT-M is the standard for stiff, weakly adhesive contacts (Tabor λ < 0.1–0.3: Si, Au, mica); use
 /// a COS/JKR contact model (contact/) for polymers. The LJ form is a smooth alternative with the same far field.
 /// References: pyDAMPF (pyF4all/pyDAMPF, `attractive`, `repulsive`, `lej`, `dlvoe`, `viscoel`); Maugis,
-/// Contact, Adhesion and Rupture of Elastic Solids (2000); Israelachvili ch. 14 (Debye length); models.md §2.4.
+/// Contact, Adhesion and Rupture of Elastic Solids (2000); Israelachvili ch. 14 (Debye length); docs/models.md §2.4.
 
 #include <cmath>
 #include <optional>
@@ -153,7 +153,8 @@ struct DoubleLayerParams {
   void ValidateOrThrow() const;
 };
 
-/// Viscous contact dissipation. models.md gives no default; 0 Pa·s means "no dissipation" until set.
+/// Viscous contact dissipation. 0 Pa·s (the default) means "no dissipation"; scenarios set 1e5 Pa·s
+/// (docs/models.md §8).
 struct ViscousContactParams {
   double sample_viscosity = 0.0;  ///< η, Pa·s, ≥ 0
 
@@ -161,7 +162,7 @@ struct ViscousContactParams {
   void ValidateOrThrow() const;
 };
 
-/// Every term of the composite. Plain aggregate, SI; defaults = models.md §12 reference scenario (Si tip, native
+/// Every term of the composite. Plain aggregate, SI; defaults = docs/models.md §12 reference scenario (Si tip, native
 /// oxide, on SiO₂; DMT-M; ambient capillary on; electrostatics, double layer and viscous contact off).
 /// The tip radius and contact distance appear in several sub-structs (so each can be used alone); they must
 /// agree with `van_der_waals.tip_radius` / `van_der_waals.cutoff_distance` for every enabled term — use
@@ -169,7 +170,7 @@ struct ViscousContactParams {
 struct TipSampleInteractionParams {
   VanDerWaalsParams van_der_waals{};  ///< A, R, a0 of the whole interaction
   ShortRangeModel short_range = ShortRangeModel::kDmtM;
-  double reduced_modulus = 52.3e9;       ///< E*, Pa (kDmtM): Si tip on SiO₂ (models.md §3)
+  double reduced_modulus = 52.3e9;       ///< E*, Pa (kDmtM): Si tip on SiO₂ (docs/models.md §3)
   double lennard_jones_sigma = 0.34e-9;  ///< σ, m (kLennardJones)
 
   bool capillary_enabled = true;

@@ -1,7 +1,7 @@
 #pragma once
 /// Non-retarded (and optionally Gregory-retarded) Hamaker van der Waals forces between a tip and a sample.
 ///
-/// Equations (D = gap in m, A = Hamaker constant in J, R = radius in m) [models.md §2.1]:
+/// Equations (D = gap in m, A = Hamaker constant in J, R = radius in m) [docs/models.md §2.1]:
 ///   sphere–plane, Derjaguin (D ≪ R):  W = −AR/(6D)                              F = −AR/(6D²)
 ///   sphere–plane, exact Hamaker:      W = −(A/6)[R/D + R/(D+2R) + ln(D/(D+2R))]  F = −2AR³/(3D²(D+2R)²)
 ///   sphere R1 – sphere R2 (Derjaguin): W = −A·R1R2/(6D(R1+R2))                   F = −A·R1R2/(6D²(R1+R2))
@@ -28,7 +28,7 @@
 /// linearly so that F = −dW/dD holds everywhere.
 ///
 /// References: Israelachvili, Intermolecular and Surface Forces, 3rd ed., ch. 13; Hamaker, Physica 4 (1937);
-/// Gregory, J. Colloid Interface Sci. 83 (1981); models.md §2.1 (SyFoS eq. 3, pyDAMPF attractive(), libgran
+/// Gregory, J. Colloid Interface Sci. 83 (1981); docs/models.md §2.1 (SyFoS eq. 3, pyDAMPF attractive(), libgran
 /// surface_hamaker_force.h for the exact sphere–plane form).
 
 #include <cmath>
@@ -54,7 +54,7 @@ std::string_view ToString(VanDerWaalsGeometry geometry);
 /// Inverse of ToString; throws common::ValidationError listing the known names.
 VanDerWaalsGeometry ParseVanDerWaalsGeometry(std::string_view name);
 
-/// Parameters of CalcVanDerWaalsForce. Plain aggregate, SI units; defaults are models.md §12 (Si tip with native
+/// Parameters of CalcVanDerWaalsForce. Plain aggregate, SI units; defaults are docs/models.md §12 (Si tip with native
 /// oxide on SiO₂, R = 20 nm, A = 6.5e-20 J, a0 = 0.165 nm).
 struct VanDerWaalsParams {
   VanDerWaalsGeometry geometry = VanDerWaalsGeometry::kSpherePlane;

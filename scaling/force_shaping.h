@@ -11,7 +11,7 @@
 ///    so the operator still discriminates forces beyond the knee), and invertible (`CalcDecompressedMagnitude`).
 ///    The logarithmic map is also C¹ at the knee (slope 1 on both sides) and its slope 1/(1 + (|F| − F_k)/F_s)
 ///    decays, i.e. Weber-like: equal force ratios beyond the knee give roughly equal felt increments
-///    (models.md §9.5 step 2 "compress the force, e.g. logarithmic force mapping" [R]).
+///    (docs/models.md §9.5 step 2 "compress the force, e.g. logarithmic force mapping" [R]).
 /// 2. Saturation to the device's maximum force:
 ///      per axis: each component clamped to ±F_max,i (changes direction when one axis saturates);
 ///      by norm:  F ← F·min(1, F_max/|F|) (preserves direction; what a device publishing one force limit does).

@@ -1,5 +1,5 @@
 #pragma once
-/// Scale factors of scaled bilateral teleoperation, named by direction (models.md §9.1).
+/// Scale factors of scaled bilateral teleoperation, named by direction (docs/models.md §9.1).
 ///
 /// Convention (stated once, used everywhere):
 ///   p_ST = slave_meters_per_master_meter ∘ p_MH        (position: master handle H in master frame M →
@@ -17,7 +17,7 @@
 namespace nanoteleop::scaling {
 
 struct ScaleFactors {
-  /// α_p per axis: slave metres per master metre. models.md §12 default: 1e-5 in x, y; 1e-6 in z.
+  /// α_p per axis: slave metres per master metre. docs/models.md §12 default: 1e-5 in x, y; 1e-6 in z.
   Eigen::Vector3d slave_meters_per_master_meter{1e-5, 1e-5, 1e-6};
   /// α_f per axis: master newtons per tip newton. Default 1e8.
   Eigen::Vector3d master_newtons_per_tip_newton{1e8, 1e8, 1e8};

@@ -1,5 +1,5 @@
 #pragma once
-/// Design helper for the scale factors of one axis: models.md §9.5 ("Choosing α_p and α_f") [R].
+/// Design helper for the scale factors of one axis: docs/models.md §9.5 ("Choosing α_p and α_f") [R].
 ///
 /// Position scale α_p (slave m per master m) is the smaller of
 ///   (1a) tip resolution:  α_p ≤ Δx_tip,target / Δx_enc        (one encoder count moves the tip ≤ the target);
@@ -16,7 +16,7 @@
 /// holds. Reported: the binding constraint of each factor, the felt contact stiffness α_f·α_p·k_c (the felt
 /// stiffness is bounded by k_c in contact, §9.2), felt pull-off α_f·F_adh, felt noise α_f·F_noise, tip resolution
 /// α_p·Δx_enc and slave stroke α_p·W_master.
-/// Thermal force noise: if not given, F_noise = √(k_B·T·k_c) (equipartition, k_c·⟨δ²⟩ = k_B·T; models.md §7, V11).
+/// Thermal force noise: if not given, F_noise = √(k_B·T·k_c) (equipartition, k_c·⟨δ²⟩ = k_B·T; docs/models.md §7, V11).
 /// Worked case (§9.5 step 5): Omni-class device (3 N peak, 0.9 N continuous, 1 N/mm, b = 0.5 N·s/m at 1 kHz,
 /// 0.055 mm), k_c = 0.2 N/m, 25 nN pull-off, 20 pN noise, 0.1 nm target tip resolution →
 /// α_p = 1e-6, α_f = 1e8, K_felt = 20 N/m, pull-off felt 2.5 N, noise 2 mN, tip resolution 0.055 nm.
@@ -32,7 +32,7 @@ enum class AdhesionForceRating : std::uint8_t {
 };
 
 struct ScalingDesignInputs {
-  // Master device (models.md §9.2, §12; Omni-class values [L, approximate]).
+  // Master device (docs/models.md §9.2, §12; Omni-class values [L, approximate]).
   double master_workspace = 0.07;          ///< W_master, m: usable handle travel along the axis.
   double encoder_resolution = 55e-6;       ///< Δx_enc, m.
   double peak_force = 3.0;                 ///< N.

@@ -1,5 +1,5 @@
 #pragma once
-/// The per-tick maps between master and slave of scaled bilateral teleoperation (models.md §9.1, §9.3(a)).
+/// The per-tick maps between master and slave of scaled bilateral teleoperation (docs/models.md §9.1, §9.3(a)).
 ///
 /// Position (master → slave command), per axis i, frames as in scaling/workspace_box.h:
 ///   p̄_MH   = clamp_M(p_MH)                              (master workspace limits; flag per axis)

@@ -1,7 +1,7 @@
 #pragma once
 /// Axis-aligned workspace box of one side of the teleoperator, and the frames of scaled teleoperation.
 ///
-/// Frames (monogram notation, docs/conventions.md, design.md §2.11):
+/// Frames (monogram notation, docs/conventions.md "Naming"):
 ///   M  master base frame: fixed to the haptic device's base, origin at the device's home pose;
 ///   H  handle frame: the point of the stylus/knob the hand holds;
 ///   S  stage frame: fixed to the piezo stage, origin at the centre of travel of the stage;
@@ -9,7 +9,7 @@
 ///   p_MH = position of H measured from M, expressed in M (m); p_ST = position of T from S, in S (m);
 ///   f_T_S = force on the tip T, expressed in S (N); f_H_M = force rendered on the handle H, expressed in M (N).
 /// The axes of M and S are aligned and z points away from the sample on both sides, so a repulsive tip force
-/// (f_T_S.z > 0) pushes the hand up and adhesion (f_T_S.z < 0) pulls it down (models.md §9.3(a)).
+/// (f_T_S.z > 0) pushes the hand up and adhesion (f_T_S.z < 0) pulls it down (docs/models.md §9.3(a)).
 ///
 /// `WorkspaceBox` is the set {p : lower ≤ p ≤ upper} per axis (m). Clamping projects onto the box axis by axis and
 /// reports which axes were clamped (bit i set for axis i: 1 = x, 2 = y, 4 = z).

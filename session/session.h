@@ -35,7 +35,7 @@
 /// Slave tick n (from t_n to t_n + T, `slave_substeps` sub-steps of T/N):
 ///   1. newest MasterCommand, if one arrived (else the stage holds the last reference);
 ///   2. servo: the stage reference is p_ST_command, clamped to the slave workspace. The AFM stage is a position
-///      source (models.md §9.3(b)): the force commands f_S_command of the force-driven laws (position–position,
+///      source (docs/models.md §9.3(b)): the force commands f_S_command of the force-driven laws (position–position,
 ///      four-channel) are carried on the wire but not realised — all four laws drive the stage through
 ///      p_ST_command;
 ///   3. X, Y: ideal (p = reference at the end of the tick) or second-order closed-loop stage G(s) (exact ZOH per

@@ -20,7 +20,8 @@ SessionParams MakeTouchSessionParams(const TouchScenarioOptions& o) {
   p.seed = o.seed;
   p.scaling.scale_factors = o.scale_factors;
 
-  // Slave (§12): contact lever 0.2 N/m, 13 kHz, Q 50; Z stage 2 kHz (dynamic model), XY 500 Hz second order.
+  // Slave (docs/models.md §12): contact lever 0.2 N/m, 13 kHz, Q 50; Z stage 2 kHz (dynamic model), XY 500 Hz
+  // second order.
   p.slave.model = o.slave_model;
   p.slave.slave.tip_sample = MakeReferenceTipSample(o.capillary);
   p.slave.slave.cantilever.stiffness = o.cantilever_stiffness;

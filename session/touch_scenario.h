@@ -1,5 +1,5 @@
 #pragma once
-/// The reference teleoperated touch (models.md §12 defaults): approach – press – retract with clutch indexing.
+/// The reference teleoperated touch (docs/models.md §12 defaults): approach – press – retract with clutch indexing.
 ///
 /// Why indexing: with α_p = 1e-6 in z (1 mm at the hand = 1 nm at the tip) and the soft contact lever
 /// (k_c = 0.2 N/m), a pull-off of ~25 nN needs a cantilever deflection of −125 nm, i.e. ~135 nm of retraction

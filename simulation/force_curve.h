@@ -1,7 +1,7 @@
 #pragma once
 /// Force spectroscopy driver: approach from `start` down to `end` (or until the cantilever force reaches
 /// `trigger_force`), then retract to `retract_end`, at constant `speed`, with either slave model
-/// [models.md §8: zero line, attractive regime, jump-to-contact, contact line, retraction, jump-off-contact].
+/// [docs/models.md §8: zero line, attractive regime, jump-to-contact, contact line, retraction, jump-off-contact].
 ///
 /// The piezo command is a ramp advanced by `tick` per call of SlaveModel::Advance (the last move of each segment,
 /// clipped at `end`/`retract_end`, by the proportionally shorter time, so the ramp is the same for every tick); a

@@ -1,6 +1,6 @@
 #pragma once
 /// Quasi-static slave: the cantilever at static equilibrium with the tip–sample force, followed by continuation
-/// on the stable branch, with jump-to-contact / jump-off-contact when the branch disappears [models.md §8,
+/// on the stable branch, with jump-to-contact / jump-off-contact when the branch disappears [docs/models.md §8,
 /// "quasi-static force–distance algorithm"; SyFoS].
 ///
 /// Equations, for the piezo position Z (m, upward from the sample surface, Z = 0: undeflected tip touching):

@@ -29,7 +29,7 @@ std::string_view SlaveModelKindName(SlaveModelKind kind);
 std::optional<SlaveModelKind> ParseSlaveModelKind(std::string_view name);
 
 /// Second-order piezo stage Z̈ = ω_n²(Z_cmd − Z) − 2ζω_n·Ż (closed loop), or an ideal stage Z = Z_cmd.
-/// Defaults: the Z stage of models.md §12 (2 kHz, ζ = 0.7).
+/// Defaults: the Z stage of docs/models.md §12 (2 kHz, ζ = 0.7).
 struct PiezoStageParams {
   bool ideal = false;
   double natural_frequency = 2e3;  ///< f_n, Hz (> 0)
@@ -184,10 +184,10 @@ struct DynamicSlaveOptions {
   double relative_tolerance = 1e-7;
   double position_tolerance = 1e-15;  ///< m, absolute tolerance of Z, z_tip and x; velocities get ×ω of the mode
   double max_step = 0.0;              ///< s; 0 = unlimited
-  /// BDF order limit. 2 by default: BDF orders > 2 are not stable near the imaginary axis (stack.md N2), where the
-  /// lightly damped contact mode sits (~370 kHz for k_c = 0.1 N/m on SiO₂, damping only ω0/2Q); with orders 3–5 the
-  /// ringing excited at jump-in is sustained at the tolerance level and shakes the tip loose early (measured:
-  /// pull-off 7.92 instead of 7.96 nN, 0.37 nm early). 0 = CVODE's default (5).
+  /// BDF order limit. 2 by default: BDF orders > 2 are not stable near the imaginary axis (CVODE guide, BDF stability
+  /// limit detection), where the lightly damped contact mode sits (~370 kHz for k_c = 0.1 N/m on SiO₂, damping only
+  /// ω0/2Q); with orders 3–5 the ringing excited at jump-in is sustained at the tolerance level and shakes the tip
+  /// loose early (measured: pull-off 7.92 instead of 7.96 nN, 0.37 nm early). 0 = CVODE's default (5).
   int max_order = 2;
   bool stability_limit_detection = false;  ///< BDF: CVodeSetStabLimDet
   long max_num_steps = 2000000;       ///< per tick

@@ -1,6 +1,6 @@
 #pragma once
 /// The slave plant as ONE ODE system for CVODE: piezo stage + point-mass cantilever + tip–sample force, with the
-/// discrete states (contact, capillary neck) switched at events [models.md §8].
+/// discrete states (contact, capillary neck) switched at events [docs/models.md §8].
 ///
 /// State (SI), indices in SlavePlant::Index:
 ///   y0 = Z     piezo position, m (upward from the sample surface; Z = 0: the undeflected tip touches it)

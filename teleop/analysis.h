@@ -1,5 +1,5 @@
 #pragma once
-/// Frequency-domain and stability analysis of the scaled bilateral architectures (models.md §9.3, §9.4, §10.1,
+/// Frequency-domain and stability analysis of the scaled bilateral architectures (docs/models.md §9.3, §9.4, §10.1,
 /// §10.2). Offline tools (may allocate). One axis at a time: α_p, α_f are that axis's factors.
 /// Two-port convention of teleop/two_port.h: [F_h; −v_s] = H·[v_m; F_e], F_e = −f_T_S, s = jω.
 /// Mechanical blocks: Z_m = m_m·s + b_m (master), Z_s = m_s·s + b_s (slave), C = B + K/s (PD in velocity form).

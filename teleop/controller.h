@@ -1,5 +1,5 @@
 #pragma once
-/// Scaled bilateral controllers (models.md §9.3), one per-tick law each, behind one interface.
+/// Scaled bilateral controllers (docs/models.md §9.3), one per-tick law each, behind one interface.
 ///
 /// Conventions (stated once, used by every law):
 ///  - Scale factors per axis (scaling/scale_factors.h): α_p = slave_meters_per_master_meter,
@@ -40,7 +40,7 @@
 /// Real-time contract: `Update` is noexcept, does not allocate, throw or do I/O, and returns a status. Parameters
 /// are validated once at construction (common::ValidationError). State lives in a separate struct; the laws are
 /// const and may be shared.
-/// Reference: models.md §9.3(a)–(d), design.md §2.5.
+/// Reference: docs/models.md §9.3(a)–(d); real-time contract of docs/conventions.md ("Errors").
 
 #include <Eigen/Core>
 #include <memory>

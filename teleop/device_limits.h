@@ -3,11 +3,11 @@
 /// damping that can be rendered at the servo rate, workspace, encoder resolution), plus the bounds that the
 /// literature derives from the device's physics.
 ///
-/// Bounds (models.md §9.4, §10.2):
+/// Bounds (docs/models.md §9.4, §10.2):
 ///   sampled-data passivity (Colgate & Schenkel 1997 [L]):  b > K·T/2 + |B|   ⇔  K < 2·(b − |B|)/T
 ///   with encoder quantisation Δ and Coulomb friction f_c (Abbott & Okamura 2005 [L]):  K ≤ min(2b/T, 2f_c/Δ)
 ///   b: physical device damping (N·s/m), K, B: rendered stiffness (N/m) and damping (N·s/m), T: loop period (s).
-/// Defaults: the models.md §12 master (3 N peak, 0.9 N continuous, 1 kHz) with Phantom-Omni-class values for the
+/// Defaults: the docs/models.md §12 master (3 N peak, 0.9 N continuous, 1 kHz) with Phantom-Omni-class values for the
 /// rest [L, approximate, §9.2]: ~1 N/mm usable stiffness, 0.055 mm resolution, 160 × 120 × 70 mm workspace;
 /// max damping = the §12 physical damping b_m = 0.5 N·s/m (the largest |B| for which K → 0 stays passive).
 /// Frame: workspace box of p_MH in the master base frame M (m). Units: SI per field.

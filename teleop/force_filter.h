@@ -1,5 +1,5 @@
 #pragma once
-/// Force-signal filters for the force channel of the bilateral controllers (H_f of models.md §9.2/§9.3(a)),
+/// Force-signal filters for the force channel of the bilateral controllers (H_f of docs/models.md §9.2/§9.3(a)),
 /// discretised at the loop period T given in the parameters. Three axes at once (Eigen::Vector3d), one value per
 /// axis; units are those of the input (N for forces). Parameters are validated at construction; the filter state
 /// is a separate struct the caller owns (docs/conventions.md "Models constant, state outside"). `Update` is

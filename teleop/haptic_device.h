@@ -1,5 +1,5 @@
 #pragma once
-/// Impedance-type haptic master: a back-drivable mass driven by the hand and by the actuator (models.md §9.2,
+/// Impedance-type haptic master: a back-drivable mass driven by the hand and by the actuator (docs/models.md §9.2,
 /// book eq. 4.1 with F_f = viscous + Coulomb):
 ///   m·ẍ + b·ẋ + F_c·sgn(ẋ) = F_h + F_a,        |F_a| ≤ F_max (the command is saturated)
 /// Sign: x, F_h, F_a all positive along the same axis of the master frame M (z away from the sample); F_h is the
@@ -16,7 +16,7 @@
 /// Sensing: encoder quantisation x_meas = Δ·round(x/Δ) (|error| ≤ Δ/2; Δ = 0: ideal encoder); velocity estimate =
 /// backward difference (x_meas⁺ − x_meas)/T through a first-order low-pass v̂⁺ = v̂ + a·(v_raw − v̂),
 /// a = 1 − e^(−2π·f_c·T) (exact ZOH discretisation of 1/(s/ω_c + 1)).
-/// Units: SI per field. Defaults: models.md §12 master (m 0.1 kg, b 0.5 N·s/m, F_max 3 N peak, 1 kHz) with
+/// Units: SI per field. Defaults: docs/models.md §12 master (m 0.1 kg, b 0.5 N·s/m, F_max 3 N peak, 1 kHz) with
 /// Omni-class sensing [L, approximate]: Δ = 0.055 mm; velocity filter 50 Hz (a common choice, not sourced).
 /// Validity: rigid handle, one dominant mass; friction per axis.
 /// State lives in the caller's `HapticDeviceState`; the device object is constant (cached coefficients).

@@ -1,5 +1,5 @@
 #pragma once
-/// The human operator holding the handle (Mihelj & Podobnik 2012, ch. 3, eqs. 3.11–3.18; book-ch2-5.md):
+/// The human operator holding the handle (Mihelj & Podobnik 2012, ch. 3, eqs. 3.11–3.18; docs/models.md §9.2):
 ///   F_h = G_CNS·u − Z_h·x̃,   G_CNS = G_a/(1 + G_f·G_a),   Z_h = G_p/(1 + G_f·G_a)          (3.16–3.18)
 /// equivalently F_h = G_a·(u − G_f·F_h) − G_p·x̃: the muscle force is the activation response to the CNS command u
 /// less the delayed neural force feedback, and the arm's passive impedance acts on the handle motion.
@@ -33,7 +33,7 @@
 /// The arm mass: F_h includes −m_a·ẍ_h for the supplied acceleration. In a coupled simulation with the device,
 /// lump m_a into the device mass (integrate with m_m + m_a) and apply `force_without_inertia`; the neural
 /// feedback uses the full F_h with the previous tick's acceleration (a one-tick lag behind a ≥ 30 ms delay).
-/// Defaults: m_a 0.1 kg, b_a 2 N·s/m, k_a 300 N/m (models.md §12; §9.2 ranges [L, approximate]); τ_a = 35 ms
+/// Defaults: m_a 0.1 kg, b_a 2 N·s/m, k_a 300 N/m (docs/models.md §12; §9.2 ranges [L, approximate]); τ_a = 35 ms
 /// (muscle activation 30–40 ms [L, approximate]); C = 5 1/s, λ = 10 1/s (1.6 Hz CNS bandwidth, DC feedback gain
 /// 0.5), T_d = 40 ms (long-latency reflex ~30–50 ms [L, approximate]); K_p = 200 N/m, K_d = 10 N·s/m [R, chosen
 /// so the tracking bandwidth with the §12 master stays below 10 Hz]; f_v = 5 Hz (ch. 3).

@@ -1,5 +1,5 @@
 #pragma once
-/// The three control modes of a haptic master device (models.md §10.1), as per-tick laws, per axis.
+/// The three control modes of a haptic master device (docs/models.md §10.1), as per-tick laws, per axis.
 ///
 /// Device: m_d·ẍ + b_d·ẋ (+ F_fric) = f_H + f_A, with f_A = f_A_M the actuator force on the handle and f_H = f_H_M
 /// the hand force on the handle (both along +axes of M). §10.1 writes the actuator force as opposing the user,

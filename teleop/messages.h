@@ -3,7 +3,7 @@
 /// stage, cantilever) of the scaled bilateral teleoperator.
 ///
 /// Frames (monogram notation, docs/conventions.md): M = master base frame, H = handle point, S = slave stage frame,
-/// T = tip apex. Axes of M and S are aligned; z points away from the sample on both (models.md §9.3(a)).
+/// T = tip apex. Axes of M and S are aligned; z points away from the sample on both (docs/models.md §9.3(a)).
 ///   p_MH  position of the handle H in M, m            v_MH  its velocity, m/s
 ///   p_ST  position of the tip T in S, m               v_ST  its velocity, m/s
 ///   f_T_S force on the tip T from the sample, expressed in S, N: normal component from the cantilever deflection

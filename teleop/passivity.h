@@ -1,5 +1,6 @@
 #pragma once
-/// Scaled passivity observer / passivity controller (PO/PC), per axis (models.md §9.4, §10.2; Hannaford & Ryu 2002).
+/// Scaled passivity observer / passivity controller (PO/PC), per axis (docs/models.md §9.4, §10.2; Hannaford & Ryu
+/// 2002).
 ///
 /// Observed network: everything between the master device port (force f_A_M on the handle, velocity v_MH) and the
 /// environment port at the tip (force of the slave on the sample F_e = −f_T_S, velocity v_ST): controller,

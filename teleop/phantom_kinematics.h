@@ -1,6 +1,6 @@
 #pragma once
-/// Kinematics of a Phantom-type 3-DOF haptic display (Mihelj & Podobnik 2012, §4, eqs. 4.8–4.27;
-/// book-ch2-5.md). Joint variables q = [q1 q2 q3]ᵀ (rad): q1 base rotation, q2 first link, q3 the parallelogram-
+/// Kinematics of a Phantom-type 3-DOF haptic display (Mihelj & Podobnik 2012, ch. 4, eqs. 4.8–4.27;
+/// docs/models.md §10.1). Joint variables q = [q1 q2 q3]ᵀ (rad): q1 base rotation, q2 first link, q3 the parallelogram-
 /// driven second link (its angle enters as q3 − q2). c_i = cos q_i, s_i = sin q_i; link lengths l1, l2 (m).
 /// Kinematic frame K = the frame aligned with the end effector in the reference pose q = 0 (p(0) = 0); in K, y is
 /// vertical (up) and z points toward the user (book convention).

@@ -1,5 +1,5 @@
 #pragma once
-/// Linear two-port tools for teleoperator analysis (models.md §9.3, §9.4, §10.3). Offline (not per tick): these
+/// Linear two-port tools for teleoperator analysis (docs/models.md §9.3, §9.4, §10.3). Offline (not per tick): these
 /// may allocate.
 ///
 /// Hybrid convention: [F_h; −v_s] = H(s)·[v_m; F_e], with v_s positive into the environment and F_e = Z_e·v_s the

@@ -1,5 +1,5 @@
 #pragma once
-/// Virtual fixtures (models.md §10.4) defined in SLAVE (nano) coordinates and rendered on the master.
+/// Virtual fixtures (docs/models.md §10.4) defined in SLAVE (nano) coordinates and rendered on the master.
 ///
 /// A fixture is a geometric constraint on the tip: a pushing line, a polyline path, or a forbidden half-space
 /// (e.g. "no indentation deeper than 1 nm"). Its stiffness K and damping B are given at the tip scale (N/m,

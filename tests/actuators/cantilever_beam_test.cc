@@ -23,7 +23,7 @@ CantileverBeamParams TappingLever() {
   return p;
 }
 
-// V9 and V10 (models.md §7, printed to 3 significant digits → half a unit of the last digit).
+// V9 and V10 (docs/models.md §7, printed to 3 significant digits → half a unit of the last digit).
 TEST(CantileverBeamTest, V9V10SpringConstantAndResonance) {
   EXPECT_NEAR(CalcNormalSpringConstant(ContactLever()), 0.185, 0.0005);
   EXPECT_NEAR(CalcFirstResonanceFrequency(ContactLever()) / 1e3, 13.6, 0.05);

@@ -106,7 +106,7 @@ TEST(CantileverSensorTest, AdcQuantisationAndClipping) {
 }
 
 // Noise-free transfer: the reported deflection differs from the true one by at most half an LSB in deflection,
-// LSB·S_def/2 = 7.63 pm, and F = k·δ_r. V2 (models.md §11): the jump-in deflection −0.815 nm on a 0.1 N/m lever
+// LSB·S_def/2 = 7.63 pm, and F = k·δ_r. V2 (docs/models.md §11): the jump-in deflection −0.815 nm on a 0.1 N/m lever
 // reads as −81.5 pN within k·LSB·S_def/2 = 0.76 pN (quantisation) + 0.05 pN (printed half-digit).
 TEST(CantileverSensorTest, NormalChannelRoundTrip) {
   CantileverSensorParams p;

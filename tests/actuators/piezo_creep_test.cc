@@ -14,8 +14,8 @@
 namespace nanoteleop::actuators {
 namespace {
 
-// V13: +γ of the t0 value per decade after 0.1 s (1–2 % for γ = 0.01–0.02). Closed form: log10 of exact powers of
-// ten, a few ulps.
+// V13 (docs/models.md §11): +γ of the t0 value per decade after 0.1 s (1–2 % for γ = 0.01–0.02). Closed form: log10 of
+// exact powers of ten, a few ulps.
 TEST(PiezoCreepTest, V13LogarithmicLaw) {
   for (double gamma : {0.01, 0.015, 0.02}) {
     LogCreepParams p;

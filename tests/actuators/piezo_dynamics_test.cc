@@ -74,7 +74,7 @@ TEST(PiezoDynamicsTest, TransitionContinuousAtCriticalDamping) {
 // The derivative (for CVODE) agrees with the exact step: RK4 over the same ZOH input, dt·ω = 0.03 → truncation
 // (ωdt)^5/120 ≈ 2e-10 per step, ×1000 steps → 1e-7 of the 1 µm amplitude (observed far smaller).
 TEST(PiezoDynamicsTest, DerivativeConsistentWithStepper) {
-  SecondOrderParams p;  // 500 Hz, ζ = 0.7 (models.md §12)
+  SecondOrderParams p;  // 500 Hz, ζ = 0.7 (docs/models.md §12)
   const double dt = 1e-5;
   const SecondOrderStepper stepper(p, dt);
   SecondOrderState exact, rk;

@@ -13,7 +13,7 @@ namespace {
 
 using common::kPi;
 
-// models.md §6 tube example (L 25.4 mm, D 6.35 mm, h 0.508 mm, 100 V). The table prints 2–3 significant digits:
+// docs/models.md §6 tube example (L 25.4 mm, D 6.35 mm, h 0.508 mm, 100 V). The table prints 2–3 significant digits:
 // half a unit of the last printed digit (0.05 µm for Δx, 0.005 µm for Δz).
 TEST(PiezoGeometryTest, TubeScannerExample) {
   PiezoTubeParams tube;  // PZT-5H defaults
@@ -36,7 +36,7 @@ TEST(PiezoGeometryTest, TubeScannerExample) {
               2 * std::sqrt(2.0) * 25.4 / (kPi * 6.35), 1e-14);
 }
 
-// Ceramics table, models.md §6 (pm/V, exact as printed).
+// Ceramics table, docs/models.md §6 (pm/V, exact as printed).
 TEST(PiezoGeometryTest, CeramicsTable) {
   ASSERT_EQ(kPiezoCeramics.size(), 3u);
   EXPECT_EQ(kPiezoCeramics[0].name, "PZT-5H");

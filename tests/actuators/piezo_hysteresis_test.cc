@@ -59,7 +59,7 @@ LoopMetrics MeasureLoop(const std::vector<double>& x, int cycle) {
   return m;
 }
 
-// V14 and the other two rows of the models.md §6 table. The table prints 2–3 significant digits, so each value
+// V14 and the other two rows of the docs/models.md §6 table. The table prints 2–3 significant digits, so each value
 // is checked to half a unit of its last printed digit (0.05 µm, 0.05 %). The loop is the third cycle, where the
 // periodic state is reached to 1e-4 of the stroke (the first cycle starts from the virgin h = 0).
 TEST(PiezoHysteresisTest, V14BoucWenStrokeAndLoopWidth) {

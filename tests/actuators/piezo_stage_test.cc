@@ -71,8 +71,8 @@ LoopResult RunTriangle(const PiezoStage& stage, double period, int cycles, int a
   return r;
 }
 
-// V12: open loop, large signal, the default Bouc–Wen (+ creep γ = 0.015): hysteresis 10–15 % of stroke
-// (the PI tutorial's large-signal range; the bare Bouc–Wen loop is 12.5 %, V14).
+// V12 (docs/models.md §11): open loop, large signal, the default Bouc–Wen (+ creep γ = 0.015): hysteresis 10–15 % of
+// stroke (the PI tutorial's large-signal range; the bare Bouc–Wen loop is 12.5 %, V14).
 TEST(PiezoStageTest, OpenLoopShowsV12Hysteresis) {
   const PiezoStage stage(AllAxes(PiezoAxisMode::kOpenLoop), kDt);
   for (int axis : {0, 2}) {

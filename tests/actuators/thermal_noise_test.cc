@@ -58,7 +58,7 @@ ClosedForm ClosedFormTransition(const ThermalNoiseParams& p, double h) {
 }
 
 // ---------------------------------------------------------------------------------------------------------------
-// PSD helpers and the models.md §7 numbers.
+// PSD helpers and the docs/models.md §7 numbers.
 
 // §7 "Force noise density": k = 0.1 N/m, f0 = 13 kHz, Q = 50 → 20 fN/√Hz (0.6 pN in 1 kHz); Q = 2 → 100 fN/√Hz.
 // Printed to 1–2 significant digits; T = 298 K (§0). Tolerances: half a unit of the last printed digit.
@@ -238,7 +238,7 @@ void Fft(std::vector<std::complex<double>>& a) {
 //    half-width Γ = f0/(2Q) = 130 Hz is −(σ_w/Γ)² with σ_w = Δf/√3, i.e. −1.3 %; bound: |ratio − (1 − 0.013)| <=
 //    5·2.0 % = 10 %. Aliasing of the f⁻⁴ tail from 3f0 adds 6e-6 (negligible).
 TEST(ThermalNoiseTest, LongRunVarianceAndSpectrumPeak) {
-  const ThermalNoiseParams p;  // defaults: models.md §12 contact lever at 298.15 K
+  const ThermalNoiseParams p;  // defaults: docs/models.md §12 contact lever at 298.15 K
   const double fs = 4 * p.resonance_frequency;
   const ThermalOscillatorDiscretization d = DiscretizeThermalOscillator(p, 1 / fs);
   constexpr int kSegment = 2048;

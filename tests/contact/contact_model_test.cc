@@ -105,7 +105,7 @@ TEST(ContactModelTest, JetEqualsDoubleForEveryModel) {
   }
 }
 
-// V6 through ContactParams, and every model's pull-off and branch end.
+// V6 (docs/models.md §11) through ContactParams, and every model's pull-off and branch end.
 TEST(ContactModelTest, PullOffAndBranchEnds) {
   ContactParams p = MakeContactParams(TipOnParticle(), ContactModel::kDmt);
   const double f_scale = kPi * p.work_of_adhesion * p.effective_radius;

@@ -24,7 +24,7 @@ ContactParams Params(ContactModel model, double e, double r, double w) {
   return p;
 }
 
-// V7 (models.md §11): Hertz Si–Si, R = 20 nm, F = 10 nN: a = 1.19 nm, δ = 0.071 nm, k_n = 212 N/m. Tolerance: half
+// V7 (docs/models.md §11): Hertz Si–Si, R = 20 nm, F = 10 nN: a = 1.19 nm, δ = 0.071 nm, k_n = 212 N/m. Tolerance: half
 // a unit of each printed digit.
 TEST(ContactStiffnessTest, HertzReproducesV7) {
   const ElasticMaterial si{169e9, 0.22};

@@ -12,7 +12,8 @@ namespace {
 
 const ElasticMaterial kSi{169e9, 0.22};
 
-// models.md §3 "Reduced modulus E*, Si tip (169 GPa, ν = 0.22)" table; tolerance: half a unit of the printed digit.
+// docs/models.md §3 "Reduced modulus E*, Si tip (169 GPa, ν = 0.22)" table; tolerance: half a unit of the printed
+// digit.
 TEST(EffectivePropertiesTest, ReducedModulusTableOfModelsMd) {
   struct Row {
     const char* name;

@@ -15,7 +15,7 @@ using common::kPi;
 const double kESiSi = CalcReducedModulus(ElasticMaterial{169e9, 0.22}, ElasticMaterial{169e9, 0.22});
 constexpr double kR = 20e-9;
 
-// models.md §3 Hertz table (R = 20 nm, Si on Si) and V7; tolerances are half a unit of each printed digit.
+// docs/models.md §3 Hertz table (R = 20 nm, Si on Si) and V7; tolerances are half a unit of each printed digit.
 TEST(HertzTest, TableOfModelsMdAndV7) {
   struct Row {
     double load, a_nm, a_tol, delta_nm, delta_tol, k, k_tol, p0_gpa, p0_tol;
@@ -69,7 +69,7 @@ TEST(HertzTest, OutOfContactAndTouching) {
   EXPECT_FALSE(CalcDmtContact(kESiSi, kR, 0.05, -1e-12).in_contact);
 }
 
-// DMT: a³ = (R/K)(F + 2πRW) must invert F(δ) = Hertz − 2πRW; pull-off table rows of models.md §3 (printed digits).
+// DMT: a³ = (R/K)(F + 2πRW) must invert F(δ) = Hertz − 2πRW; pull-off table rows of docs/models.md §3 (printed digits).
 TEST(HertzTest, DmtLoadAndPullOff) {
   const double w = 0.1;
   for (double delta : {0.01e-9, 0.2e-9, 1e-9}) {

@@ -40,7 +40,7 @@ TEST(JkrTest, ZeroLoadAndPullOffIdentities) {
   EXPECT_NEAR(CalcJkrMinimumIndentation(kE, kR, kW), -3.0 * a_d * a_d / kR, 1e-13 * a_d * a_d / kR);
 }
 
-// V6 and the pull-off table of models.md §3 (printed digits).
+// V6 and the pull-off table of docs/models.md §3 (printed digits).
 TEST(JkrTest, V6PullOffRatioAndTable) {
   EXPECT_NEAR(CalcDmtPullOffForce(kR, kW) / CalcJkrPullOffForce(kR, kW), 4.0 / 3.0, 1e-15);
   EXPECT_NEAR(CalcJkrPullOffForce(kR, 0.05) * 1e9, -4.71, 0.005);

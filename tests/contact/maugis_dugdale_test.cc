@@ -40,7 +40,7 @@ TEST(MaugisDugdaleTest, RegimeClassification) {
 }
 
 // V8: COS pull-off coefficient limits (2.0, 1.5) and Si–Si R = 20 nm ≈ 1.64 (printed to 0.01), with
-// W = 0.1 J/m², z0 = 0.2 nm (λ = 0.170). Also the models.md ranges over W = 0.05–0.10 J/m², z0 = 0.2–0.3 nm,
+// W = 0.1 J/m², z0 = 0.2 nm (λ = 0.170). Also the docs/models.md §3 ranges over W = 0.05–0.10 J/m², z0 = 0.2–0.3 nm,
 // R = 10–50 nm: Si λ 0.06–0.35 with χ 1.62–1.67, polystyrene λ 0.5–1.9 with χ 1.59–1.61 (printed digits → half-unit
 // margins). Found: Si λ spans 0.057–0.231 (inside); polystyrene's corner W = 0.05, z0 = 0.3 nm, R = 10 nm gives
 // λ = 0.464, χ = 1.6154, just above the printed 1.61, so the polystyrene upper bound is checked at 1.62.

@@ -26,7 +26,7 @@ double DmtRadius(double e_star, double r, double w, double load) {
 
 ParticlePushingParams DefaultParams() { return MakeParticlePushingParams(ParticlePushingSetup{}); }
 
-// The material-derived constants of a 14 nm Au particle on Si pushed by a Si tip. E*: models.md §3 table
+// The material-derived constants of a 14 nm Au particle on Si pushed by a Si tip. E*: docs/models.md §3 table
 // (62.6 GPa, printed digits); W = √(40e-20 · 6.5e-20)/(12π·(0.165 nm)²) = 0.15710 J/m² by hand; m·g from ρ = 19300.
 TEST(ParticlePushingTest, MaterialDerivedInterfaces) {
   const ParticlePushingParams p = DefaultParams();

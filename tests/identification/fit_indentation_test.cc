@@ -495,7 +495,7 @@ TEST(FitVdwTest, JointOffsetAndTiltRecoverHamakerConstant) {
 }
 
 TEST(FitVdwTest, JumpInDeflectionGivesHamaker) {
-  // models.md §8: δ_jtc = −d_jtc/2 with d_jtc = (AR/(3k))^{1/3}, so A = 24·k·|δ_jtc|³/R returns A exactly.
+  // docs/models.md §8: δ_jtc = −d_jtc/2 with d_jtc = (AR/(3k))^{1/3}, so A = 24·k·|δ_jtc|³/R returns A exactly.
   const double hamaker = 6.5e-20, radius = 20e-9, k = 0.1;
   const double d_jtc = nanophysics::CalcJumpToContactGap(hamaker, radius, k);
   const FitResult r = EstimateHamakerFromJumpIn(k, -0.5 * d_jtc, radius, 0.01e-9, 0.01, 1e-9);

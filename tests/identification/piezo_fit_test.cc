@@ -32,7 +32,7 @@ void ExpectCalibrated(const Stats& s, const char* what) {
   testing::ExpectCalibrated(s, what, kCoverage, kSpreadTolerance);
 }
 
-/// Two periods of the V14 raised-cosine input 0–100 V, `per_period` samples each.
+/// Two periods of the V14 (docs/models.md §11) raised-cosine input 0–100 V, `per_period` samples each.
 std::vector<double> RaisedCosine(int periods, int per_period, double amplitude) {
   std::vector<double> u;
   for (int i = 0; i <= periods * per_period; ++i) {

@@ -23,7 +23,7 @@ constexpr double kNn = 1e-9;
 constexpr double kDeg = common::kPi / 180.0;
 
 TEST(CapillaryTest, V5KelvinRadiusTableAt20Celsius) {
-  // models.md §2.2, γ = 0.0728 N/m at 20 °C; printed to 2–3 significant digits → half a unit of the last digit.
+  // docs/models.md §2.2, γ = 0.0728 N/m at 20 °C; printed to 2–3 significant digits → half a unit of the last digit.
   const double T = common::kZeroCelsius + 20.0;
   const double gamma = common::kWaterSurfaceTension20C;
   struct Row {
@@ -41,7 +41,7 @@ TEST(CapillaryTest, V5KelvinRadiusTableAt20Celsius) {
 }
 
 TEST(CapillaryTest, V4ContactForceTable) {
-  // F0 = 4πRγcosθ, γ = 0.072 N/m; models.md §2.2 table to 3 significant digits (half a unit of the last digit).
+  // F0 = 4πRγcosθ, γ = 0.072 N/m; docs/models.md §2.2 table to 3 significant digits (half a unit of the last digit).
   struct Row {
     double radius_nm, theta_deg, nn, half_unit;
   };
@@ -63,7 +63,7 @@ CapillaryParams DefaultParams() { return CapillaryParams{}; }
 
 TEST(CapillaryTest, DerivedQuantitiesOfTheDefaultScenario) {
   const CapillaryModel model(DefaultParams());
-  // 25 °C, γ = 0.072, RH 40 %: r_K = 0.523 nm/|ln 0.4| = 0.5706 nm (4 digits → ±5e-4 nm). models.md §12's
+  // 25 °C, γ = 0.072, RH 40 %: r_K = 0.523 nm/|ln 0.4| = 0.5706 nm (4 digits → ±5e-4 nm). docs/models.md §12's
   // 0.59 nm is the 20 °C value (0.538/0.916 = 0.587).
   EXPECT_NEAR(model.kelvin_radius() / kNm, 0.5706, 5e-4);
   // g_f = r_K·2cos20° = 1.072 nm; D_rup = max(13.8·a0 = 2.277 nm, g_f) = 2.277 nm (4 digits → ±5e-4 nm).

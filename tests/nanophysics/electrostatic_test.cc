@@ -33,7 +33,7 @@ TEST(ElectrostaticTest, V20AndModelsSection23Values) {
   const ElectrostaticParams hudlet = Params(ElectrostaticGeometry::kSpherePlaneHudlet);
   EXPECT_NEAR(CalcElectrostaticForce(proximity, 1.0 * kNm).force / kNn, -0.556, 0.0005);
   EXPECT_NEAR(CalcElectrostaticForce(hudlet, 1.0 * kNm).force / kNn, -0.530, 0.0005);
-  // models.md §2.3: 0.11 nN at 5 nm (2 digits, ±0.005), 13.9 nN at 1 nm and 5 V (±0.05).
+  // docs/models.md §2.3: 0.11 nN at 5 nm (2 digits, ±0.005), 13.9 nN at 1 nm and 5 V (±0.05).
   EXPECT_NEAR(CalcElectrostaticForce(proximity, 5.0 * kNm).force / kNn, -0.11, 0.005);
   ElectrostaticParams five_volts = proximity;
   five_volts.bias_voltage = 5.0;

@@ -13,7 +13,7 @@ namespace {
 constexpr double kNm = 1e-9;
 
 TEST(HamakerTest, GeometricCombiningRuleReproducesRecommendedPairs) {
-  // models.md §2.1 "Recommended defaults", printed to 2 significant digits → ±0.05e-19 J.
+  // docs/models.md §2.1 "Recommended defaults", printed to 2 significant digits → ±0.05e-19 J.
   EXPECT_NEAR(CalcCombinedHamakerConstant(16.7e-20, 9.9e-20), 1.3e-19, 0.05e-19);  // Si3N4 tip / mica
   EXPECT_NEAR(CalcCombinedHamakerConstant(6.5e-20, 40e-20), 1.6e-19, 0.05e-19);    // oxidised Si tip / Au
   EXPECT_NEAR(CalcCombinedHamakerConstant(20e-20, 40e-20), 2.8e-19, 0.05e-19);     // bare Si tip / Au
@@ -34,7 +34,7 @@ TEST(HamakerTest, AcrossMediumRuleHasTheRightSign) {
 }
 
 TEST(HamakerTest, TaborWintertonReproducesTabulatedConstants) {
-  // Water across vacuum: ε = 80, n = 1.333 → Walstra's 3.7e-20 J (models.md table, 2 digits → ±0.05e-20).
+  // Water across vacuum: ε = 80, n = 1.333 → Walstra's 3.7e-20 J (docs/models.md §2.1 table, 2 digits → ±0.05e-20).
   TaborWintertonParams water;
   water.dielectric_constant_body = 80.0;
   water.refractive_index_body = 1.333;
@@ -53,7 +53,7 @@ TEST(HamakerTest, TaborWintertonReproducesTabulatedConstants) {
 }
 
 TEST(HamakerTest, WorkOfAdhesionAndSurfaceEnergyTable) {
-  // models.md §2.1 table (D0 = 0.165 nm), printed to 2–3 significant digits → half a unit of the last digit.
+  // docs/models.md §2.1 table (D0 = 0.165 nm), printed to 2–3 significant digits → half a unit of the last digit.
   struct Row {
     double hamaker, work, gamma, half_unit;
   };
@@ -114,7 +114,7 @@ TEST(HamakerTest, V22HamakerFromJumpInDeflectionRoundTrips) {
 TEST(HamakerTest, V19GravityCrossoverIsAboutOneMillimetre) {
   const double radius = CalcGravityVanDerWaalsCrossoverRadius(1e-19, 0.4e-9, 2330.0);
   EXPECT_NEAR(radius, 1.0e-3, 0.05e-3);  // "R ≈ 1.0 mm", 2 digits
-  // models.md §1 ratio table: F_vdW/weight = (R_c/R)² → 1.1e4 at 10 µm, 1.1e6 at 1 µm (2 digits), ~1e10 at 20 nm
+  // docs/models.md §1 ratio table: F_vdW/weight = (R_c/R)² → 1.1e4 at 10 µm, 1.1e6 at 1 µm (2 digits), ~1e10 at 20 nm
   // (order of magnitude: between 1e9 and 1e11).
   EXPECT_NEAR((radius / 10e-6) * (radius / 10e-6), 1.1e4, 0.05e4);
   EXPECT_NEAR((radius / 1e-6) * (radius / 1e-6), 1.1e6, 0.05e6);

@@ -58,7 +58,7 @@ TEST(MaterialsTest, ReducedModulusIsSymmetricAndHalvesForIdenticalBodies) {
 }
 
 TEST(MaterialsTest, CombinedHamakerReproducesRecommendedPairs) {
-  // models.md §2.1, printed to 2 significant digits (±0.05 in the last digit).
+  // docs/models.md §2.1, printed to 2 significant digits (±0.05 in the last digit).
   EXPECT_NEAR(CalcCombinedHamakerConstant(FindMaterial("silicon"), FindMaterial("silicon_dioxide")), 6.5e-20,
               0.05e-20);
   EXPECT_NEAR(CalcCombinedHamakerConstant(FindMaterial("silicon_nitride"), FindMaterial("mica")), 1.3e-19,
@@ -70,7 +70,7 @@ TEST(MaterialsTest, CombinedHamakerReproducesRecommendedPairs) {
 }
 
 TEST(MaterialsTest, SurfaceEnergyIsTheDispersiveValueOfTheHamakerConstant) {
-  // models.md §2.1 table: γ = 0.032 J/m² for A = 6.5e-20, 0.018 for 3.7e-20 (±0.0005).
+  // docs/models.md §2.1 table: γ = 0.032 J/m² for A = 6.5e-20, 0.018 for 3.7e-20 (±0.0005).
   EXPECT_NEAR(FindMaterial("silicon").surface_energy, 0.032, 0.0005);
   EXPECT_NEAR(FindMaterial("water").surface_energy, 0.018, 0.0005);
   for (const Material& m : Materials()) {

@@ -67,7 +67,7 @@ TEST(DmtMTest, GradientsAndJets) {
 }
 
 TEST(LennardJonesTest, EquilibriumAndShape) {
-  // σ = 0.34 nm → d_e ≈ 0.19 nm (models.md §2.4, 2 digits → ±0.005 nm).
+  // σ = 0.34 nm → d_e ≈ 0.19 nm (docs/models.md §2.4, 2 digits → ±0.005 nm).
   const double sigma = 0.34e-9;
   const double d_e = CalcLennardJonesEquilibriumGap(sigma);
   EXPECT_NEAR(d_e / kNm, 0.19, 0.005);
@@ -252,7 +252,7 @@ TEST(TipSampleInteractionTest, V21AmbientAdhesionOfASevenNanometreTip) {
 }
 
 TEST(TipSampleInteractionTest, AdhesionWithCapillaryMatchesModelsSection8) {
-  // models.md §8: with θ = 20° the total adhesion ≈ 17.0 + 8.0 = 25 nN (2 digits → ±0.5 nN).
+  // docs/models.md §8: with θ = 20° the total adhesion ≈ 17.0 + 8.0 = 25 nN (2 digits → ±0.5 nN).
   const TipSampleInteraction model{TipSampleInteractionParams{}};
   const double adhesion = -model.CalcForces(true, 0.165e-9, 0.0).Total().force;
   EXPECT_NEAR(adhesion / kNn, 25.0, 0.5);

@@ -27,7 +27,7 @@ VanDerWaalsParams Params(VanDerWaalsGeometry geometry) {
   return p;
 }
 
-// models.md §2.1 "Example forces", sphere–plane, R = 20 nm, printed to 3 significant digits (2 for 6.0 and
+// docs/models.md §2.1 "Example forces", sphere–plane, R = 20 nm, printed to 3 significant digits (2 for 6.0 and
 // 0.025/0.060 etc.): each tolerance is half a unit of the last printed digit.
 struct TableEntry {
   double hamaker;
@@ -63,7 +63,7 @@ TEST(VanDerWaalsTest, V1DerjaguinAndExactSpherePlane) {
 }
 
 TEST(VanDerWaalsTest, ExactAndDerjaguinAgreeWithinFivePercentUpToOneNanometre) {
-  // models.md §2.1: "approximate vs exact formula agree within 5% for D ≤ 1 nm" (R = 20 nm); beyond, they part.
+  // docs/models.md §2.1: "approximate vs exact formula agree within 5% for D ≤ 1 nm" (R = 20 nm); beyond, they part.
   for (double gap_nm : {0.165, 0.3, 0.5, 1.0}) {
     const double a = CalcVanDerWaalsForce(Params(VanDerWaalsGeometry::kSpherePlane), gap_nm * kNm).force;
     const double e = CalcVanDerWaalsForce(Params(VanDerWaalsGeometry::kSpherePlaneExact), gap_nm * kNm).force;

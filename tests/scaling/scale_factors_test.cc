@@ -11,7 +11,8 @@ TEST(ScaleFactorsTest, EsrfFactorsGiveV15AndV16) {
   ScaleFactors esrf;
   esrf.slave_meters_per_master_meter.setConstant(1e-6);
   esrf.master_newtons_per_tip_newton.setConstant(1e8);
-  // V16: 1 mm at the master is 1 nm at the tip; 1 nN is felt as 100 mN. Products of decimal powers: a few ulps.
+  // V16 (docs/models.md §11): 1 mm at the master is 1 nm at the tip; 1 nN is felt as 100 mN. Products of decimal
+  // powers: a few ulps.
   EXPECT_NEAR(esrf.slave_meters_per_master_meter.z() * 1e-3, 1e-9, 1e-24);
   EXPECT_NEAR(esrf.master_newtons_per_tip_newton.z() * 1e-9, 0.1, 1e-16);
   // V15: impedance ×100, power ×1e14.

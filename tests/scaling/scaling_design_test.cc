@@ -7,7 +7,7 @@
 namespace nanoteleop::scaling {
 namespace {
 
-// models.md §9.5 worked numbers. Inputs are decimal; outputs are products/quotients of a few decimals, so the
+// docs/models.md §9.5 worked numbers. Inputs are decimal; outputs are products/quotients of a few decimals, so the
 // relative tolerance is a few ulps (1e-12 leaves ample room).
 constexpr double kRel = 1e-12;
 
@@ -67,7 +67,7 @@ TEST(ScalingDesignTest, StiffLeverMakesStiffnessBind) {
 
 TEST(ScalingDesignTest, LowDampingAndLagSetTheStiffnessLimit) {
   ScalingDesignInputs in;
-  in.device_damping = 0.01;  // 2b/T = 20 N/m (models.md §9.4 example)
+  in.device_damping = 0.01;  // 2b/T = 20 N/m (docs/models.md §9.4 example)
   ScalingDesign d = ProposeScaleFactors(in);
   EXPECT_EQ(d.stiffness_limit, StiffnessLimit::kSampledDataPassivity);
   EXPECT_NEAR(d.max_renderable_stiffness, 20.0, kRel * 20.0);

@@ -112,7 +112,7 @@ TEST(ScalingMapTest, ForceSaturationAndCompressionRoundTrip) {
   ScalingMapParams params = Esrf();
   ScalingMap saturating(params);
   ForceCommand out;
-  // 25 nN pull-off → 2.5 N (models.md §9.5 step 5), inside the 3 N limit.
+  // 25 nN pull-off → 2.5 N (docs/models.md §9.5 step 5), inside the 3 N limit.
   EXPECT_EQ(saturating.MapForce(Eigen::Vector3d(0, 0, -25e-9), &out), ScalingStatus::kOk);
   EXPECT_NEAR(out.f_H_M.z(), -2.5, 1e-15);
   EXPECT_EQ(saturating.MapForce(Eigen::Vector3d(0, 0, -50e-9), &out), ScalingStatus::kClamped);

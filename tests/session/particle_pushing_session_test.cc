@@ -21,8 +21,8 @@ using nanoteleop::testing::g_allocation_count;
 
 constexpr double kTipHeight = 3e-9;  // stage z above the surface (gap ≈ 2.9 nm: no jump-in on 0.2 N/m)
 
-// The reference touch session (§12 defaults, no meniscus, no clutch) with the stage at the push height; the handle
-// starts at the origin of M, which maps onto p_ST = (x0, 0, h).
+// The reference touch session (docs/models.md §12 defaults, no meniscus, no clutch) with the stage at the push height;
+// the handle starts at the origin of M, which maps onto p_ST = (x0, 0, h).
 SessionParams PushingParams(double x0) {
   TouchScenarioOptions options;
   options.capillary = false;

@@ -58,7 +58,7 @@ TEST(SessionTouchTest, FeltPullOffIsAlphaFTimesSlavePullOff) {
   const SessionParams params = MakeTouchSessionParams();
   const SessionSummary m = RunToEnd(params);
   EXPECT_EQ(m.slave_failures, 0u);
-  // Slave pull-off of the §12 tip (DMT-M 2πRW = 7.96 nN + capillary neck at RH 40 %): models.md §9.5 quotes
+  // Slave pull-off of the §12 tip (DMT-M 2πRW = 7.96 nN + capillary neck at RH 40 %): docs/models.md §9.5 quotes
   // "pull-off 25 nN"; the model gives 24.95 nN. Tolerance 2 %: §9.5 prints two digits.
   EXPECT_NEAR(m.slave_pull_off_force_N, 25e-9, 0.5e-9);
   // Felt = α_f × slave pull-off. Tolerance 2 %: the felt force also carries the virtual damping −b_v·v_MH
@@ -222,7 +222,7 @@ TEST(SessionDelayTest, DelayDegradesPositionTracking) {
 }
 
 // Press and hold on a stiffer lever (k_c = 2 N/m, felt 200 N/m) with b_v = 0 and 10 ms delay each way: the
-// coupled-stability bound of scheme (a) is K < b/τ ≈ (b_h + b_m)/(2d·T) = 2.5/0.02 = 125 N/m (models.md §9.4), so
+// coupled-stability bound of scheme (a) is K < b/τ ≈ (b_h + b_m)/(2d·T) = 2.5/0.02 = 125 N/m (docs/models.md §9.4), so
 // the uncontrolled loop goes into a limit cycle (bounded by the tip bouncing off the surface and the 3 N device
 // limit); the scaled PO/PC keeps it at rest.
 SessionParams StiffDelayedPress(bool passivity_controller) {

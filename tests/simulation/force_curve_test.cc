@@ -186,7 +186,7 @@ TEST(ForceCurveTest, DynamicMaxIndentationIsTheImpactPeakBetweenTicks) {
   EXPECT_NEAR(r.summary.max_indentation_m, max_indentation, 1e-5 * max_indentation);
 }
 
-// A DMT-M lever and the closed forms of its jump-in fold and pull-off (models.md §8, V2/V3 laws).
+// A DMT-M lever and the closed forms of its jump-in fold and pull-off (docs/models.md §8, V2/V3 laws).
 struct Lever {
   double hamaker, radius, modulus, stiffness;
   SlaveParams Params() const {

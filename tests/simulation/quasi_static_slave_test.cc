@@ -78,7 +78,7 @@ void ExpectEquilibrium(double k, double gap, double deflection, double force) {
   EXPECT_NEAR(k * deflection, force, 2 * k * FoldTolerance(gap) + 1e-12 * std::abs(force) + 1e-24) << gap;
 }
 
-// V2 (models.md §11): the approach branch folds where k = ∂F/∂d = AR/(3d³): d_jtc = (AR/3k)^{1/3} = 1.630 nm,
+// V2 (docs/models.md §11): the approach branch folds where k = ∂F/∂d = AR/(3d³): d_jtc = (AR/3k)^{1/3} = 1.630 nm,
 // δ = F/k = −AR/(6k·d²) = −d_jtc/2, F = −k·d_jtc/2, Z = d + |δ| = 1.5·d_jtc = 2.445 nm. The jump event reports that
 // fold on every grid: the gap to Δd (above), F ∝ d⁻² to 2Δd/d, Z to rounding (Z(d) is stationary at the fold,
 // its error is (3/(2d))·Δd²).
@@ -204,7 +204,7 @@ TEST(QuasiStaticSlaveTest, StiffLeverContactCrossingIsAtTheContactGap) {
 // Reference scenario with the capillary neck (k = 0.2 N/m, RH 40 %, θ = 20°). On this lever the vdW fold
 // d_jtc = (AR/3k)^{1/3} = 1.29 nm lies above the neck formation gap g_f = 1.07 nm, so the tip jumps in on vdW and
 // the neck forms during the jump (same step, gap ≤ g_f). On retraction the adhesion is F_po + F0 =
-// 7.96 + 17.0 = 25.0 nN (models.md §8), lost at a0, and the neck ruptures on the way to the free branch.
+// 7.96 + 17.0 = 25.0 nN (docs/models.md §8), lost at a0, and the neck ruptures on the way to the free branch.
 TEST(QuasiStaticSlaveTest, CapillaryNeckHysteresis) {
   const double k = 0.2;
   const QuasiStaticSlave slave(DmtM(true), k);

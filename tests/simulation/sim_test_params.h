@@ -1,5 +1,5 @@
 #pragma once
-// Shared parameter sets of the simulation tests (models.md V2/V3 and the reference scenario §12).
+// Shared parameter sets of the simulation tests (docs/models.md V2/V3 and the reference scenario §12).
 
 #include "contact/tip_sample_contact.h"
 #include "simulation/slave_model.h"

@@ -10,7 +10,7 @@
 namespace nanoteleop::teleop {
 namespace {
 
-// --- V17: Colgate–Schenkel and Abbott–Okamura -------------------------------------------------------------------
+// --- V17 (docs/models.md §11): Colgate–Schenkel and Abbott–Okamura ----------------------------------------------
 
 TEST(StabilityBounds, V17ColgateSchenkel) {
   // Closed forms; tolerances are round-off.

@@ -84,7 +84,8 @@ TEST(ForceReflectingServo, SignsFollowTheAfmConvention) {
   const auto out = law.Update(master, Feedback(Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(),
                                                Eigen::Vector3d(2e-9, 0, 1e-9)), kDt, &state);
   EXPECT_EQ(out.status, ControllerStatus::kOk);
-  // V16: 1 nN → 0.1 N, pushing the hand away from the sample (+z); minus b_v·v. Tolerance: a few ulps.
+  // V16 (docs/models.md §11): 1 nN → 0.1 N, pushing the hand away from the sample (+z); minus b_v·v. Tolerance: a
+  // few ulps.
   EXPECT_NEAR(out.f_A_M.z(), 0.1 - 0.5 * 0.01, 1e-15);
   EXPECT_NEAR(out.f_A_M.x(), 0.2, 1e-15);
   // Slave reference α_p∘p_MH: 1 mm → 10 nm in x, −2 mm → −2 nm in z.

@@ -8,7 +8,8 @@ namespace nanoteleop::teleop {
 namespace {
 
 TEST(DeviceLimitsTest, PassivityBoundsMatchV17AndSection94) {
-  // V17: b = 2 N·s/m at T = 1 ms → 4000 N/m; §9.4: b = 0.01 → 20 N/m; b = 2 at 0.1 ms → 40 kN/m. Few ulps.
+  // docs/models.md V17: b = 2 N·s/m at T = 1 ms → 4000 N/m; §9.4: b = 0.01 → 20 N/m; b = 2 at 0.1 ms → 40 kN/m.
+  // Few ulps.
   EXPECT_NEAR(CalcPassiveStiffnessBound(2.0, 1e-3, 0.0), 4000.0, 1e-9);
   EXPECT_NEAR(CalcPassiveStiffnessBound(0.01, 1e-3, 0.0), 20.0, 1e-12);
   EXPECT_NEAR(CalcPassiveStiffnessBound(2.0, 1e-4, 0.0), 40000.0, 1e-8);

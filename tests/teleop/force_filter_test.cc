@@ -10,7 +10,7 @@
 namespace nanoteleop::teleop {
 namespace {
 
-constexpr double kT = 1e-3;  // 1 kHz loop (models.md §12)
+constexpr double kT = 1e-3;  // 1 kHz loop (docs/models.md §12)
 
 /// Steady-state gain of a filter driven by a sampled sine of angular frequency omega, measured by correlation
 /// over whole periods after a settling time.

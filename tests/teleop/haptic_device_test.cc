@@ -12,7 +12,7 @@ namespace nanoteleop::teleop {
 namespace {
 
 HapticDeviceParams Ideal() {
-  HapticDeviceParams p;  // §12: m 0.1 kg, b 0.5 N·s/m
+  HapticDeviceParams p;  // docs/models.md §12: m 0.1 kg, b 0.5 N·s/m
   p.encoder_resolution = 0.0;
   p.travel_lower = -10.0;
   p.travel_upper = 10.0;

@@ -106,7 +106,7 @@ TEST(HumanOperatorTest, ImpedanceWithIntentionTrackingIncludesTheCnsCommand) {
   CheckFrequencyResponse(HumanOperatorParams{});
 }
 
-// The operator holds a §12 master; the arm mass is lumped into the device (header comment).
+// The operator holds a docs/models.md §12 master; the arm mass is lumped into the device (header comment).
 struct CoupledLoop {
   explicit CoupledLoop(const HumanOperatorParams& p) : op(p, kDt), device(MakeDevice(p), kDt) {
     state = op.MakeState();

@@ -69,7 +69,7 @@ TEST(IntentionTest, SegmentBoundariesAreRestPoints) {
 TEST(IntentionTest, PressGoesBeyondContactByForceOverStiffness) {
   const Vector3d contact(0.0, 0.0, -0.005);
   IntentionScript script(Vector3d(0.0, 0.0, 0.01));
-  // 20 N/m felt (§9.5) and 0.5 N target: 25 mm beyond the contact, toward the sample (−z).
+  // 20 N/m felt (docs/models.md §9.5) and 0.5 N target: 25 mm beyond the contact, toward the sample (−z).
   script.Approach(contact, 1.0).Press(contact, 0.5, 20.0, 0.5).Hold(1.0).Retract(Vector3d(0, 0, 0.01), 1.0);
   EXPECT_NEAR(script.Sample(1.5).position.z(), -0.005 - 0.025, 1e-15);
   EXPECT_EQ(script.Sample(1.5).kind, IntentionSegmentKind::kHold);

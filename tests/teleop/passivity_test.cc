@@ -38,7 +38,7 @@ TEST(ScaledPassivityObserver, IdealScaledTeleoperatorStoresNoEnergy) {
 }
 
 TEST(ScaledPassivityObserver, UnweightedPowerWouldNotBePassive) {
-  // The same tick with the tip power counted without α_f/α_p: the observer must use the weight (§9.4).
+  // The same tick with the tip power counted without α_f/α_p: the observer must use the weight (docs/models.md §9.4).
   PassivityParams p;
   p.scales = Esrf();
   p.controller_enabled = false;

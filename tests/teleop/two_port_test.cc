@@ -8,7 +8,7 @@
 namespace nanoteleop::teleop {
 namespace {
 
-// V15 with the ESRF factors: Z_t = α_f·α_p·Z_e (×100), power ×α_f/α_p (×1e14).
+// V15 (docs/models.md §11) with the ESRF factors: Z_t = α_f·α_p·Z_e (×100), power ×α_f/α_p (×1e14).
 TEST(TwoPort, V15ScaledIdealTransmitsScaledImpedanceAndPower) {
   const double alpha_p = 1e-6, alpha_f = 1e8;
   const HybridParameters h = IdealScaledTeleoperator(alpha_p, alpha_f);
