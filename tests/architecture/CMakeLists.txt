@@ -18,3 +18,31 @@ add_test(NAME architecture.missing_dependency_is_named
                  -B ${CMAKE_CURRENT_BINARY_DIR}/missing_dependency_build)
 set_tests_properties(architecture.missing_dependency_is_named PROPERTIES LABELS architecture
   PASS_REGULAR_EXPRESSION "Install the Debian package 'libnanoteleop-no-such-package-dev'")
+
+# Every citation in the code resolves inside the repository (docs/models.md §n, Vn and headings; no shared
+# reference folder). Three small trees check the checker: a clean one passes, an outside citation and a missing
+# section fail. The violating strings are split in two so that this file does not cite them itself.
+add_test(NAME architecture.citations
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_citations.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(architecture.citations PROPERTIES LABELS architecture)
+
+set(citation_models_file docs/models.md)
+set(citation_models "# Models\n## §8 Contact dynamics\n#### Capillary: smooth sphere\n| V2 | jump-in |\n")
+foreach(fixture clean outside missing)
+  set(citation_root_${fixture} ${CMAKE_CURRENT_BINARY_DIR}/citation_fixture_${fixture})
+  file(MAKE_DIRECTORY ${citation_root_${fixture}}/docs ${citation_root_${fixture}}/nanophysics)
+  file(WRITE ${citation_root_${fixture}}/${citation_models_file} "${citation_models}")
+  file(WRITE ${citation_root_${fixture}}/nanophysics/good.h
+    "// Jump-in: docs/models.md §8, V2; neck: docs/models.md \"Capillary\".\n")
+endforeach()
+file(WRITE ${citation_root_outside}/nanophysics/bad.h "// Jump-in: models" ".md §8\n")
+file(WRITE ${citation_root_missing}/nanophysics/bad.h "// Jump-in: docs/models.md §8" ".9\n")
+add_test(NAME architecture.citations_clean_tree
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_citations.sh ${citation_root_clean})
+add_test(NAME architecture.citations_detects_outside_reference
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_citations.sh ${citation_root_outside})
+add_test(NAME architecture.citations_detects_missing_section
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_citations.sh ${citation_root_missing})
+set_tests_properties(architecture.citations_clean_tree PROPERTIES LABELS architecture)
+set_tests_properties(architecture.citations_detects_outside_reference architecture.citations_detects_missing_section
+                     PROPERTIES LABELS architecture WILL_FAIL TRUE)
