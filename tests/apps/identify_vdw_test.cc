@@ -149,7 +149,8 @@ TEST(IdentifyVdwTest, APointBeyondTheFoldIsNotFitted) {
 
 // With seeded deflection noise (3 pm on k = 0.12 N/m: σ_F = 0.36 pN against a 60 pN jump-in) on a 60 nm approach
 // of A = 1.4e-19 J, R = 28 nm: the reported σ must cover the Monte-Carlo spread (monte_carlo_stats.h: coverage
-// within 3σ >= 97 % and mean σ within 20 % of the spread in Release, wider bands for Debug's 20 trials), the mean
+// within 3σ >= 97 % and mean σ within 20 % of the spread over 150 trials, in Debug as well: 20 trials estimate
+// the spread only to 1/√(2·19) = 16 %, and this seed's first 20 have a spread of 0.57 σ, p ≈ 0.003), the mean
 // estimate within 3 standard errors of the mean (spread/√T) of the truth, and reduced_chi2_baseline_noise ≈ 1 on
 // average: per trial it scatters by √(2/ν) ≈ 4 % (ν ≈ 1100 points) and by twice the relative error of the
 // baseline's MAD σ, 1/√(0.74·m) ≈ 4 % for m ≈ 600 window points, ≈ 9 % together; the mean of T trials within 4 of
@@ -164,7 +165,8 @@ TEST(IdentifyVdwTest, NoisyCurvesHaveCalibratedStandardErrors) {
   identification::testing::MonteCarloStats a_stats{{}, {}, lever.hamaker_J};
   double chi2_sum = 0.0;
   common::RandomGenerator root(20261218);
-  for (int trial = 0; trial < identification::testing::kTrials; ++trial) {
+  constexpr int kTrials = 150;  // ~0.1 s per trial in Debug
+  for (int trial = 0; trial < kTrials; ++trial) {
     common::RandomGenerator rng = root.Split(static_cast<std::uint64_t>(trial));
     const IdentifyOutcome o =
         IdentifyForceCurve(WithDeflectionNoise(clean, deflection_noise, lever.stiffness_N_per_m, rng), "noisy", options);
@@ -174,9 +176,8 @@ TEST(IdentifyVdwTest, NoisyCurvesHaveCalibratedStandardErrors) {
     a_stats.err.push_back(o.fit.StdErr("hamaker_constant"));
     chi2_sum += o.fit.Value("reduced_chi2_baseline_noise");
   }
-  identification::testing::ExpectCalibrated(a_stats, "vdW A (simulated, noisy)", identification::testing::kCoverage,
-                                            identification::testing::kSpreadTolerance);
-  const double trials = identification::testing::kTrials;
+  identification::testing::ExpectCalibrated(a_stats, "vdW A (simulated, noisy)", 0.97, 0.20);
+  const double trials = kTrials;
   double mean = 0.0, spread = 0.0;
   for (const double a : a_stats.est) mean += a / trials;
   for (const double a : a_stats.est) spread += (a - mean) * (a - mean) / (trials - 1.0);
