@@ -6,10 +6,10 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
-#include "apps/architecture_models.h"
+#include "assembly/architecture_models.h"
 #include "apps/commands.h"
 #include "apps/plotting.h"
-#include "apps/slave_setup.h"
+#include "assembly/slave_setup.h"
 #include "common/physical_constants.h"
 #include "common/validation.h"
 #include "config/scenario_schema.h"
@@ -58,28 +58,27 @@ int RunAnalyzeCommand(const AnalyzeOptions& options) {
   config::Scenario scenario(config::ScenarioSchema());
   if (!options.scenario_path.empty()) scenario.LoadYamlFile(options.scenario_path);
   for (const auto& assignment : options.sets) scenario.ApplySet(assignment);
-  const SlaveSetup slave = BuildSlaveSetup(scenario);
+  const assembly::SlaveSetup slave = assembly::BuildSlaveSetup(scenario);
 
   const double alpha_p = scenario.GetQuantity("scaling.position");
   const double alpha_f = scenario.GetQuantity("scaling.force");
   const double rate = scenario.GetQuantity("loop.rate");
   const double period = 1.0 / rate;
-  const double force_lag = CalcForceLag(scenario);
-  const double position_lag = CalcPositionLag(scenario);
   const double band_min = scenario.GetQuantity("analysis.band_min");
   const double band_max = scenario.GetQuantity("analysis.band_max");
   if (!(band_max > band_min)) scenario.Fail("analysis.band_max", "must be above analysis.band_min");
   if (!(band_max < rate / 2)) scenario.Fail("analysis.band_max", "must be below the Nyquist frequency loop.rate/2");
 
   // The environment the hand feels through the lever in contact (architecture_models.h, models.md §9.2).
-  const ContactEnvironment environment = CalcContactEnvironment(scenario, slave);
+  const assembly::ContactEnvironment environment = assembly::CalcContactEnvironment(scenario, slave);
   const double k_n = environment.contact_stiffness;
   const double k_c = environment.cantilever_stiffness;
   const double k_e = environment.stiffness;
   const double felt = alpha_f * alpha_p * k_e;
   const teleop::ImpedanceFunction z_e = [k_e](Complex s) { return Complex(k_e) / s; };
 
-  const Architecture architecture = MakeArchitecture(scenario, alpha_p, alpha_f, force_lag, position_lag);
+  const teleop::ControllerTwoPort architecture =
+      teleop::MakeControllerTwoPort(assembly::BuildControllerTwoPortParams(scenario, alpha_p, alpha_f));
   const auto band = teleop::LogFrequencyGrid(2 * kPi * band_min, 2 * kPi * band_max, 200);
   const auto transparency = teleop::CalcTransparencyError(architecture.h, {z_e}, alpha_p, alpha_f, band);
   const auto all_frequencies = teleop::LogFrequencyGrid(2 * kPi * 1e-2, 2 * kPi * rate / 2, 400);
@@ -87,7 +86,7 @@ int RunAnalyzeCommand(const AnalyzeOptions& options) {
 
   const double m_m = scenario.GetQuantity("master.mass");
   const double b_m = scenario.GetQuantity("master.damping");
-  const StabilityBounds bounds = CalcStabilityBounds(scenario, architecture);
+  const teleop::StabilityBounds bounds = teleop::CalcStabilityBounds(assembly::BuildStabilityBoundsParams(scenario), architecture);
   const double colgate = bounds.colgate_schenkel_max_stiffness;
   const double abbott = teleop::CalcAbbottOkamuraMaxStiffness(
       b_m, period, scenario.GetQuantity("master.coulomb_friction"), scenario.GetQuantity("master.encoder_resolution"));

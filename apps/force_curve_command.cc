@@ -13,7 +13,7 @@
 #include "apps/commands.h"
 #include "apps/plotting.h"
 #include "apps/progress_bar.h"
-#include "apps/slave_setup.h"
+#include "assembly/slave_setup.h"
 #include "common/validation.h"
 #include "config/scenario_schema.h"
 
@@ -87,8 +87,8 @@ int RunForceCurveCommand(const ForceCurveOptions& options) {
   for (const auto& assignment : options.sets) scenario.ApplySet(assignment);
   if (!options.model.empty()) scenario.ApplySet("slave.model=" + options.model);
 
-  const SlaveSetup setup = BuildSlaveSetup(scenario);
-  const simulation::ForceCurveParams params = BuildForceCurveParams(scenario);
+  const assembly::SlaveSetup setup = assembly::BuildSlaveSetup(scenario);
+  const simulation::ForceCurveParams params = assembly::BuildForceCurveParams(scenario);
   std::unique_ptr<simulation::SlaveModel> slave;
   try {
     params.ValidateOrThrow();
@@ -129,7 +129,7 @@ int RunForceCurveCommand(const ForceCurveOptions& options) {
   if (file_writer) file_writer->Finish();
 
   const auto& summary = result.summary;
-  const std::vector<std::string> warnings = CalcInteractionWarnings(setup.interaction.params, max_gap);
+  const std::vector<std::string> warnings = assembly::CalcInteractionWarnings(setup.interaction.params, max_gap);
   for (const std::string& warning : warnings) std::cerr << "nanoteleop: warning: " << warning << "\n";
   if (options.json) {
     nlohmann::json json = {

@@ -6,6 +6,7 @@
 
 #include "apps/commands.h"
 #include "apps/forces_table.h"
+#include "assembly/interaction_setup.h"
 #include "apps/plotting.h"
 #include "common/quantity.h"
 #include "common/validation.h"
@@ -49,7 +50,7 @@ int RunForcesCommand(const ForcesOptions& options) {
                         common::ParseQuantityAs(options.to, common::dimensions::kLength, "--to"), options.points);
   }
 
-  const InteractionSetup setup = BuildInteractionSetup(scenario);
+  const assembly::InteractionSetup setup = assembly::BuildInteractionSetup(scenario);
   std::unique_ptr<contact::TipSampleContact> model;
   try {
     model = std::make_unique<contact::TipSampleContact>(setup.params);
@@ -68,10 +69,10 @@ int RunForcesCommand(const ForcesOptions& options) {
     rows.push_back(EvaluateForceRow(*model, gap));
   }
 
-  if (!options.quiet) std::cerr << DescribeInteraction(setup, *model);
+  if (!options.quiet) std::cerr << assembly::DescribeInteraction(setup, *model);
   if (!gaps.empty()) {
     const double max_gap = *std::max_element(gaps.begin(), gaps.end());
-    for (const std::string& warning : CalcInteractionWarnings(setup.params, max_gap)) {
+    for (const std::string& warning : assembly::CalcInteractionWarnings(setup.params, max_gap)) {
       std::cerr << "nanoteleop: warning: " << warning << "\n";
     }
   }

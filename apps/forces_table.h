@@ -3,28 +3,12 @@
 /// gap with every term and both capillary branches (docs/forces.md).
 
 #include <iosfwd>
-#include <string>
 #include <string_view>
 #include <vector>
 
-#include "config/scenario.h"
 #include "contact/tip_sample_contact.h"
 
 namespace nanoteleop::apps {
-
-/// The physics a scenario describes, with the values that were derived ("auto") recorded for the summary.
-struct InteractionSetup {
-  contact::TipSampleContactParams params;
-  std::string tip_material;
-  std::string sample_material;
-  double hamaker_constant = 0.0;   ///< J
-  double reduced_modulus = 0.0;    ///< Pa
-  double work_of_adhesion = 0.0;   ///< J/m²
-  double effective_radius = 0.0;   ///< m
-};
-
-/// Maps scenario keys to model parameters and validates them. Throws config::ScenarioError naming the key.
-InteractionSetup BuildInteractionSetup(const config::Scenario& scenario);
 
 /// One row of the table, SI (m, N).
 struct ForceRow {
@@ -49,14 +33,5 @@ std::vector<double> MakeGapRange(double from, double to, int points);
 /// Header `gap_m,van_der_waals_N,capillary_approach_N,capillary_retract_N,electrostatic_N,contact_N,`
 /// `total_approach_N,total_retract_N` and one line per row (%.9g).
 void WriteForcesCsv(std::ostream& out, const std::vector<ForceRow>& rows);
-
-/// Validity warnings for an interaction evaluated at gaps up to `max_gap` (m) — decided once per run from the run's
-/// gap range: the proximity electrostatic law beyond d = R/5 (nanophysics/electrostatic.h), when electrostatics is
-/// enabled. Empty when none apply. Commands print each as "nanoteleop: warning: …" on stderr and list them under
-/// `warnings` in their JSON / summary.json.
-std::vector<std::string> CalcInteractionWarnings(const contact::TipSampleContactParams& params, double max_gap);
-
-/// A few lines describing the derived quantities (A, E*, W, Kelvin radius, neck gaps, pull-off), with units.
-std::string DescribeInteraction(const InteractionSetup& setup, const contact::TipSampleContact& model);
 
 }  // namespace nanoteleop::apps

@@ -29,7 +29,7 @@ std::string WriteTrialData(const MonteCarloOptions& options, double phase, commo
   config::Scenario scenario = options.truth;
   const double speed = scenario.GetQuantity("force_curve.speed");
   const auto interval = scenario.GetQuantityOrAuto("force_curve.output_interval");
-  // The default output interval is the time for 0.05 nm of travel (apps/slave_setup.cc).
+  // The default output interval is the time for 0.05 nm of travel (assembly/slave_setup.cc).
   const double sample_travel = interval ? *interval * speed : 0.05e-9;
   // The approach's grid is anchored at `start`, the retract's at `end` (the turning point is clamped to it).
   scenario.ApplySet("force_curve.start=" + FormatMeters(scenario.GetQuantity("force_curve.start") + phase * sample_travel));

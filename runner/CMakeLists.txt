@@ -12,7 +12,7 @@ endif()
 file(GLOB runner_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
 nanoteleop_add_library(runner
   SOURCES ${runner_sources}
-  PUBLIC_LIBS nanoteleop::config nanoteleop::forces_table nanoteleop::simulation nanoteleop::common
+  PUBLIC_LIBS nanoteleop::config nanoteleop::assembly nanoteleop::simulation nanoteleop::common
   PRIVATE_LIBS nanoteleop::actuators nlohmann_json::nlohmann_json yaml-cpp)
 target_compile_definitions(nanoteleop_runner PRIVATE NANOTELEOP_VERSION="${PROJECT_VERSION}"
                            NANOTELEOP_GIT_REVISION="${NANOTELEOP_GIT_REVISION}")

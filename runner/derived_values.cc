@@ -3,7 +3,7 @@
 #include <cmath>
 #include <cstdio>
 
-#include "apps/slave_setup.h"
+#include "assembly/slave_setup.h"
 #include "common/physical_constants.h"
 #include "common/validation.h"
 #include "contact/tip_sample_contact.h"
@@ -41,7 +41,7 @@ std::map<std::string, std::string> DescribeDerivedValues(const config::Scenario&
   }
 
   // Every other kind runs the scenario's slave plant.
-  const apps::SlaveSetup setup = apps::BuildSlaveSetup(scenario);
+  const assembly::SlaveSetup setup = assembly::BuildSlaveSetup(scenario);
   const auto& tip = nanophysics::FindMaterial(scenario.GetText("tip.material"));
   const auto& sample = nanophysics::FindMaterial(scenario.GetText("sample.material"));
   quantity("tip.youngs_modulus", tip.youngs_modulus, "Pa");
@@ -69,7 +69,7 @@ std::map<std::string, std::string> DescribeDerivedValues(const config::Scenario&
   quantity("cantilever.resonance_frequency", setup.slave.cantilever.resonance_frequency, "Hz");
 
   if (kind == "force_curve") {
-    const simulation::ForceCurveParams params = apps::BuildForceCurveParams(scenario);
+    const simulation::ForceCurveParams params = assembly::BuildForceCurveParams(scenario);
     note("force_curve.trigger_force", "no trigger");
     quantity("force_curve.retract_end", params.retract_end, "m");
     quantity("force_curve.output_interval", params.output_interval, "s");

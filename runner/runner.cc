@@ -12,8 +12,8 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "apps/forces_table.h"
-#include "apps/slave_setup.h"
+#include "assembly/interaction_setup.h"
+#include "assembly/slave_setup.h"
 #include "common/quantity.h"
 #include "common/validation.h"
 #include "config/scenario_schema.h"
@@ -61,7 +61,7 @@ nlohmann::json ToJson(const std::optional<double>& value) {
 }
 
 struct ForceCurveModels {
-  apps::SlaveSetup setup;
+  assembly::SlaveSetup setup;
   simulation::ForceCurveParams params;
   std::unique_ptr<simulation::SlaveModel> slave;
 };
@@ -72,8 +72,8 @@ ForceCurveModels BuildForceCurveModels(const config::Scenario& scenario) {
   }
   ForceCurveModels models;
   AsScenarioError(scenario, [&] {
-    models.setup = apps::BuildSlaveSetup(scenario);
-    models.params = apps::BuildForceCurveParams(scenario);
+    models.setup = assembly::BuildSlaveSetup(scenario);
+    models.params = assembly::BuildForceCurveParams(scenario);
     models.params.ValidateOrThrow();
     models.slave = simulation::MakeSlaveModel(models.setup.kind, models.setup.slave);
     return 0;
@@ -251,7 +251,7 @@ RunResult RunExperiment(const config::Scenario& given, const RunOptions& options
                                             : RunForceCurveExperiment(scenario, options, summary);
 
   if (run.max_gap_m) {
-    run.warnings = apps::CalcInteractionWarnings(apps::BuildInteractionSetup(scenario).params, *run.max_gap_m);
+    run.warnings = assembly::CalcInteractionWarnings(assembly::BuildInteractionSetup(scenario).params, *run.max_gap_m);
   }
   summary["warnings"] = run.warnings;
   summary["status"] = run.ok ? (run.interrupted ? "interrupted" : "ok") : "failed";

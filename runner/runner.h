@@ -51,7 +51,7 @@ struct RunResult {
   /// Largest tip–sample gap of the run, m (over its ticks or samples); nullopt for an experiment without a
   /// tip–sample interaction (piezo_tracking). RunExperiment turns it into `warnings`.
   std::optional<double> max_gap_m;
-  /// Model-validity warnings, decided once per run from its gap range (apps::CalcInteractionWarnings: the
+  /// Model-validity warnings, decided once per run from its gap range (assembly::CalcInteractionWarnings: the
   /// proximity electrostatic law beyond d = R/5); summary.json `warnings`, printed by `nanoteleop run`.
   std::vector<std::string> warnings;
   double wall_time_s = 0.0;

@@ -10,8 +10,8 @@
 #include <optional>
 #include <sstream>
 
-#include "apps/architecture_models.h"
-#include "apps/slave_setup.h"
+#include "assembly/architecture_models.h"
+#include "assembly/slave_setup.h"
 #include "runner/log_writer.h"
 #include "runner/teleoperation.h"
 
@@ -110,14 +110,14 @@ struct CellPrediction {
   double felt_stiffness = 0.0;  // N/m
   bool stable = false;
   bool colgate_schenkel_passive = false;
-  apps::StabilityBounds bounds;
+  teleop::StabilityBounds bounds;
 };
 
 CellPrediction PredictCell(const config::Scenario& cell, double alpha_f, double alpha_p, double k_e) {
-  const apps::Architecture architecture =
-      apps::MakeArchitecture(cell, alpha_p, alpha_f, apps::CalcForceLag(cell), apps::CalcPositionLag(cell));
+  const teleop::ControllerTwoPort architecture =
+      teleop::MakeControllerTwoPort(assembly::BuildControllerTwoPortParams(cell, alpha_p, alpha_f));
   CellPrediction prediction;
-  prediction.bounds = apps::CalcStabilityBounds(cell, architecture);
+  prediction.bounds = teleop::CalcStabilityBounds(assembly::BuildStabilityBoundsParams(cell), architecture);
   prediction.felt_stiffness = alpha_f * alpha_p * k_e;
   prediction.stable = prediction.felt_stiffness > prediction.bounds.coupled.lower &&
                       prediction.felt_stiffness < prediction.bounds.coupled.upper;
@@ -127,7 +127,7 @@ CellPrediction PredictCell(const config::Scenario& cell, double alpha_f, double 
 }
 
 double EnvironmentStiffness(const config::Scenario& scenario) {
-  return apps::CalcContactEnvironment(scenario, apps::BuildSlaveSetup(scenario)).stiffness;
+  return assembly::CalcContactEnvironment(scenario, assembly::BuildSlaveSetup(scenario)).stiffness;
 }
 
 void CheckRunDuration(const config::Scenario& scenario) {

@@ -2,7 +2,7 @@
 /// experiment.kind = stability_map (issue 5 item 5.6, docs/run.md, experiments/stability_map.md): the teleoperated
 /// touch of runner/teleoperation.h, shortened to `stability_map.duration`, on every cell of
 /// controller × position scale × force scale, each cell judged by the scaled passivity observer and compared with the
-/// analytic bounds of apps/architecture_models.h.
+/// analytic bounds of assembly/architecture_models.h.
 ///
 /// Cell (c, α_p, α_f): the scenario with controller.architecture = c, scaling.force = α_f, scaling.position = α_p,
 /// scaling.position_lateral = α_p·(the scenario's lateral/z ratio) and run.duration = stability_map.duration, built

@@ -6,7 +6,7 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
-#include "apps/slave_setup.h"
+#include "assembly/slave_setup.h"
 #include "runner/log_writer.h"
 #include "runner/scenario_errors.h"
 
@@ -54,7 +54,7 @@ void ApplyController(const config::Scenario& scenario, double dt, teleop::Contro
 }
 
 session::SessionParams BuildParamsOrThrow(const config::Scenario& scenario) {
-  const apps::SlaveSetup setup = apps::BuildSlaveSetup(scenario);
+  const assembly::SlaveSetup setup = assembly::BuildSlaveSetup(scenario);
   session::TouchScenarioOptions options;
   options.loop_rate_hz = scenario.GetQuantity("loop.rate");
   options.slave_model = setup.kind;

@@ -1,5 +1,6 @@
 // The `nanoteleop forces` table against the acceptance numbers and models.md, recomputed from formulas.
 #include "apps/forces_table.h"
+#include "assembly/interaction_setup.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -15,6 +16,9 @@
 
 namespace nanoteleop::apps {
 namespace {
+
+using assembly::BuildInteractionSetup;
+using assembly::InteractionSetup;
 
 using ::testing::HasSubstr;
 using common::kPi;

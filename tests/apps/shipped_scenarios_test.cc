@@ -9,10 +9,14 @@
 #include "nanophysics/materials.h"
 
 #include "apps/forces_table.h"
+#include "assembly/interaction_setup.h"
 #include "config/scenario_schema.h"
 
 namespace nanoteleop::apps {
 namespace {
+
+using assembly::BuildInteractionSetup;
+using assembly::InteractionSetup;
 
 TEST(ShippedScenariosTest, EachLoadsAndEvaluates) {
   const std::filesystem::path root = std::filesystem::path(NANOTELEOP_SOURCE_DIR) / "experiments";

@@ -3,14 +3,31 @@ add_test(NAME architecture.dependency_rules
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_dependency_rules.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(architecture.dependency_rules PROPERTIES LABELS architecture)
 
-# The checker must be able to fail: run it on a small tree where nanophysics/ includes SUNDIALS, Ceres and teleop/.
-set(violation_root ${CMAKE_CURRENT_BINARY_DIR}/violation_fixture)
-file(MAKE_DIRECTORY ${violation_root}/nanophysics)
-file(WRITE ${violation_root}/nanophysics/bad.h
+# The checker must be able to fail: one small tree per kind of violation, each required to fail on its own.
+function(nanoteleop_dependency_violation name file content)
+  set(fixture ${CMAKE_CURRENT_BINARY_DIR}/violation_${name})
+  file(REMOVE_RECURSE ${fixture})
+  get_filename_component(dir ${fixture}/${file} DIRECTORY)
+  file(MAKE_DIRECTORY ${dir})
+  file(WRITE ${fixture}/${file} "${content}")
+  add_test(NAME architecture.dependency_rules_detects_${name}
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_dependency_rules.sh ${fixture})
+  set_tests_properties(architecture.dependency_rules_detects_${name} PROPERTIES LABELS architecture WILL_FAIL TRUE)
+endfunction()
+# A physics module including SUNDIALS, Ceres and teleop/.
+nanoteleop_dependency_violation(violation nanophysics/bad.h
   "#pragma once\n#include <cvode/cvode.h>\n#include <ceres/jet.h>\n#include \"teleop/controller.h\"\n")
-add_test(NAME architecture.dependency_rules_detects_violation
-         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_dependency_rules.sh ${violation_root})
-set_tests_properties(architecture.dependency_rules_detects_violation PROPERTIES LABELS architecture WILL_FAIL TRUE)
+# A library including the CLI's headers.
+nanoteleop_dependency_violation(apps_include runner/bad.cc "#include \"apps/forces_table.h\"\n")
+# A library linking the CLI library.
+nanoteleop_dependency_violation(cli_link runner/CMakeLists.txt "target_link_libraries(nanoteleop_runner PRIVATE nanoteleop::cli)\n")
+# An upward include between modules (config/ below assembly/).
+nanoteleop_dependency_violation(upward_include config/bad.h "#pragma once\n#include \"assembly/slave_setup.h\"\n")
+# An upward link between modules (simulation/ below session/).
+nanoteleop_dependency_violation(upward_link simulation/CMakeLists.txt
+  "target_link_libraries(nanoteleop_simulation PUBLIC nanoteleop::session)\n")
+# A third-party header outside its module (yaml-cpp outside config/ and runner/).
+nanoteleop_dependency_violation(third_party contact/bad.cc "#include <yaml-cpp/yaml.h>\n")
 
 # Configuration fails with a message naming the missing Debian package.
 add_test(NAME architecture.missing_dependency_is_named

@@ -14,7 +14,7 @@
 #include <string>
 #include <vector>
 
-#include "apps/forces_table.h"
+#include "assembly/interaction_setup.h"
 #include "config/scenario_schema.h"
 #include "runner/runner.h"
 #include "runner/sweep.h"
@@ -44,7 +44,7 @@ TEST_F(ExperimentsTest, ApproachRetractPullOffWithinTwoPercentOfTheClosedForm) {
   const double R = scenario.GetQuantity("tip.radius");
   const double gamma = scenario.GetQuantity("interaction.capillary.surface_tension");
   const double theta = *scenario.GetQuantityOrAuto("interaction.capillary.contact_angle");
-  const double W = apps::BuildInteractionSetup(scenario).work_of_adhesion;
+  const double W = assembly::BuildInteractionSetup(scenario).work_of_adhesion;
   EXPECT_NEAR(W, 6.5e-20 / (12 * kPi * std::pow(0.165e-9, 2)), 1e-12 * W);
   const double expected = 2 * kPi * R * W + 4 * kPi * R * gamma * std::cos(theta);  // 24.97 nN
   EXPECT_NEAR(Value(summary, "pull_off_force_N"), expected, 0.02 * expected);
@@ -74,7 +74,7 @@ TEST_F(ExperimentsTest, ApproachRetractJumpInAtTheFoldWithoutCapillary) {
   EXPECT_NEAR(Value(summary, "jump_in_gap_m"), d, gap_tolerance);
   EXPECT_NEAR(Value(summary, "jump_in_force_N"), -0.2 * d / 2, 2.02 * gap_tolerance / d * 0.2 * d / 2);
   // Pull-off is then DMT alone, at the kink a0 where the contact branch ends: 2πRW = 7.96 nN to rounding.
-  const double W = apps::BuildInteractionSetup(scenario).work_of_adhesion;
+  const double W = assembly::BuildInteractionSetup(scenario).work_of_adhesion;
   EXPECT_NEAR(Value(summary, "pull_off_force_N"), 2 * kPi * 20e-9 * W, 1e-12 * 2 * kPi * 20e-9 * W);
   EXPECT_EQ(summary.at("pull_off_status"), "released");
   EXPECT_EQ(summary.at("pull_off_branch_end"), "kink");
@@ -98,7 +98,7 @@ TEST_F(ExperimentsTest, HumiditySweepPullOffRisesWithHumidityAsTheRoughTipClosed
   const auto column = [&](const std::string& name) {
     return static_cast<std::size_t>(std::find(sweep.columns.begin(), sweep.columns.end(), name) - sweep.columns.begin());
   };
-  const double W = apps::BuildInteractionSetup(scenario).work_of_adhesion;
+  const double W = assembly::BuildInteractionSetup(scenario).work_of_adhesion;
   const double R = 20e-9, r = 5e-9, h = 0.5e-9, gamma = 0.072;
   const double sum_cos = 2 * std::cos(20 * kPi / 180);
   const double kelvin_length = gamma * 18e-6 / (8.314462618 * 298.15);  // γV_m/(R_gT) = 0.523 nm
@@ -124,7 +124,7 @@ TEST_F(ExperimentsTest, HumiditySweepPullOffRisesWithHumidityAsTheRoughTipClosed
 TEST_F(ExperimentsTest, BiasSweepPullOffFollowsTheSquareOfTheBias) {
   config::Scenario scenario = Experiment("bias_sweep");
   const nlohmann::json summary = Run(scenario, "bias");
-  const double W = apps::BuildInteractionSetup(scenario).work_of_adhesion;
+  const double W = assembly::BuildInteractionSetup(scenario).work_of_adhesion;
   const double V = scenario.GetQuantity("interaction.electrostatic.bias");
   const double a0 = scenario.GetQuantity("interaction.contact.intermolecular_distance");
   const double expected = 2 * kPi * 20e-9 * W + kPi * kEpsilon0 * 20e-9 * V * V / a0;  // 21.4 nN at 2 V

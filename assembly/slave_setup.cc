@@ -1,4 +1,4 @@
-#include "apps/slave_setup.h"
+#include "assembly/slave_setup.h"
 
 #include <cmath>
 
@@ -7,7 +7,7 @@
 #include "common/validation.h"
 #include "nanophysics/materials.h"
 
-namespace nanoteleop::apps {
+namespace nanoteleop::assembly {
 
 SlaveSetup BuildSlaveSetup(const config::Scenario& scenario) {
   SlaveSetup setup;
@@ -78,4 +78,4 @@ simulation::ForceCurveParams BuildForceCurveParams(const config::Scenario& scena
   return params;
 }
 
-}  // namespace nanoteleop::apps
+}  // namespace nanoteleop::assembly

@@ -1,12 +1,12 @@
 #pragma once
 /// Scenario → slave plant and force-curve parameters (cantilever.*, piezo.*, slave.*, force_curve.* keys).
 
-#include "apps/forces_table.h"
+#include "assembly/interaction_setup.h"
 #include "config/scenario.h"
 #include "simulation/force_curve.h"
 #include "simulation/slave_model.h"
 
-namespace nanoteleop::apps {
+namespace nanoteleop::assembly {
 
 struct SlaveSetup {
   InteractionSetup interaction;
@@ -22,4 +22,4 @@ SlaveSetup BuildSlaveSetup(const config::Scenario& scenario);
 /// force_curve.* keys. Throws config::ScenarioError (e.g. end above start).
 simulation::ForceCurveParams BuildForceCurveParams(const config::Scenario& scenario);
 
-}  // namespace nanoteleop::apps
+}  // namespace nanoteleop::assembly
