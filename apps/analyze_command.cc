@@ -69,7 +69,7 @@ int RunAnalyzeCommand(const AnalyzeOptions& options) {
   if (!(band_max > band_min)) scenario.Fail("analysis.band_max", "must be above analysis.band_min");
   if (!(band_max < rate / 2)) scenario.Fail("analysis.band_max", "must be below the Nyquist frequency loop.rate/2");
 
-  // The environment the hand feels through the lever in contact (architecture_models.h, models.md §9.2).
+  // The environment the hand feels through the lever in contact (architecture_models.h, docs/models.md §9.2).
   const assembly::ContactEnvironment environment = assembly::CalcContactEnvironment(scenario, slave);
   const double k_n = environment.contact_stiffness;
   const double k_c = environment.cantilever_stiffness;

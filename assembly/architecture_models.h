@@ -1,13 +1,13 @@
 #pragma once
 /// Scenario → the values of the controller two-port and its stability bounds (teleop/controller_two_port.h,
-/// models.md §9.3, §9.4, §10.2), and the contact environment the hand feels. Shared by `nanoteleop analyze`
+/// docs/models.md §9.3, §9.4, §10.2), and the contact environment the hand feels. Shared by `nanoteleop analyze`
 /// (docs/analyze.md) and the stability_map experiment (runner/stability_map.h).
 ///
 /// Keys used: controller.architecture and its gains (controller.*), master.mass, master.damping, operator.mass,
 /// operator.damping, operator.stiffness, loop.rate, controller.force_filter_cutoff, piezo.z.ideal,
 /// piezo.z.natural_frequency, analysis.contact_load.
 ///
-/// Environment (models.md §9.2): the hand feels the cantilever in series with the contact,
+/// Environment (docs/models.md §9.2): the hand feels the cantilever in series with the contact,
 ///     k_e = k_c·k_n/(k_c + k_n)  (N/m);  felt stiffness K = α_f·α_p·k_e (N/m at the hand),
 /// with k_n = dF/dδ of interaction.contact.model at the operating load F = analysis.contact_load on the
 /// load-stable branch (contact/contact_stiffness.h: Hertz and DMT 2E*a, JKR and Maugis–Dugdale the slope of their

@@ -31,7 +31,6 @@ function(nanoteleop_add_test name)
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main GTest::gmock)
   target_compile_definitions(${name} PRIVATE
     NANOTELEOP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-    NANOTELEOP_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"
     NANOTELEOP_AFM_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data/afm")
   nanoteleop_set_warnings(${name})
   include(GoogleTest)

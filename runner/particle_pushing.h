@@ -1,7 +1,7 @@
 #pragma once
 /// experiment.kind = particle_pushing (issue 5 item 5.5): the in-process scaled bilateral loop of session/ pushing a
 /// particle (default a 14 nm-radius gold particle on silicon) along `pushing.path`, with sliding, rolling or sticking
-/// decided by contact/particle_pushing.h (Sitti & Hashimoto 2000; models.md §4) and the operator guided by a
+/// decided by contact/particle_pushing.h (Sitti & Hashimoto 2000; docs/models.md §4) and the operator guided by a
 /// path-guidance virtual fixture (teleop/virtual_fixture.h) along the tip's planned path.
 ///
 /// The operator script (slave coordinates, mapped to the handle by α_p): for each path segment v_i → v_{i+1}

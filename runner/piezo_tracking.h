@@ -17,7 +17,7 @@
 ///                               widest vertical opening in % of the commanded peak-to-peak amplitude;
 ///   hysteresis_<mode>_percent   the same value under its original name (kept for existing readers);
 ///   hysteresis_<mode>_percent_of_stroke   the same opening in % of the output stroke max x − min x over the
-///                               period — the conventional hysteresis figure (models.md V14: 12.5 % of 8.2 µm);
+///                               period — the conventional hysteresis figure (docs/models.md V14: 12.5 % of 8.2 µm);
 ///                               the two differ by stroke/amplitude (≈ 0.8 open loop, ≈ 1 closed loop);
 ///   tracking_rms_error_<mode>_m rms(x − p) over the period.
 

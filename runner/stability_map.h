@@ -17,7 +17,7 @@
 ///                   (decisive even if the device clipped: the observer uses the commanded force);
 ///   device_saturated passive, but the master device clipped its force in at least one tick (clipping opens the
 ///                   loop, so the cell is inconclusive; typically the force range α_f·F_adhesion > master.max_force,
-///                   models.md §9.5 step 2);
+///                   docs/models.md §9.5 step 2);
 ///   no_contact      the tip never reached the surface (nothing was tested);
 ///   (empty)         passive, in contact, nothing clipped.
 /// stable = reason ∈ {empty, no_contact}. predicted_stable = the felt stiffness K = α_f·α_p·k_e lies inside the

@@ -2,7 +2,7 @@
 // pipeline the program runs per file (apps/identify_pipeline.h IdentifyForceCurve: read, preprocess, contact
 // point, Hertz fit with standard errors) over 64 copies of the real .ibw curve through IdentifyFiles, the CLI's
 // --jobs scheduler, on 1 and 2 threads. Counter `curves_per_s`; the ratio of the two rows is the scaling. Reads
-// ../shared/data/afm (NANOTELEOP_AFM_DIR overrides it) and is skipped when the file is absent. Not a ctest
+// tests/data/afm (NANOTELEOP_AFM_DIR overrides it) and is skipped when the file is absent. Not a ctest
 // (docs/performance.md).
 #include <benchmark/benchmark.h>
 
@@ -20,7 +20,7 @@ void BatchIdentify(benchmark::State& state) {
   namespace apps = nanoteleop::apps;
   const char* dir = std::getenv("NANOTELEOP_AFM_DIR");
   const std::string path =
-      std::string(dir != nullptr ? dir : NANOTELEOP_SOURCE_DIR "/../shared/data/afm") + "/fmt-igor-fd_U3_3_p10004.ibw";
+      std::string(dir != nullptr ? dir : NANOTELEOP_AFM_DATA_DIR) + "/fmt-igor-fd_U3_3_p10004.ibw";
   if (!std::ifstream(path).good()) {
     state.SkipWithError((path + " absent").c_str());
     return;

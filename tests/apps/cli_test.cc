@@ -144,7 +144,7 @@ TEST(CliTest, ForceCurveJsonHasTheContractKeys) {
   EXPECT_THAT(table, StartsWith("time_s,piezo_position_m,deflection_m,gap_m,force_N,segment\n"));
   EXPECT_THAT(table, HasSubstr(",approach\n"));
   EXPECT_THAT(table, HasSubstr(",retract\n"));
-  // Default pair: van der Waals (7.96 nN) + meniscus (17.0 nN) ≈ 25 nN of pull-off (models.md §8), to 1 %.
+  // Default pair: van der Waals (7.96 nN) + meniscus (17.0 nN) ≈ 25 nN of pull-off (docs/models.md §8), to 1 %.
   const auto position = r.out.find("\"pull_off_force_N\": ");
   ASSERT_NE(position, std::string::npos);
   EXPECT_NEAR(std::stod(r.out.substr(position + 20)), 24.96e-9, 0.25e-9);
@@ -181,7 +181,7 @@ TEST(CliTest, ProximityElectrostaticLawBeyondAFifthOfTheRadiusIsWarnedOnce) {
 }
 
 TEST(CliTest, ForceCurveWithoutJumpReportsNull) {
-  // No jump-in when the lever is stiffer than the largest attractive gradient AR/(3a0³) = 96.5 N/m (models.md §8:
+  // No jump-in when the lever is stiffer than the largest attractive gradient AR/(3a0³) = 96.5 N/m (docs/models.md §8:
   // d_jtc = (AR/(3k))^(1/3) then lies inside a0) and the capillary neck, which would snap the tip in, is off.
   const Result r = RunCli("force-curve -q --json --set cantilever.stiffness=\"200 N/m\" "
                           "--set interaction.capillary.enabled=false --set force_curve.start=\"5 nm\"");
@@ -228,9 +228,9 @@ TEST(CliTest, AnalyzeJsonHasTheContractKeysAndTheDefaults) {
                           "\"transparency_error_max\"", "\"z_width_max_stiffness_N_per_m\""}) {
     EXPECT_THAT(r.out, HasSubstr(key));
   }
-  // models.md §9.5: α_f·α_p = 100 on a 0.2 N/m lever (in series with a much stiffer contact) is felt as ≈ 20 N/m.
+  // docs/models.md §9.5: α_f·α_p = 100 on a 0.2 N/m lever (in series with a much stiffer contact) is felt as ≈ 20 N/m.
   EXPECT_NEAR(JsonNumber(r.out, "felt_contact_stiffness_N_per_m"), 20.0, 0.1);
-  // A force-reflecting servo with any lag is not absolutely stable (models.md §9.4).
+  // A force-reflecting servo with any lag is not absolutely stable (docs/models.md §9.4).
   EXPECT_THAT(r.out, HasSubstr("\"llewellyn_absolutely_stable\": false"));
 }
 
@@ -398,14 +398,14 @@ TEST(CliTest, SigintStopsARunCleanlyAndKeepsTheLog) {
 
 // ----- nanoteleop identify (docs/identify.md) -----------------------------------------------------------------
 
-const std::string kAfmDir = std::string(NANOTELEOP_SHARED_DIR) + "/data/afm";
+const std::string kAfmDir = std::string(NANOTELEOP_AFM_DATA_DIR);
 const std::string kIbw = kAfmDir + "/fmt-igor-fd_U3_3_p10004.ibw";
 const std::string kJpk = kAfmDir + "/fmt-jpk-fd_single-modified_2023.jpk-force";
 
 bool HaveAfmData() { return std::ifstream(kIbw).good() && std::ifstream(kJpk).good(); }
 
 TEST(CliTest, IdentifyHertzOnTheRealIbwFile) {
-  if (!HaveAfmData()) GTEST_SKIP() << kAfmDir << " absent";
+  ASSERT_TRUE(HaveAfmData()) << kAfmDir << " absent";
   const Result r = RunCli("identify hertz-paraboloid " + kIbw + " --tip-radius \"20 nm\" --json -q");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const double e = nanoteleop::testing::JsonNumber(r.out, "youngs_modulus_Pa");
@@ -421,7 +421,7 @@ TEST(CliTest, IdentifyHertzOnTheRealIbwFile) {
 }
 
 TEST(CliTest, IdentifyRefusesTheJpkFileWithoutSpringConstantAndUnitlessOptions) {
-  if (!HaveAfmData()) GTEST_SKIP() << kAfmDir << " absent";
+  ASSERT_TRUE(HaveAfmData()) << kAfmDir << " absent";
   ExpectOneLineError("identify hertz-paraboloid " + kJpk + " --tip-radius \"20 nm\"", "spring constant");
   ExpectOneLineError("identify hertz-paraboloid " + kJpk + " --tip-radius \"20 nm\"", "--spring-constant");
   ExpectOneLineError("identify hertz-paraboloid " + kIbw + " --tip-radius 20", "--tip-radius: \"20\" has no unit");
@@ -432,7 +432,7 @@ TEST(CliTest, IdentifyRefusesTheJpkFileWithoutSpringConstantAndUnitlessOptions) 
 }
 
 TEST(CliTest, IdentifyBatchWritesOneRowPerFileAndReportsTheBadOne) {
-  if (!HaveAfmData()) GTEST_SKIP() << kAfmDir << " absent";
+  ASSERT_TRUE(HaveAfmData()) << kAfmDir << " absent";
   const std::string table_path = ::testing::TempDir() + "/identify_batch_" + std::to_string(::getpid()) + ".csv";
   const Result r = RunCli("identify hertz-paraboloid " + kIbw + " " + kJpk +
                           " --tip-radius \"20 nm\" --jobs 2 -q --out " + table_path);

@@ -1,4 +1,4 @@
-// The `nanoteleop forces` table against the acceptance numbers and models.md, recomputed from formulas.
+// The `nanoteleop forces` table against the acceptance numbers and docs/models.md, recomputed from formulas.
 #include "apps/forces_table.h"
 #include "assembly/interaction_setup.h"
 

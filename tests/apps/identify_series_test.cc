@@ -135,7 +135,7 @@ TEST(IdentifySeriesTest, PrandtlIshlinskiiWeightsFromAVoltageDisplacementCsv) {
   EXPECT_EQ(o.fit.Value("threshold_0"), 100.0 / 6.0);
 }
 
-// Log-law creep after a 5 µm step at t = 1 s, level 2 µm before it, γ = 0.015 per decade (models.md §12), logged
+// Log-law creep after a 5 µm step at t = 1 s, level 2 µm before it, γ = 0.015 per decade (docs/models.md §12), logged
 // every 10 ms for 100 s with 2 nm noise; time written in ms.
 TEST(IdentifySeriesTest, LogCreepFromATimeDisplacementCsv) {
   const actuators::LogCreepParams law;  // γ = 0.015, t0 = 0.1 s

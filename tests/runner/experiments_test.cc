@@ -1,5 +1,5 @@
 // The reference experiments of experiments/*.yaml, run (shortened where noted) with a physical sanity check of
-// their summaries against the closed forms of docs/force-curve.md and models.md §8.
+// their summaries against the closed forms of docs/force-curve.md and docs/models.md §8.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -37,7 +37,7 @@ config::Scenario Experiment(const std::string& name) {
 class ExperimentsTest : public test_support::RunDirectoryTest {};
 using test_support::Value;
 
-// Pull-off of a DMT contact with a meniscus: 2πRW + 4πRγcosθ (models.md §8), W = A/(12π a0²).
+// Pull-off of a DMT contact with a meniscus: 2πRW + 4πRγcosθ (docs/models.md §8), W = A/(12π a0²).
 TEST_F(ExperimentsTest, ApproachRetractPullOffWithinTwoPercentOfTheClosedForm) {
   const config::Scenario scenario = Experiment("approach_retract");
   const nlohmann::json summary = Run(scenario, "approach_retract");
@@ -59,7 +59,7 @@ TEST_F(ExperimentsTest, ApproachRetractPullOffWithinTwoPercentOfTheClosedForm) {
 }
 
 // Without the meniscus the jump-to-contact of a sphere–plane van der Waals law is at d = (AR/(3k))^{1/3},
-// Z = 1.5·d, F = −k·d/2 (models.md §8); the quasi-static summary is the fold itself, not a point of the 0.05 nm
+// Z = 1.5·d, F = −k·d/2 (docs/models.md §8); the quasi-static summary is the fold itself, not a point of the 0.05 nm
 // grid (it used to be the next grid point's Z with the previous one's gap). Tolerances: the fold gap to the
 // solver's 1e-17 m (+ 1e-13·d), F ∝ d⁻² to twice that relative; Z is stationary at the fold.
 TEST_F(ExperimentsTest, ApproachRetractJumpInAtTheFoldWithoutCapillary) {

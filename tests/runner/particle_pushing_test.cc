@@ -64,7 +64,7 @@ class ParticlePushingExperimentTest : public test_support::RunDirectoryTest {
 // (F_slide 1.41 nN < F_roll 2.2 nN < F_stick 2.9 nN), pushes at exactly the sliding threshold, and leaves the
 // particle within 3 nm of the target (measured 2.0 nm): the residual is what the operator's lean on the felt push
 // misses (its static hand stiffness is an estimate) plus the encoder quantum (0.055 mm × α_p = 0.55 nm) per axis;
-// the bound is Sitti's "few nanometers" positioning (models.md §4).
+// the bound is Sitti's "few nanometers" positioning (docs/models.md §4).
 TEST_F(ParticlePushingExperimentTest, ReferenceRunSlidesAlongThePathToTheTarget) {
   const config::Scenario scenario = PushingScenario();
   const contact::PushingThresholds t = ModelThresholds(scenario);

@@ -162,7 +162,7 @@ TEST_F(PiezoTrackingTest, BoucWenAReachesTheStage) {
   EXPECT_GT(std::abs(other_a - default_a), 1.0);
 }
 
-// V14 (models.md §11): the Bouc–Wen loop A = 0.3, B = 0.02 1/V, Γ = 0.01 1/V, d_p = 0.1 µm/V over 0–100 V is
+// V14 (docs/models.md §11): the Bouc–Wen loop A = 0.3, B = 0.02 1/V, Γ = 0.01 1/V, d_p = 0.1 µm/V over 0–100 V is
 // 12.5 % of its 8.2 µm stroke. Here the stage runs it as a 0–10 µm triangle (u = 0–100 V) with creep off, at
 // 0.25 Hz so that the 2 kHz mechanics' lag (2ζ/ω_n = 111 µs) adds only ≈ 2·111 µs·(2·0.25 Hz·8.2 µm) = 0.9 nm,
 // 0.011 % of the stroke, to the opening. Tolerances: half a unit of the printed digits (0.05 % on the width,

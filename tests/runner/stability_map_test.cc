@@ -95,7 +95,7 @@ TEST_F(StabilityMapTest, ForceReflectingPassiveBelowAndNotPassiveBeyondTheCouple
   ASSERT_TRUE(result.ok) << result.message;
   ASSERT_EQ(result.rows, 6);
 
-  // Coupled stability of scheme (a), models.md §9.4 (V18): K < b/τ + b²/m + k_h·b·τ/m, with the hand and device
+  // Coupled stability of scheme (a), docs/models.md §9.4 (V18): K < b/τ + b²/m + k_h·b·τ/m, with the hand and device
   // lumped (m = m_h + m_m, b = b_h + b_m + b_v) and τ = force-filter lag + one tick.
   const double m = scenario.GetQuantity("operator.mass") + scenario.GetQuantity("master.mass");
   const double b = scenario.GetQuantity("operator.damping") + scenario.GetQuantity("master.damping") +
