@@ -16,6 +16,7 @@
 #include "actuators/piezo_creep.h"
 #include "actuators/piezo_hysteresis.h"
 #include "common/physical_constants.h"
+#include "common/robust_statistics.h"
 #include "common/validation.h"
 #include "identification/afm_curve.h"
 #include "identification/fit_indentation.h"
@@ -39,14 +40,8 @@ void Refuse(const std::string& message) { throw common::ValidationError(message)
 // Robust force noise σ of the first half of a segment (1.4826·MAD), N.
 double RobustSigma(const std::vector<double>& force) {
   if (force.size() < 4) return 0.0;
-  std::vector<double> v(force.begin(), force.begin() + static_cast<std::ptrdiff_t>(force.size() / 2));
-  auto median = [](std::vector<double> x) {
-    std::nth_element(x.begin(), x.begin() + static_cast<std::ptrdiff_t>(x.size() / 2), x.end());
-    return x[x.size() / 2];
-  };
-  const double m = median(v);
-  for (double& x : v) x = std::abs(x - m);
-  return 1.4826 * median(v);
+  std::vector<double> first_half(force.begin(), force.begin() + static_cast<std::ptrdiff_t>(force.size() / 2));
+  return common::RobustSigma(std::move(first_half), common::EvenMedian::kUpperMiddle);
 }
 
 // Root mean square of the residuals (in `unit`: m for the piezo models, N for force curves) as a derived quantity:

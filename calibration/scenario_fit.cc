@@ -17,6 +17,8 @@
 
 #include "calibration/log_table.h"
 #include "common/quantity.h"
+#include "common/robust_statistics.h"
+#include "common/text.h"
 #include "common/validation.h"
 #include "identification/covariance.h"
 #include "runner/runner.h"
@@ -46,21 +48,11 @@ const char* const kSeriesNames[kNumSeries] = {"approach", "retract", ""};
   throw config::ScenarioError(std::string(option) + " " + std::string(text) + ": " + std::string(rule));
 }
 
-std::string Trim(std::string_view s) {
-  while (!s.empty() && (s.front() == ' ' || s.front() == '"')) s.remove_prefix(1);
-  while (!s.empty() && (s.back() == ' ' || s.back() == '"')) s.remove_suffix(1);
-  return std::string(s);
-}
+std::string Trim(std::string_view s) { return std::string(common::Trim(s, common::kWhitespaceAndQuotes)); }
 
 std::vector<std::string> SplitColon(std::string_view text) {
   std::vector<std::string> parts;
-  std::size_t start = 0;
-  while (true) {
-    const std::size_t colon = text.find(':', start);
-    parts.push_back(Trim(text.substr(start, colon == std::string_view::npos ? std::string_view::npos : colon - start)));
-    if (colon == std::string_view::npos) break;
-    start = colon + 1;
-  }
+  for (const std::string_view part : common::SplitFields(text, ':')) parts.push_back(Trim(part));
   return parts;
 }
 
@@ -120,12 +112,8 @@ double UnitFactor(const std::string& unit, const common::Dimension& expected, st
   return q.value;
 }
 
-double Median(std::vector<double> values) {
-  if (values.empty()) return 0.0;
-  const auto middle = values.begin() + static_cast<std::ptrdiff_t>(values.size() / 2);
-  std::nth_element(values.begin(), middle, values.end());
-  return *middle;
-}
+// This module's spacing, jump and noise scales take the upper middle of an even count.
+double Median(std::vector<double> values) { return common::Median(std::move(values), common::EvenMedian::kUpperMiddle); }
 
 // Private run directory, removed on every exit path.
 class TempDir {
@@ -582,9 +570,7 @@ int ParseDataSegment(const std::string& label) {
 double EstimateNoise(const std::vector<double>& y) {
   std::vector<double> second;
   for (std::size_t i = 2; i < y.size(); ++i) second.push_back(y[i] - 2.0 * y[i - 1] + y[i - 2]);
-  const double centre = Median(second);
-  for (double& v : second) v = std::abs(v - centre);
-  double sigma = 1.4826 * Median(second) / std::sqrt(6.0);
+  double sigma = common::RobustSigma(std::move(second), common::EvenMedian::kUpperMiddle) / std::sqrt(6.0);
   double rms = 0.0;
   for (double v : y) rms += v * v;
   rms = y.empty() ? 0.0 : std::sqrt(rms / static_cast<double>(y.size()));

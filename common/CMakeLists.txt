@@ -1,4 +1,4 @@
-# common/: constants, characteristic scales, validation, quantity parsing. Depends on Eigen only.
+# common/: constants, characteristic scales, validation, quantity parsing, text helpers, robust statistics. Depends on Eigen only.
 nanoteleop_add_library(common
-  SOURCES validation.cc quantity.cc random.cc
+  SOURCES validation.cc quantity.cc random.cc text.cc robust_statistics.cc
   PUBLIC_LIBS Eigen3::Eigen)

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "common/physical_constants.h"
+#include "common/text.h"
 
 namespace nanoteleop::common {
 namespace {
@@ -61,13 +62,6 @@ struct Prefix {
 constexpr Prefix kPrefixes[] = {{"y", 1e-24}, {"z", 1e-21}, {"a", 1e-18}, {"f", 1e-15}, {"p", 1e-12},
                                 {"n", 1e-9},  {"u", 1e-6},  {"m", 1e-3},  {"c", 1e-2},  {"d", 1e-1},
                                 {"k", 1e3},   {"M", 1e6},   {"G", 1e9},   {"T", 1e12}};
-
-std::string_view Trim(std::string_view text) {
-  const auto is_space = [](char c) { return c == ' ' || c == '\t' || c == '\n' || c == '\r'; };
-  while (!text.empty() && is_space(text.front())) text.remove_prefix(1);
-  while (!text.empty() && is_space(text.back())) text.remove_suffix(1);
-  return text;
-}
 
 // Maps the Unicode spellings users type to the ASCII grammar. Built by scanning rather than
 // std::string::replace, which trips GCC 12's -Wrestrict false positive (PR 105651).

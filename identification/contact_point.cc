@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "common/robust_statistics.h"
 #include "common/validation.h"
 
 namespace nanoteleop::identification {
@@ -19,15 +20,6 @@ inline double PowerLaw(double x, double p) {
   if (p == 1.0) return x;
   if (p == 2.0) return x * x;
   return std::pow(x, p);
-}
-
-double Median(std::vector<double> values) {
-  if (values.empty()) return 0.0;
-  const auto mid = values.begin() + static_cast<std::ptrdiff_t>(values.size() / 2);
-  std::nth_element(values.begin(), mid, values.end());
-  const double upper = *mid;
-  if (values.size() % 2 == 1) return upper;
-  return 0.5 * (upper + *std::max_element(values.begin(), mid));
 }
 
 // Least-squares fit of F = c + A·max(0, z_c − z)^p over samples [begin, end) for a fixed z_c.
@@ -199,7 +191,7 @@ ContactPoint CalcContactPoint(const AfmSegment& approach, double noise_N, const 
   }
   const double k_sigma = options.noise_multiple * noise_N;
   const std::size_t tail = std::max<std::size_t>(3, n / 100);
-  const double f_end = Median(std::vector<double>(f.end() - static_cast<std::ptrdiff_t>(tail), f.end()));
+  const double f_end = common::Median(std::vector<double>(f.end() - static_cast<std::ptrdiff_t>(tail), f.end()));
   if (!(f_end > k_sigma) || !(f_end > 0.0)) {
     ThrowAfmDataError(source, "no contact: the force never rises above the baseline noise (end of approach " +
                                   common::FormatQuantity(f_end, "N") + " vs " +
@@ -291,9 +283,8 @@ ContactPoint CalcContactPoint(const AfmSegment& approach, double noise_N, const 
       for (std::size_t i = n - w; i < n; ++i) g[i] = g[n - w - 1];
       std::vector<double> far(g.begin() + static_cast<std::ptrdiff_t>(w),
                               g.begin() + static_cast<std::ptrdiff_t>(n / 2));
-      const double g_median = Median(far);
-      for (double& v : far) v = std::abs(v - g_median);
-      const double g_sigma = 1.4826 * Median(far);
+      const double g_median = common::Median(far);
+      const double g_sigma = common::RobustSigma(std::move(far));
       for (double& v : g) v -= g_median;
       const std::size_t j = LastAtOrBelow(g, options.noise_multiple * g_sigma);
       if (j == std::string::npos || j == 0) starts_in_contact();

@@ -9,6 +9,7 @@
 #include <ceres/ceres.h>
 
 #include "common/physical_constants.h"
+#include "common/robust_statistics.h"
 #include "common/validation.h"
 #include "identification/fit_problem.h"
 #include "nanophysics/hamaker.h"
@@ -41,25 +42,8 @@ void CheckCurve(std::span<const double> x, std::span<const double> force, int mi
   }
 }
 
-double Median(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  const size_t mid = v.size() / 2;
-  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(mid), v.end());
-  double m = v[mid];
-  if (v.size() % 2 == 0) {
-    m = 0.5 * (m + *std::max_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(mid)));
-  }
-  return m;
-}
-
 /// 1.4826·MAD (σ of Gaussian noise), 0 for fewer than 3 values.
-double RobustSigma(const std::vector<double>& v) {
-  if (v.size() < 3) return 0.0;
-  const double m = Median(v);
-  std::vector<double> dev(v.size());
-  for (size_t i = 0; i < v.size(); ++i) dev[i] = std::abs(v[i] - m);
-  return 1.4826 * Median(dev);
-}
+double RobustSigma(const std::vector<double>& v) { return v.size() < 3 ? 0.0 : common::RobustSigma(v); }
 
 /// x value at the given fraction of the sorted values.
 double Quantile(std::span<const double> x, double fraction) {
@@ -418,7 +402,7 @@ FitResult FitIndentation(std::span<const double> indentation_m, std::span<const 
   for (size_t i = 0; i < n; ++i) {
     if (indentation_m[i] <= far_limit) far_forces.push_back(force_N[i]);
   }
-  const double baseline0 = std::isfinite(options.baseline.value) ? options.baseline.value : Median(far_forces);
+  const double baseline0 = std::isfinite(options.baseline.value) ? options.baseline.value : common::Median(far_forces);
   const double noise0 = RobustSigma(far_forces);
   // max/min(F_i − b) = max/min(F_i) − b exactly (rounding is monotone).
   const auto [force_min, force_max] = std::minmax_element(force_N.begin(), force_N.end());
@@ -653,7 +637,7 @@ FitResult FitVdwApproach(std::span<const double> separation_m, std::span<const d
   for (size_t i = 0; i < n; ++i) {
     if (separation_m[i] >= far_limit) far_forces.push_back(force_N[i]);
   }
-  const double baseline0 = std::isfinite(options.baseline.value) ? options.baseline.value : Median(far_forces);
+  const double baseline0 = std::isfinite(options.baseline.value) ? options.baseline.value : common::Median(far_forces);
   const double noise0 = RobustSigma(far_forces);
   double attraction = 0.0;
   for (size_t i = 0; i < n; ++i) attraction = std::max(attraction, baseline0 - force_N[i]);

@@ -5,21 +5,11 @@
 #include <string>
 
 #include "common/quantity.h"
+#include "common/robust_statistics.h"
 #include "common/validation.h"
 
 namespace nanoteleop::identification {
 namespace {
-
-// Median of `values` (reorders them).
-double MedianInPlace(std::vector<double>& values) {
-  const std::size_t n = values.size();
-  const auto mid = values.begin() + static_cast<std::ptrdiff_t>(n / 2);
-  std::nth_element(values.begin(), mid, values.end());
-  const double upper = *mid;
-  if (n % 2 == 1) return upper;
-  const double lower = *std::max_element(values.begin(), mid);
-  return 0.5 * (lower + upper);
-}
 
 std::string SourceOr(std::string_view source) { return source.empty() ? std::string("<curve>") : std::string(source); }
 
@@ -110,7 +100,7 @@ Baseline CalcBaseline(const AfmSegment& approach, const BaselineOptions& options
     for (std::size_t i = 0; i < m; ++i) residual[i] = y[i] - (c + b * x[i]);
     for (std::size_t i = 0; i < m; ++i) scratch[i] = std::abs(residual[i]);
     const double previous_sigma = sigma;
-    sigma = 1.4826 * MedianInPlace(scratch);
+    sigma = common::kMadToSigma * common::MedianInPlace(scratch);  // MAD about the fit, not the median
     // Converged when scale and fit change by < 1e-3 σ (the fit's own standard error σ/√m is ≥ 0.01 σ, m ≤ 1e4).
     const bool converged = iteration > 0 && std::abs(sigma - previous_sigma) <= 1e-3 * sigma &&
                            std::abs(c - previous_c) <= 1e-3 * sigma &&

@@ -10,6 +10,7 @@
 #include <string_view>
 #include <vector>
 
+#include "common/text.h"
 #include "identification/afm_curve.h"
 #include "identification/readers.h"
 
@@ -31,15 +32,12 @@ class FileBytes {
 /// Whole file as bytes. Throws AfmDataError("<name>: cannot open the file (<reason>)").
 FileBytes ReadFileBytes(const std::string& path);
 
-std::string_view Trim(std::string_view text);
 std::string ToLower(std::string_view text);
 bool StartsWith(std::string_view text, std::string_view prefix);
 bool EndsWith(std::string_view text, std::string_view suffix);
 
 /// Splits at '\n' (a trailing '\r' is removed from every line).
 std::vector<std::string_view> SplitLines(std::string_view text);
-/// Splits at `delimiter`; fields are not trimmed.
-std::vector<std::string_view> SplitFields(std::string_view line, char delimiter);
 
 /// Parses a whole (trimmed) field as a double: decimal or exponent notation, "NaN", "inf". nullopt otherwise.
 std::optional<double> ParseDouble(std::string_view text);

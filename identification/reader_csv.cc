@@ -7,17 +7,18 @@
 #include <vector>
 
 #include "common/quantity.h"
+#include "common/text.h"
 #include "identification/reader_common.h"
 #include "identification/readers.h"
 
 namespace nanoteleop::identification {
 namespace {
 
+using common::SplitFields;
+using common::Trim;
 using reader_detail::ParseDouble;
-using reader_detail::SplitFields;
 using reader_detail::StartsWith;
 using reader_detail::ToLower;
-using reader_detail::Trim;
 
 namespace dims = common::dimensions;
 

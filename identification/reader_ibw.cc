@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "common/text.h"
 #include "identification/binary_io.h"
 #include "identification/reader_common.h"
 #include "identification/readers.h"
@@ -26,11 +27,11 @@
 namespace nanoteleop::identification {
 namespace {
 
+using common::SplitFields;
+using common::Trim;
 using reader_detail::FormatNumber;
 using reader_detail::ParseDouble;
-using reader_detail::SplitFields;
 using reader_detail::ToLower;
-using reader_detail::Trim;
 
 constexpr std::size_t kBinHeaderSize = 64;
 constexpr std::size_t kWaveHeaderSize = 320;

@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "common/text.h"
 #include "identification/binary_io.h"
 #include "identification/reader_common.h"
 #include "identification/readers.h"
@@ -24,13 +25,13 @@
 namespace nanoteleop::identification {
 namespace {
 
+using common::SplitFields;
+using common::Trim;
 using reader_detail::FindProperty;
 using reader_detail::FormatNumber;
 using reader_detail::ParseDouble;
 using reader_detail::Properties;
-using reader_detail::SplitFields;
 using reader_detail::StartsWith;
-using reader_detail::Trim;
 
 // A property group: a Properties map plus a key prefix ("lcd-info.1." or "channel.vDeflection.").
 struct Group {

@@ -12,17 +12,18 @@
 #include <string>
 #include <vector>
 
+#include "common/text.h"
 #include "identification/reader_common.h"
 #include "identification/readers.h"
 
 namespace nanoteleop::identification {
 namespace {
 
+using common::SplitFields;
+using common::Trim;
 using reader_detail::FormatNumber;
 using reader_detail::ParseDouble;
-using reader_detail::SplitFields;
 using reader_detail::StartsWith;
-using reader_detail::Trim;
 
 constexpr std::string_view kKnownColumns[] = {"force",       "height (measured)", "height (piezo)", "segment",
                                               "time",        "tip position",      "index",          "deflection"};

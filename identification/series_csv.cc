@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <fstream>
 
+#include "common/text.h"
 #include "common/validation.h"
 #include "identification/afm_curve.h"
 
@@ -32,11 +33,7 @@ std::vector<std::string> SplitCsvRow(std::string_view line, char delimiter) {
     }
   }
   fields.push_back(field);
-  for (auto& f : fields) {
-    const auto b = f.find_first_not_of(" \t");
-    const auto e = f.find_last_not_of(" \t");
-    f = b == std::string::npos ? "" : f.substr(b, e - b + 1);
-  }
+  for (auto& f : fields) f = std::string(common::Trim(f));
   return fields;
 }
 

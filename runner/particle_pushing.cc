@@ -10,6 +10,7 @@
 #include <string>
 
 #include "common/quantity.h"
+#include "common/text.h"
 #include "common/validation.h"
 #include "runner/log_writer.h"
 #include "runner/scenario_errors.h"
@@ -28,12 +29,6 @@ namespace {
 
 constexpr int kMaxPathVertices = 6;  // 5 strokes with their repositioning fit the fixture's 32 vertices
 constexpr double kSettle_s = 0.4;    // hold at the end of a stroke (the hand's ~0.1 s lag settles)
-
-std::string Trim(std::string text) {
-  const auto first = text.find_first_not_of(" \t");
-  if (first == std::string::npos) return {};
-  return text.substr(first, text.find_last_not_of(" \t") - first + 1);
-}
 
 // "60 nm 40 nm" → {"60 nm", "40 nm"}: a token starting a number opens a new quantity, others are its unit.
 std::vector<std::string> SplitQuantities(const std::string& text) {
@@ -61,7 +56,7 @@ std::vector<Eigen::Vector2d> ParsePushingPath(const config::Scenario& scenario) 
   std::size_t start = 0;
   while (start <= text.size()) {
     const std::size_t end = std::min(text.find(';', start), text.size());
-    const std::string vertex = Trim(text.substr(start, end - start));
+    const std::string vertex(common::Trim(std::string_view(text).substr(start, end - start)));
     const std::string label = "vertex " + std::to_string(path.size() + 1);
     const std::vector<std::string> parts = SplitQuantities(vertex);
     if (parts.size() != 2) {

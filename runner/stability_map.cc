@@ -12,6 +12,7 @@
 
 #include "assembly/architecture_models.h"
 #include "assembly/slave_setup.h"
+#include "common/text.h"
 #include "runner/log_writer.h"
 #include "runner/teleoperation.h"
 
@@ -24,13 +25,6 @@ namespace {
 
 constexpr long kMaxAxisCount = 100;
 
-std::string Trim(const std::string& text) {
-  const auto first = text.find_first_not_of(" \t");
-  if (first == std::string::npos) return "";
-  const auto last = text.find_last_not_of(" \t");
-  return text.substr(first, last - first + 1);
-}
-
 std::vector<std::string> ParseControllers(const config::Scenario& scenario) {
   const char* key = "stability_map.controllers";
   const std::vector<std::string>* known = nullptr;
@@ -40,7 +34,7 @@ std::vector<std::string> ParseControllers(const config::Scenario& scenario) {
   std::vector<std::string> names;
   std::stringstream stream(scenario.GetText(key));
   for (std::string item; std::getline(stream, item, ',');) {
-    const std::string name = Trim(item);
+    const std::string name(common::Trim(item));
     if (name.empty()) scenario.Fail(key, "must be a comma-separated list of controller names without empty entries");
     if (known && std::find(known->begin(), known->end(), name) == known->end()) {
       std::string expected;

@@ -8,6 +8,7 @@
 #include <thread>
 
 #include "common/quantity.h"
+#include "common/text.h"
 #include "runner/runner.h"
 
 namespace nanoteleop::runner {
@@ -16,13 +17,6 @@ namespace {
 
 [[noreturn]] void Refuse(std::string_view spec, const std::string& rule) {
   throw config::ScenarioError("--vary: " + std::string(spec) + ": " + rule);
-}
-
-std::string Trim(std::string_view text) {
-  const auto first = text.find_first_not_of(" \t\"'");
-  if (first == std::string_view::npos) return "";
-  const auto last = text.find_last_not_of(" \t\"'");
-  return std::string(text.substr(first, last - first + 1));
 }
 
 std::string ColumnSuffix(const common::Dimension& dimension) {
@@ -56,7 +50,7 @@ SweepAxis ParseVary(const std::vector<config::KeySpec>& schema, std::string_view
   const auto equals = spec.find('=');
   if (equals == std::string_view::npos) Refuse(spec, "must be key=start:stop:count[:log], e.g. tip.radius=\"10 nm:50 nm:5\"");
   SweepAxis axis;
-  axis.key = Trim(spec.substr(0, equals));
+  axis.key = common::Trim(spec.substr(0, equals), common::kWhitespaceAndQuotes);
   const auto found = std::find_if(schema.begin(), schema.end(), [&](const auto& s) { return s.key == axis.key; });
   if (found == schema.end()) {
     const std::string suggestion = config::SuggestKey(schema, axis.key);
@@ -67,12 +61,8 @@ SweepAxis ParseVary(const std::vector<config::KeySpec>& schema, std::string_view
     Refuse(spec, "only quantity and integer keys can be varied");
   }
   std::vector<std::string> parts;
-  std::string rest(spec.substr(equals + 1));
-  for (std::size_t start = 0;;) {
-    const auto colon = rest.find(':', start);
-    parts.push_back(Trim(rest.substr(start, colon == std::string::npos ? std::string::npos : colon - start)));
-    if (colon == std::string::npos) break;
-    start = colon + 1;
+  for (const std::string_view part : common::SplitFields(spec.substr(equals + 1), ':')) {
+    parts.emplace_back(common::Trim(part, common::kWhitespaceAndQuotes));
   }
   const bool log_spacing = parts.size() == 4 && parts[3] == "log";
   if (!(parts.size() == 3 || log_spacing)) Refuse(spec, "must be key=start:stop:count or key=start:stop:count:log");
