@@ -10,6 +10,7 @@
 #include "apps/commands.h"
 #include "apps/plotting.h"
 #include "apps/progress_bar.h"
+#include "runner/experiment_kinds.h"
 #include "common/quantity.h"
 #include "config/scenario_schema.h"
 #include "runner/runner.h"
@@ -73,14 +74,9 @@ int RunRunCommand(const RunCommandOptions& options) {
 
   const std::filesystem::path dir(run_options.out_dir);
   if (!options.no_plot && result.rows > 0) {
-    const std::string& kind = scenario.GetChoice("experiment.kind");
-    const std::string log = (dir / "log.csv").string();
-    const PlotResult plot =
-        kind == "piezo_tracking"  ? RunPlotScript("plot_run_piezo.py", {log, (dir / "tracking.png").string()})
-        : kind == "teleoperation" ? RunPlotScript("plot_run_teleop.py", {log, (dir / "teleoperation.png").string()})
-        : kind == "particle_pushing" ? RunPlotScript("plot_run_pushing.py", {log, (dir / "pushing.png").string()})
-        : kind == "stability_map" ? RunPlotScript("plot_run_stability.py", {log, (dir / "stability_map.png").string()})
-                                  : RunPlotScript("plot_run.py", {log, (dir / "force_distance.png").string()});
+    const runner::ExperimentKind& kind = runner::FindExperimentKind(scenario);
+    const PlotResult plot = RunPlotScript(std::string(kind.plot_script),
+                                          {(dir / "log.csv").string(), (dir / kind.plot_file).string()});
     if (!plot.written) std::cerr << "nanoteleop: warning: " << plot.warning << "\n";
   }
   for (const std::string& warning : result.warnings) std::cerr << "nanoteleop: warning: " << warning << "\n";

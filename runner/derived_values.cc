@@ -8,7 +8,7 @@
 #include "common/validation.h"
 #include "contact/tip_sample_contact.h"
 #include "nanophysics/materials.h"
-#include "runner/teleoperation.h"
+#include "runner/experiment_kinds.h"
 
 namespace nanoteleop::runner {
 namespace {
@@ -21,26 +21,21 @@ std::string Degrees(double radians) {
 
 }  // namespace
 
-std::map<std::string, std::string> DescribeDerivedValues(const config::Scenario& scenario) {
-  std::map<std::string, std::string> notes;
-  const auto is_auto = [&](const char* key) { return scenario.GetRawText(key) == "auto"; };
-  const auto note = [&](const char* key, std::string text) {
-    if (is_auto(key)) notes[key] = "= " + std::move(text);
-  };
+void NoteIfAuto(const config::Scenario& scenario, DerivedValueNotes& notes, const std::string& key, std::string text) {
+  if (scenario.GetRawText(key) == "auto") notes[key] = "= " + std::move(text);
+}
+
+DerivedValueNotes DescribeDerivedValues(const config::Scenario& scenario) {
+  DerivedValueNotes notes;
+  FindExperimentKind(scenario).describe_derived_values(scenario, notes);
+  return notes;
+}
+
+void DescribeSlavePlantValues(const config::Scenario& scenario, DerivedValueNotes& notes) {
+  const auto note = [&](const char* key, std::string text) { NoteIfAuto(scenario, notes, key, std::move(text)); };
   const auto quantity = [&](const char* key, double value, const char* unit) {
     note(key, common::FormatQuantity(value, unit));
   };
-
-  const std::string& kind = scenario.GetChoice("experiment.kind");
-  if (kind == "piezo_tracking") {
-    quantity("run.duration",
-             static_cast<double>(scenario.GetInteger("piezo_tracking.cycles")) /
-                 scenario.GetQuantity("piezo_tracking.frequency"),
-             "s");
-    return notes;
-  }
-
-  // Every other kind runs the scenario's slave plant.
   const assembly::SlaveSetup setup = assembly::BuildSlaveSetup(scenario);
   const auto& tip = nanophysics::FindMaterial(scenario.GetText("tip.material"));
   const auto& sample = nanophysics::FindMaterial(scenario.GetText("sample.material"));
@@ -67,23 +62,6 @@ std::map<std::string, std::string> DescribeDerivedValues(const config::Scenario&
   }
   quantity("cantilever.stiffness", setup.slave.cantilever.stiffness, "N/m");
   quantity("cantilever.resonance_frequency", setup.slave.cantilever.resonance_frequency, "Hz");
-
-  if (kind == "force_curve") {
-    const simulation::ForceCurveParams params = assembly::BuildForceCurveParams(scenario);
-    note("force_curve.trigger_force", "no trigger");
-    quantity("force_curve.retract_end", params.retract_end, "m");
-    quantity("force_curve.output_interval", params.output_interval, "s");
-    const double travel = (params.start - params.end) + (params.retract_end - params.end);
-    note("run.duration", common::FormatQuantity(travel / params.speed, "s") + " at most (the approach may stop at "
-                                                                                "the trigger)");
-  }
-#ifdef NANOTELEOP_HAVE_SESSION
-  if (kind == "teleoperation") {
-    const session::SessionParams params = BuildTeleoperationParams(scenario);
-    quantity("run.duration", params.duration_s > 0 ? params.duration_s : params.intention.duration(), "s");
-  }
-#endif
-  return notes;
 }
 
 }  // namespace nanoteleop::runner

@@ -243,4 +243,11 @@ RunResult RunPiezoTrackingExperiment(const config::Scenario& scenario, const Run
   return run;
 }
 
+void DescribePiezoTrackingValues(const config::Scenario& scenario, DerivedValueNotes& notes) {
+  NoteIfAuto(scenario, notes, "run.duration",
+             common::FormatQuantity(static_cast<double>(scenario.GetInteger("piezo_tracking.cycles")) /
+                                        scenario.GetQuantity("piezo_tracking.frequency"),
+                                    "s"));
+}
+
 }  // namespace nanoteleop::runner

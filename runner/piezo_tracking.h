@@ -27,6 +27,7 @@
 
 #include "actuators/piezo_stage.h"
 #include "config/scenario.h"
+#include "runner/derived_values.h"
 #include "runner/runner.h"
 
 namespace nanoteleop::runner {
@@ -36,6 +37,8 @@ actuators::PiezoAxisParams ReadZAxisParams(const config::Scenario& scenario);
 
 /// Throws config::ScenarioError for inconsistent piezo_tracking.* / run.duration values.
 void ValidatePiezoTracking(const config::Scenario& scenario);
+/// run.duration = piezo_tracking.cycles / piezo_tracking.frequency.
+void DescribePiezoTrackingValues(const config::Scenario& scenario, DerivedValueNotes& notes);
 RunResult RunPiezoTrackingExperiment(const config::Scenario& scenario, const RunOptions& options,
                                      nlohmann::json& summary);
 

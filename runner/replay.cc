@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "config/scenario_schema.h"
+#include "runner/experiment_kinds.h"
 #include "runner/runner.h"
 
 namespace nanoteleop::runner {
@@ -110,8 +111,7 @@ ReplayReport ReplayExperiment(const std::string& dir, const std::function<void(d
   options.out_dir = (temp.path / "run").string();
   options.progress = progress;
   // The kinds whose operator drives a session/ loop (their logs carry the per-tick operator input).
-  const std::string& kind = scenario.GetChoice("experiment.kind");
-  const bool teleoperation = kind == "teleoperation" || kind == "particle_pushing";
+  const bool teleoperation = FindExperimentKind(scenario).replays_operator_input;
   if (teleoperation) options.replay_operator_drive_force = ReadOperatorInput(logged);
   const std::string input = !teleoperation ? "re-simulated from the scenario"
                             : options.replay_operator_drive_force.empty()

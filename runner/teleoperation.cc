@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "assembly/slave_setup.h"
+#include "common/validation.h"
 #include "runner/log_writer.h"
 #include "runner/scenario_errors.h"
 
@@ -153,9 +154,19 @@ RunResult RunTeleoperationExperiment(const config::Scenario& scenario, const Run
   return run;
 }
 
+void DescribeTeleoperationValues(const config::Scenario& scenario, DerivedValueNotes& notes) {
+  DescribeSlavePlantValues(scenario, notes);
+  const session::SessionParams params = BuildTeleoperationParams(scenario);
+  NoteIfAuto(scenario, notes, "run.duration",
+             common::FormatQuantity(params.duration_s > 0 ? params.duration_s : params.intention.duration(), "s"));
+}
+
 #else
 
 bool TeleoperationAvailable() { return false; }
+void DescribeTeleoperationValues(const config::Scenario& scenario, DerivedValueNotes& notes) {
+  DescribeSlavePlantValues(scenario, notes);
+}
 void ValidateTeleoperation(const config::Scenario& scenario) {
   scenario.Fail("experiment.kind", "needs the session module, which is not part of this build");
 }

@@ -22,6 +22,7 @@
 #include <nlohmann/json_fwd.hpp>
 
 #include "config/scenario.h"
+#include "runner/derived_values.h"
 #include "runner/runner.h"
 
 #ifdef NANOTELEOP_HAVE_SESSION
@@ -39,6 +40,8 @@ bool TeleoperationAvailable();
 session::SessionParams BuildTeleoperationParams(const config::Scenario& scenario);
 #endif
 void ValidateTeleoperation(const config::Scenario& scenario);
+/// The slave plant's values and run.duration (auto = the script's length).
+void DescribeTeleoperationValues(const config::Scenario& scenario, DerivedValueNotes& notes);
 RunResult RunTeleoperationExperiment(const config::Scenario& scenario, const RunOptions& options,
                                      nlohmann::json& summary);
 

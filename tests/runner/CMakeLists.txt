@@ -1,6 +1,8 @@
 nanoteleop_add_test(runner_scenario_keys_test SOURCES scenario_keys_test.cc
                     LIBS nanoteleop::runner nanoteleop::config LABELS runner)
 nanoteleop_add_test(runner_test SOURCES runner_test.cc LIBS nanoteleop::runner LABELS runner)
+nanoteleop_add_test(runner_experiment_kinds_test SOURCES experiment_kinds_test.cc
+                    LIBS nanoteleop::runner nanoteleop::config LABELS runner)
 nanoteleop_add_test(runner_experiments_test SOURCES experiments_test.cc LIBS nanoteleop::runner LABELS runner)
 nanoteleop_add_test(runner_particle_pushing_test SOURCES particle_pushing_test.cc
                     LIBS nanoteleop::runner nanoteleop::contact LABELS runner)
