@@ -15,7 +15,7 @@
 #include <vector>
 
 #include "apps/commands.h"
-#include "apps/identify_pipeline.h"
+#include "identification/pipeline.h"
 #include "apps/identify_scenario.h"
 #include "apps/plotting.h"
 #include "apps/progress_bar.h"
@@ -26,8 +26,12 @@
 namespace nanoteleop::apps {
 namespace {
 
+using identification::FileOutcome;
 using identification::FitResult;
 using identification::FittedParameter;
+using identification::IdentifyOptions;
+using identification::IdentifyOutcome;
+using identification::SeriesIdentifyOptions;
 
 constexpr const char* kThermal = "cantilever-thermal";
 
@@ -90,7 +94,7 @@ nlohmann::json ToJson(const FileOutcome& f, const std::string& model) {
     j["youngs_modulus_Pa"] = nullptr;
     j["youngs_modulus_Pa_stderr"] = nullptr;
   }
-  if (IsForceCurveModel(model)) {
+  if (identification::IsForceCurveModel(model)) {
     j["contact_point_m"] = Number(o.contact_point_m);
     j["contact_point_m_stderr"] = Number(o.contact_point_stderr_m);
     j["contact_point_estimate_m"] = Number(o.contact_tip_position_m);
@@ -232,7 +236,7 @@ std::string MakeTable(const std::vector<FileOutcome>& files, const std::string& 
     const bool has_e = fit.Has("youngs_modulus");
     out << "," << (has_e ? Format(fit.Value("youngs_modulus")) : "") << ","
         << (has_e ? Format(fit.StdErr("youngs_modulus")) : "");
-    if (!IsForceCurveModel(model)) {
+    if (!identification::IsForceCurveModel(model)) {
       out << ",,";
     } else {
       out << "," << Format(f.outcome->contact_point_m) << "," << Format(f.outcome->contact_point_stderr_m);
@@ -305,8 +309,8 @@ enum class ModelKind { kForceCurve, kPiezo, kThermal };
 
 std::optional<ModelKind> ClassifyModel(const std::string& model) {
   if (model == kThermal) return ModelKind::kThermal;
-  if (IsPiezoModel(model)) return ModelKind::kPiezo;
-  if (IsForceCurveModel(model)) return ModelKind::kForceCurve;
+  if (identification::IsPiezoModel(model)) return ModelKind::kPiezo;
+  if (identification::IsForceCurveModel(model)) return ModelKind::kForceCurve;
   return std::nullopt;
 }
 
@@ -548,7 +552,7 @@ SeriesIdentifyOptions MakeSeriesOptions(const IdentifyCommandOptions& options, c
       ParseOr(options.fluid_density, common::dimensions::kDensity, "--fluid-density", series.sader.fluid_density);
   series.sader.fluid_viscosity = ParseOr(options.fluid_viscosity, common::dimensions::kViscosity, "--fluid-viscosity",
                                          series.sader.fluid_viscosity);
-  ValidateSeriesOptions(series);
+  identification::ValidateSeriesOptions(series);
   return series;
 }
 
@@ -701,7 +705,7 @@ int RunIdentifyCommand(const IdentifyCommandOptions& options) {
   for (const auto& column : options.columns) identify.reader.csv_columns.push_back(ParseColumn(column));
   std::optional<SeriesIdentifyOptions> series;
   if (force_curve) {
-    ValidateIdentifyOptions(identify);
+    identification::ValidateIdentifyOptions(identify);
   } else {
     series = MakeSeriesOptions(options, identify);
   }
@@ -710,11 +714,11 @@ int RunIdentifyCommand(const IdentifyCommandOptions& options) {
   const auto identify_one = [&](const std::string& path) -> IdentifyOutcome {
     switch (*kind) {
       case ModelKind::kForceCurve:
-        return IdentifyForceCurve(path, identify);
+        return identification::IdentifyForceCurve(path, identify);
       case ModelKind::kPiezo:
-        return IdentifyPiezo(path, *series);
+        return identification::IdentifyPiezo(path, *series);
       case ModelKind::kThermal:
-        return IdentifyThermal(path, *series);
+        return identification::IdentifyThermal(path, *series);
     }
     throw std::logic_error("unhandled model kind");
   };
@@ -724,7 +728,7 @@ int RunIdentifyCommand(const IdentifyCommandOptions& options) {
   const unsigned jobs =
       options.jobs > 0 ? static_cast<unsigned>(options.jobs) : std::max(1u, std::thread::hardware_concurrency());
   const std::vector<FileOutcome> files =
-      IdentifyFiles(options.data, jobs, identify_one, [&](std::size_t finished, std::size_t total) {
+      identification::IdentifyFiles(options.data, jobs, identify_one, [&](std::size_t finished, std::size_t total) {
         progress.Update(static_cast<double>(finished) / static_cast<double>(total));
       });
   progress.Finish();

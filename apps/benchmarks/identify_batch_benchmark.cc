@@ -1,5 +1,5 @@
 // Google Benchmark of `nanoteleop identify` batch throughput (issue 6: "batch throughput scales with cores"): the
-// pipeline the program runs per file (apps/identify_pipeline.h IdentifyForceCurve: read, preprocess, contact
+// pipeline the program runs per file (identification/pipeline.h IdentifyForceCurve: read, preprocess, contact
 // point, Hertz fit with standard errors) over 64 copies of the real .ibw curve through IdentifyFiles, the CLI's
 // --jobs scheduler, on 1 and 2 threads. Counter `curves_per_s`; the ratio of the two rows is the scaling. Reads
 // tests/data/afm (NANOTELEOP_AFM_DIR overrides it) and is skipped when the file is absent. Not a ctest
@@ -11,13 +11,13 @@
 #include <string>
 #include <vector>
 
-#include "apps/identify_pipeline.h"
+#include "identification/pipeline.h"
 #include "identification/process_setup.h"
 
 namespace {
 
 void BatchIdentify(benchmark::State& state) {
-  namespace apps = nanoteleop::apps;
+  namespace identification = nanoteleop::identification;
   const char* dir = std::getenv("NANOTELEOP_AFM_DIR");
   const std::string path =
       std::string(dir != nullptr ? dir : NANOTELEOP_AFM_DATA_DIR) + "/fmt-igor-fd_U3_3_p10004.ibw";
@@ -25,16 +25,16 @@ void BatchIdentify(benchmark::State& state) {
     state.SkipWithError((path + " absent").c_str());
     return;
   }
-  apps::IdentifyOptions options;
+  identification::IdentifyOptions options;
   options.model = "hertz-paraboloid";
   options.tip_radius_m = 20e-9;
   const std::vector<std::string> files(64, path);
   const auto jobs = static_cast<unsigned>(state.range(0));
   std::size_t fitted = 0;
   for (auto _ : state) {
-    const std::vector<apps::FileOutcome> outcomes = apps::IdentifyFiles(
-        files, jobs, [&](const std::string& file) { return apps::IdentifyForceCurve(file, options); });
-    for (const apps::FileOutcome& outcome : outcomes) fitted += outcome.outcome.has_value();
+    const std::vector<identification::FileOutcome> outcomes = identification::IdentifyFiles(
+        files, jobs, [&](const std::string& file) { return identification::IdentifyForceCurve(file, options); });
+    for (const identification::FileOutcome& outcome : outcomes) fitted += outcome.outcome.has_value();
   }
   state.counters["curves_per_s"] = benchmark::Counter(static_cast<double>(fitted), benchmark::Counter::kIsRate);
   state.counters["failed"] = static_cast<double>(files.size() * state.iterations() - fitted);

@@ -3,7 +3,6 @@ nanoteleop_add_test(apps_cli_test SOURCES cli_test.cc LIBS nanoteleop::common na
 target_compile_definitions(apps_cli_test PRIVATE NANOTELEOP_CLI="$<TARGET_FILE:nanoteleop>")
 add_dependencies(apps_cli_test nanoteleop)
 nanoteleop_add_test(apps_shipped_scenarios_test SOURCES shipped_scenarios_test.cc LIBS nanoteleop::cli LABELS apps)
-nanoteleop_add_test(apps_identify_series_test SOURCES identify_series_test.cc LIBS nanoteleop::cli LABELS apps)
 nanoteleop_add_test(apps_identify_cli_test SOURCES identify_cli_test.cc LIBS nanoteleop::actuators LABELS apps)
 target_compile_definitions(apps_identify_cli_test PRIVATE NANOTELEOP_CLI="$<TARGET_FILE:nanoteleop>")
 add_dependencies(apps_identify_cli_test nanoteleop)
@@ -19,6 +18,6 @@ nanoteleop_add_test(apps_identify_piezo_loop_test SOURCES identify_piezo_loop_te
 target_compile_definitions(apps_identify_piezo_loop_test PRIVATE NANOTELEOP_CLI="$<TARGET_FILE:nanoteleop>")
 add_dependencies(apps_identify_piezo_loop_test nanoteleop)
 nanoteleop_add_test(apps_identify_vdw_test SOURCES identify_vdw_test.cc
-                    LIBS nanoteleop::cli nlohmann_json::nlohmann_json LABELS apps)
+                    LIBS nanoteleop::identification nlohmann_json::nlohmann_json LABELS apps)
 target_compile_definitions(apps_identify_vdw_test PRIVATE NANOTELEOP_CLI="$<TARGET_FILE:nanoteleop>")
 add_dependencies(apps_identify_vdw_test nanoteleop)

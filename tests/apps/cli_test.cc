@@ -17,7 +17,7 @@
 #include "common/physical_constants.h"
 #include "contact/contact_stiffness.h"
 #include "tests/apps/cli_runner.h"
-#include "tests/apps/simulated_thermal_log.h"
+#include "tests/identification/simulated_thermal_log.h"
 
 namespace {
 

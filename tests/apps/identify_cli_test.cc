@@ -21,7 +21,7 @@
 #include "common/physical_constants.h"
 #include "tests/apps/cli_runner.h"
 #include "tests/apps/hertz_equilibrium.h"
-#include "tests/apps/simulated_thermal_log.h"
+#include "tests/identification/simulated_thermal_log.h"
 
 namespace nanoteleop {
 namespace {

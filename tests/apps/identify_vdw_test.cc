@@ -15,7 +15,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "apps/identify_pipeline.h"
+#include "identification/pipeline.h"
 #include "common/random.h"
 #include "identification/readers.h"
 #include "tests/apps/cli_runner.h"
@@ -25,6 +25,9 @@
 namespace nanoteleop::apps {
 namespace {
 
+using identification::IdentifyForceCurve;
+using identification::IdentifyOptions;
+using identification::IdentifyOutcome;
 using ::testing::HasSubstr;
 using nanoteleop::testing::JsonNumber;
 using nanoteleop::testing::RunCli;

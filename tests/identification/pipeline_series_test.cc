@@ -1,4 +1,4 @@
-// Simulate → write a lab-style CSV → identify through the CLI pipeline (apps/identify_pipeline.h) for the piezo
+// Simulate → write a lab-style CSV → identify through the pipeline (identification/pipeline.h) for the piezo
 // models and cantilever-thermal's Sader option; the refusals of the series reader (identification/series_csv.h).
 // Each recovered parameter must lie within 3 of its reported standard errors: a 3σ band fails by chance with
 // probability 0.27 % for correct standard errors; the seeds are fixed, so the tests are deterministic.
@@ -16,13 +16,13 @@
 
 #include "actuators/piezo_creep.h"
 #include "actuators/piezo_hysteresis.h"
-#include "apps/identify_pipeline.h"
+#include "identification/pipeline.h"
 #include "common/physical_constants.h"
 #include "common/validation.h"
 #include "identification/thermal_fit.h"
-#include "tests/apps/simulated_thermal_log.h"
+#include "tests/identification/simulated_thermal_log.h"
 
-namespace nanoteleop::apps {
+namespace nanoteleop::identification {
 namespace {
 
 using ::testing::HasSubstr;
@@ -365,4 +365,4 @@ TEST(IdentifySeriesTest, ThermalReportsSaderNextToEquipartition) {
 }
 
 }  // namespace
-}  // namespace nanoteleop::apps
+}  // namespace nanoteleop::identification

@@ -1,5 +1,5 @@
 #pragma once
-// A seeded thermal-noise deflection log for the cantilever-thermal tests of tests/apps/: a simple harmonic
+// A seeded thermal-noise deflection log for the cantilever-thermal tests (tests/identification, tests/apps): a simple harmonic
 // oscillator (f0 = 20 kHz, Q = 50, k = 0.1 N/m, 298.15 K) driven by white thermal force, Euler–Maruyama with 20
 // substeps per sample at 200 kHz; one column `d_nm` (deflection in nm).
 #include <cmath>

@@ -17,7 +17,7 @@
 #include "identification/readers.h"
 #include "identification/thermal_fit.h"
 
-namespace nanoteleop::apps {
+namespace nanoteleop::identification {
 
 /// Force–curve models of `identify`: the IndentationModel names plus "vdw-approach".
 bool IsForceCurveModel(const std::string& model);
@@ -29,19 +29,19 @@ struct IdentifyOptions {
   std::optional<double> face_angle_rad;    ///< three-sided pyramid face angle, rad
   double poisson_ratio = 0.5;
   bool baseline_free = false;              ///< fit a force offset b (else fixed at 0 after baseline removal)
-  identification::ContactMethod contact_method = identification::ContactMethod::kBaselineDeviation;
+  ContactMethod contact_method = ContactMethod::kBaselineDeviation;
   std::optional<double> contact_threshold_N;  ///< force level of the threshold method, N
-  std::optional<identification::FitRange> fit_range;  ///< tip position, relative to the contact point or absolute
-  std::optional<identification::ForceRange> force_range;  ///< force after baseline removal (N), within fit_range
+  std::optional<FitRange> fit_range;  ///< tip position, relative to the contact point or absolute
+  std::optional<ForceRange> force_range;  ///< force after baseline removal (N), within fit_range
   std::string segment;                     ///< "approach" or "retract"; empty = the model's default
-  identification::RobustLoss loss = identification::RobustLoss::kNone;
-  identification::ReaderOptions reader;
+  RobustLoss loss = RobustLoss::kNone;
+  ReaderOptions reader;
 };
 
 /// What a fit of one file produced, ready for a table row, JSON and a plot.
 struct IdentifyOutcome {
   std::string file;
-  identification::FitResult fit;
+  FitResult fit;
   double contact_tip_position_m = 0.0;         ///< z_c of the contact-point estimator (m); vdw: tip before jump-in
   /// Fitted contact tip position (m) = z_c − c, c = the fit's "contact_point_offset"; vdw-approach: the fitted
   /// surface position s0 ("surface_offset") in the tip-position coordinate.
@@ -64,7 +64,7 @@ struct IdentifyOutcome {
   /// The stage's own refusal of these values (e.g. Γ > B, γ > 0.1), one line; empty when it takes them.
   std::string scenario_keys_refusal;
   /// One-line warnings about the fit's validity, e.g. a Hertz fit deeper than the model's δ/R limit
-  /// (identification::MaxValidIndentationOverRadius). Empty when there is nothing to warn about.
+  /// (MaxValidIndentationOverRadius). Empty when there is nothing to warn about.
   std::vector<std::string> warnings;
 };
 
@@ -89,7 +89,7 @@ void ValidateIdentifyOptions(const IdentifyOptions& options);
 IdentifyOutcome IdentifyForceCurve(const std::string& path, const IdentifyOptions& options);
 
 /// Same on a curve already in memory (`file` names it in the outcome).
-IdentifyOutcome IdentifyForceCurve(identification::AfmCurve curve, const std::string& file,
+IdentifyOutcome IdentifyForceCurve(AfmCurve curve, const std::string& file,
                                    const IdentifyOptions& options);
 
 // ----- series models: piezo-bouc-wen, piezo-prandtl-ishlinskii, piezo-creep, cantilever-thermal -----------------
@@ -101,7 +101,7 @@ bool IsPiezoModel(const std::string& model);
 /// All SI. Validity is checked by ValidateSeriesOptions (one line naming the option).
 struct SeriesIdentifyOptions {
   std::string model;
-  std::vector<identification::CsvColumn> columns;  ///< voltage, displacement, time / deflection, time
+  std::vector<CsvColumn> columns;  ///< voltage, displacement, time / deflection, time
   std::optional<double> sensitivity_m_per_V;       ///< for a deflection logged in V
   // Piezo hysteresis (bouc-wen, prandtl-ishlinskii).
   int warmup_samples = 0;                 ///< samples that only drive the hysteresis state (--warmup-samples)
@@ -110,7 +110,7 @@ struct SeriesIdentifyOptions {
   // Creep (log law).
   double step_time_s = 0.0;               ///< t_s, time of the voltage step (--step-time)
   double reference_time_s = 0.1;          ///< t0 of the log law (--reference-time)
-  // Creep (Kelvin–Voigt chain, --creep-law kelvin-voigt; identification::FitKelvinVoigtStepResponse).
+  // Creep (Kelvin–Voigt chain, --creep-law kelvin-voigt; FitKelvinVoigtStepResponse).
   bool kelvin_voigt = false;              ///< --creep-law kelvin-voigt (else the log law)
   std::optional<double> tau_min_s;        ///< --tau-min, default the first sample time after the step
   std::optional<double> tau_max_s;        ///< --tau-max, default the last sample time after the step
@@ -121,7 +121,7 @@ struct SeriesIdentifyOptions {
   std::optional<double> sample_rate_Hz;   ///< else from the time column
   std::optional<double> temperature_K;
   int segment_length = 0;                 ///< 0 = ThermalFitOptions default (reduced for short series)
-  identification::SaderOptions sader;     ///< enabled when width and length were given
+  SaderOptions sader;     ///< enabled when width and length were given
 };
 
 void ValidateSeriesOptions(const SeriesIdentifyOptions& options);
@@ -134,4 +134,4 @@ IdentifyOutcome IdentifyPiezo(const std::string& path, const SeriesIdentifyOptio
 /// spring constants.
 IdentifyOutcome IdentifyThermal(const std::string& path, const SeriesIdentifyOptions& options);
 
-}  // namespace nanoteleop::apps
+}  // namespace nanoteleop::identification

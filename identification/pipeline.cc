@@ -1,5 +1,5 @@
-// The `nanoteleop identify` force-curve pipeline (identify_pipeline.h, docs/identify.md).
-#include "apps/identify_pipeline.h"
+// The identify pipeline (pipeline.h, docs/identify.md).
+#include "identification/pipeline.h"
 
 #include <algorithm>
 #include <atomic>
@@ -24,10 +24,9 @@
 #include "identification/piezo_fit.h"
 #include "identification/series_csv.h"
 
-namespace nanoteleop::apps {
+namespace nanoteleop::identification {
 namespace {
 
-using identification::IndentationModel;
 
 bool NeedsRadius(IndentationModel model) {
   return model == IndentationModel::kHertzParaboloid || model == IndentationModel::kSneddonSphere ||
@@ -47,15 +46,15 @@ double RobustSigma(const std::vector<double>& force) {
 // Root mean square of the residuals (in `unit`: m for the piezo models, N for force curves) as a derived quantity:
 // the reduced χ² of a fit with unknown noise is in solver units, the rms is what a user compares with the sensor
 // noise.
-void AddResidualRms(identification::FitResult* fit, const char* unit = "m") {
+void AddResidualRms(FitResult* fit, const char* unit = "m") {
   double sum = 0.0;
   for (double r : fit->residuals) sum += r * r;
   const double rms = fit->residuals.empty() ? 0.0 : std::sqrt(sum / static_cast<double>(fit->residuals.size()));
-  fit->derived.push_back(identification::FittedParameter{"residual_rms", rms, 0.0, unit, true, 0.0,
+  fit->derived.push_back(FittedParameter{"residual_rms", rms, 0.0, unit, true, 0.0,
                                                          std::numeric_limits<double>::infinity()});
 }
 
-void Rename(identification::FitResult* fit, const std::string& from, const std::string& to) {
+void Rename(FitResult* fit, const std::string& from, const std::string& to) {
   for (auto* list : {&fit->parameters, &fit->derived}) {
     for (auto& p : *list) {
       if (p.name == from) p.name = to;
@@ -70,10 +69,10 @@ void Rename(identification::FitResult* fit, const std::string& from, const std::
 // F = k_c·δ and the tip position both move with ε, so in contact (stiffness S = dF/dδ) the residual is
 // (k_c + S)·ε, not k_c·ε as on the baseline. NaN when σ_b = 0 (a noiseless curve has no noise scale).
 void AddForceCurveDiagnostics(double baseline_noise_N, const std::vector<double>& noise_gain,
-                              identification::FitResult* fit) {
+                              FitResult* fit) {
   constexpr double kInf = std::numeric_limits<double>::infinity();
   AddResidualRms(fit, "N");
-  fit->derived.push_back(identification::FittedParameter{"baseline_noise", baseline_noise_N, 0.0, "N", true, 0.0, kInf});
+  fit->derived.push_back(FittedParameter{"baseline_noise", baseline_noise_N, 0.0, "N", true, 0.0, kInf});
   double sum = 0.0;
   for (std::size_t i = 0; i < fit->residuals.size(); ++i) {
     const double r = fit->residuals[i] / (i < noise_gain.size() ? noise_gain[i] : 1.0);
@@ -83,26 +82,25 @@ void AddForceCurveDiagnostics(double baseline_noise_N, const std::vector<double>
   const double chi2 = baseline_noise_N > 0.0 && dof > 0
                           ? sum / (static_cast<double>(dof) * baseline_noise_N * baseline_noise_N)
                           : std::numeric_limits<double>::quiet_NaN();
-  fit->derived.push_back(identification::FittedParameter{"reduced_chi2_baseline_noise", chi2, 0.0, "1", true, 0.0, kInf});
+  fit->derived.push_back(FittedParameter{"reduced_chi2_baseline_noise", chi2, 0.0, "1", true, 0.0, kInf});
 }
 
 // g_i = 1 + S_i/k_c of AddForceCurveDiagnostics for a fitted contact law at the true indentations δ_i (m):
 // S = n·F/δ for the power laws (n = 3/2 or 2, F the fitted law's force, `model_force_N`), else a central
 // difference of the law at the fitted parameters (step 1e-4 of the deepest indentation: truncation ≪ 1 %).
-std::vector<double> ContactNoiseGain(const identification::FitResult& fit, const identification::IndentationFitOptions& options,
+std::vector<double> ContactNoiseGain(const FitResult& fit, const IndentationFitOptions& options,
                                      const std::vector<double>& indentation_m, const std::vector<double>& model_force_N,
                                      double lever_stiffness) {
-  using identification::IndentationModel;
-  const IndentationModel model = options.model;
+    const IndentationModel model = options.model;
   std::vector<double> gain(indentation_m.size(), 1.0);
-  const bool power_law = model == IndentationModel::kHertzParaboloid || identification::IsConical(model);
+  const bool power_law = model == IndentationModel::kHertzParaboloid || IsConical(model);
   const double reduced = fit.Value("reduced_modulus");
   const double work = fit.Has("work_of_adhesion") ? fit.Value("work_of_adhesion") : 0.0;
   const double lambda = fit.Has("maugis_parameter") ? fit.Value("maugis_parameter") : 1.0;
   const auto law = [&](double delta) {
     return model == IndentationModel::kMaugisDugdale
-               ? identification::CalcMaugisDugdaleIndentationForce(reduced, options.geometry.tip_radius, work, lambda, delta)
-               : identification::CalcIndentationForce<double>(model, options.geometry, reduced, work, delta);
+               ? CalcMaugisDugdaleIndentationForce(reduced, options.geometry.tip_radius, work, lambda, delta)
+               : CalcIndentationForce<double>(model, options.geometry, reduced, work, delta);
   };
   double deepest = 0.0;
   for (const double d : indentation_m) deepest = std::max(deepest, std::abs(d));
@@ -111,8 +109,8 @@ std::vector<double> ContactNoiseGain(const identification::FitResult& fit, const
     const double delta = indentation_m[i];
     double stiffness = 0.0;
     if (power_law) {
-      if (delta > 0.0) stiffness = (identification::IsConical(model) ? 2.0 : 1.5) * model_force_N[i] / delta;
-    } else if (delta > 0.0 || identification::HasWorkOfAdhesion(model)) {
+      if (delta > 0.0) stiffness = (IsConical(model) ? 2.0 : 1.5) * model_force_N[i] / delta;
+    } else if (delta > 0.0 || HasWorkOfAdhesion(model)) {
       stiffness = (law(delta + step) - law(delta - step)) / (2.0 * step);
     }
     gain[i] = 1.0 + std::abs(stiffness) / lever_stiffness;
@@ -123,16 +121,16 @@ std::vector<double> ContactNoiseGain(const identification::FitResult& fit, const
 // The validity warning of a spherical-tip model whose deepest fitted indentation exceeds its stated limit
 // (models_indentation.h, MaxValidIndentationOverRadius); "" within it or for the models without a radius.
 std::string IndentationValidityWarning(IndentationModel model, double deepest_m, double radius_m) {
-  const std::optional<double> limit = identification::MaxValidIndentationOverRadius(model);
+  const std::optional<double> limit = MaxValidIndentationOverRadius(model);
   if (!limit || !(deepest_m > *limit * radius_m)) return "";
   char ratio[32];
   std::snprintf(ratio, sizeof ratio, "%.3g", deepest_m / radius_m);
   char bound[32];
   std::snprintf(bound, sizeof bound, "%.3g", *limit);
-  return std::string(identification::ToString(model)) + ": the deepest fitted indentation " +
+  return std::string(ToString(model)) + ": the deepest fitted indentation " +
          common::FormatQuantity(deepest_m, "m") + " is delta/R = " + ratio + " of the tip radius " +
          common::FormatQuantity(radius_m, "m") + ", beyond the model's validity delta/R <= " + bound + " (" +
-         std::string(identification::IndentationValidityRule(model)) + "); limit the fit with --fit-range" +
+         std::string(IndentationValidityRule(model)) + "); limit the fit with --fit-range" +
          (model == IndentationModel::kHertzParaboloid ? " or fit sneddon-sphere" : "");
 }
 
@@ -141,7 +139,7 @@ std::string IndentationValidityWarning(IndentationModel model, double deepest_m,
 bool IsForceCurveModel(const std::string& model) {
   if (model == "vdw-approach") return true;
   try {
-    (void)identification::ParseIndentationModel(model);
+    (void)ParseIndentationModel(model);
     return true;
   } catch (const std::exception&) {
     return false;
@@ -153,7 +151,7 @@ void ValidateIdentifyOptions(const IdentifyOptions& options) {
     if (!options.tip_radius_m) Refuse("vdw-approach needs --tip-radius (e.g. --tip-radius \"20 nm\")");
     if (options.force_range) Refuse("--fit-range-force does not apply to vdw-approach (it fits up to the jump-in)");
   } else {
-    const IndentationModel model = identification::ParseIndentationModel(options.model);
+    const IndentationModel model = ParseIndentationModel(options.model);
     if (NeedsRadius(model) && !options.tip_radius_m) {
       Refuse(options.model + " needs --tip-radius (e.g. --tip-radius \"20 nm\")");
     }
@@ -178,12 +176,11 @@ void ValidateIdentifyOptions(const IdentifyOptions& options) {
 
 IdentifyOutcome IdentifyForceCurve(const std::string& path, const IdentifyOptions& options) {
   ValidateIdentifyOptions(options);
-  return IdentifyForceCurve(identification::ReadAfmCurve(path, options.reader), path, options);
+  return IdentifyForceCurve(ReadAfmCurve(path, options.reader), path, options);
 }
 
-IdentifyOutcome IdentifyForceCurve(identification::AfmCurve curve, const std::string& file,
+IdentifyOutcome IdentifyForceCurve(AfmCurve curve, const std::string& file,
                                    const IdentifyOptions& options) {
-  using namespace identification;
   ValidateIdentifyOptions(options);
   const std::string source = curve.SourceName();
   const bool vdw = options.model == "vdw-approach";
@@ -341,11 +338,11 @@ IdentifyOutcome IdentifyForceCurve(identification::AfmCurve curve, const std::st
   return outcome;
 }
 
-}  // namespace nanoteleop::apps
+}  // namespace nanoteleop::identification
 
 // ----- series models ------------------------------------------------------------------------------------------
 
-namespace nanoteleop::apps {
+namespace nanoteleop::identification {
 namespace {
 
 constexpr const char* kBoucWen = "piezo-bouc-wen";
@@ -363,7 +360,7 @@ std::string ScenarioQuantity(double value, const std::string& unit) {
 
 // The piezo.z.* keys (config/scenario_schema.cc) of a Bouc–Wen fit, and whether the stage takes them.
 void AddBoucWenScenarioKeys(IdentifyOutcome* outcome) {
-  const identification::FitResult& fit = outcome->fit;
+  const FitResult& fit = outcome->fit;
   const actuators::BoucWenParams params{fit.Value("piezo_coefficient"), fit.Value("bouc_wen_a"),
                                         fit.Value("bouc_wen_b"), fit.Value("bouc_wen_gamma")};
   outcome->scenario_keys = {{"piezo.z.piezo_coefficient", ScenarioQuantity(params.piezo_gain, "m/V")},
@@ -390,7 +387,7 @@ void AddLogCreepScenarioKeys(IdentifyOutcome* outcome, double reference_time_s) 
 }
 
 void RefuseTooFew(const std::string& name, const std::string& model, std::size_t have, int need, const char* what) {
-  identification::ThrowAfmDataError(name, "too few samples (" + std::to_string(have) + ") for " + model +
+  ThrowAfmDataError(name, "too few samples (" + std::to_string(have) + ") for " + model +
                                               "; need at least " + std::to_string(need) + " " + what);
 }
 
@@ -399,7 +396,6 @@ void RefuseTooFew(const std::string& name, const std::string& model, std::size_t
 IdentifyOutcome IdentifyKelvinVoigtCreep(const std::string& name, const std::vector<double>& t,
                                          const std::vector<double>& x, double offset,
                                          const SeriesIdentifyOptions& options) {
-  using namespace identification;
   const std::string model = "piezo-creep --creep-law kelvin-voigt";
   std::size_t after = 0;
   double first_positive = std::numeric_limits<double>::infinity(), last = 0.0, mean_change = 0.0;
@@ -572,7 +568,6 @@ void ValidateSeriesOptions(const SeriesIdentifyOptions& options) {
 }
 
 IdentifyOutcome IdentifyPiezo(const std::string& path, const SeriesIdentifyOptions& options) {
-  using namespace identification;
   if (!IsPiezoModel(options.model)) Refuse("unknown piezo model '" + options.model + "'");
   ValidateSeriesOptions(options);
   const std::string name = FileNameOf(path);
@@ -675,7 +670,6 @@ IdentifyOutcome IdentifyPiezo(const std::string& path, const SeriesIdentifyOptio
 }
 
 IdentifyOutcome IdentifyThermal(const std::string& path, const SeriesIdentifyOptions& options) {
-  using namespace identification;
   ValidateSeriesOptions(options);
   const std::string name = FileNameOf(path);
   const SeriesData data = ReadSeriesCsv(
@@ -768,4 +762,4 @@ std::vector<FileOutcome> IdentifyFiles(const std::vector<std::string>& paths, un
   return files;
 }
 
-}  // namespace nanoteleop::apps
+}  // namespace nanoteleop::identification
