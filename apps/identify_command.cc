@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <optional>
 #include <stdexcept>
 #include <nlohmann/json.hpp>
@@ -15,12 +16,12 @@
 #include <vector>
 
 #include "apps/commands.h"
-#include "identification/pipeline.h"
 #include "apps/identify_scenario.h"
 #include "apps/plotting.h"
 #include "apps/progress_bar.h"
 #include "common/quantity.h"
 #include "common/validation.h"
+#include "identification/pipeline.h"
 #include "identification/thermal_fit.h"
 
 namespace nanoteleop::apps {
@@ -34,6 +35,59 @@ using identification::IdentifyOutcome;
 using identification::SeriesIdentifyOptions;
 
 constexpr const char* kThermal = "cantilever-thermal";
+
+// The flag of each option field the pipeline names in its messages (identification::OptionMessage); a field
+// without a flag keeps its member name.
+std::string FlagOf(const std::string& field) {
+  static const std::map<std::string, std::string> flags = {
+      {"IdentifyOptions.tip_radius_m", "--tip-radius"},
+      {"IdentifyOptions.half_angle_rad", "--half-angle"},
+      {"IdentifyOptions.face_angle_rad", "--face-angle"},
+      {"IdentifyOptions.poisson_ratio", "--poisson-ratio"},
+      {"IdentifyOptions.fit_range", "--fit-range"},
+      {"IdentifyOptions.force_range", "--fit-range-force"},
+      {"IdentifyOptions.segment", "--segment"},
+      {"SeriesIdentifyOptions.columns", "--column"},
+      {"SeriesIdentifyOptions.warmup_samples", "--warmup-samples"},
+      {"SeriesIdentifyOptions.play_operators", "--play-operators"},
+      {"SeriesIdentifyOptions.max_threshold_V", "--max-threshold"},
+      {"SeriesIdentifyOptions.step_time_s", "--step-time"},
+      {"SeriesIdentifyOptions.reference_time_s", "--reference-time"},
+      {"SeriesIdentifyOptions.kelvin_voigt", "--creep-law kelvin-voigt"},
+      {"SeriesIdentifyOptions.tau_min_s", "--tau-min"},
+      {"SeriesIdentifyOptions.tau_max_s", "--tau-max"},
+      {"SeriesIdentifyOptions.elements_per_decade", "--elements-per-decade"},
+      {"SeriesIdentifyOptions.input_step", "--step-amplitude"},
+      {"SeriesIdentifyOptions.sample_rate_Hz", "--sample-rate"},
+      {"SeriesIdentifyOptions.temperature_K", "--temperature"},
+      {"SeriesIdentifyOptions.sensitivity_m_per_V", "--sensitivity"},
+      {"SeriesIdentifyOptions.segment_length", "--segment-length"},
+      {"SeriesIdentifyOptions.sader.width", "--sader-width"},
+      {"SeriesIdentifyOptions.sader.length", "--sader-length"},
+      {"SeriesIdentifyOptions.sader.fluid_density", "--fluid-density"},
+      {"SeriesIdentifyOptions.sader.fluid_viscosity", "--fluid-viscosity"},
+  };
+  const auto flag = flags.find(field);
+  return flag != flags.end() ? flag->second : field;
+}
+
+std::string InFlagTerms(const identification::OptionMessage& message) { return message.Render(FlagOf); }
+
+// Runs one pipeline step; a refusal naming option fields becomes the same refusal naming the flags.
+template <typename Step>
+auto WithFlagErrors(const Step& step) -> decltype(step()) {
+  try {
+    return step();
+  } catch (const identification::OptionError& error) {
+    throw common::ValidationError(InFlagTerms(error.message()));
+  }
+}
+
+std::vector<std::string> WarningsInFlagTerms(const IdentifyOutcome& o) {
+  std::vector<std::string> out;
+  for (const identification::OptionMessage& warning : o.warnings) out.push_back(InFlagTerms(warning));
+  return out;
+}
 
 // "J/m²" → "J_per_m2", "m^2/Hz" → "m2_per_Hz", "1/V" → "per_V", "1" → "".
 std::string UnitSuffix(const std::string& unit) {
@@ -130,7 +184,7 @@ nlohmann::json ToJson(const FileOutcome& f, const std::string& model) {
     matrix.push_back(row);
   }
   j["correlation"] = {{"parameters", names}, {"matrix", matrix}};
-  j["warnings"] = o.warnings;
+  j["warnings"] = WarningsInFlagTerms(o);
   if (!o.scenario_keys.empty()) {
     nlohmann::json keys = nlohmann::json::object();
     for (const auto& [key, value] : o.scenario_keys) keys[key] = value;
@@ -187,7 +241,7 @@ std::string FormatForceCurveSummary(const IdentifyOutcome& o) {
       out << "reduced_chi2_baseline_noise: not available (the baseline noise is 0: a noiseless curve)\n";
     }
   }
-  for (const std::string& warning : o.warnings) out << "warning: " << warning << "\n";
+  for (const std::string& warning : WarningsInFlagTerms(o)) out << "warning: " << warning << "\n";
   return out.str();
 }
 
@@ -552,7 +606,7 @@ SeriesIdentifyOptions MakeSeriesOptions(const IdentifyCommandOptions& options, c
       ParseOr(options.fluid_density, common::dimensions::kDensity, "--fluid-density", series.sader.fluid_density);
   series.sader.fluid_viscosity = ParseOr(options.fluid_viscosity, common::dimensions::kViscosity, "--fluid-viscosity",
                                          series.sader.fluid_viscosity);
-  identification::ValidateSeriesOptions(series);
+  WithFlagErrors([&] { identification::ValidateSeriesOptions(series); });
   return series;
 }
 
@@ -705,22 +759,24 @@ int RunIdentifyCommand(const IdentifyCommandOptions& options) {
   for (const auto& column : options.columns) identify.reader.csv_columns.push_back(ParseColumn(column));
   std::optional<SeriesIdentifyOptions> series;
   if (force_curve) {
-    identification::ValidateIdentifyOptions(identify);
+    WithFlagErrors([&] { identification::ValidateIdentifyOptions(identify); });
   } else {
     series = MakeSeriesOptions(options, identify);
   }
   if (options.jobs < 0) throw common::ValidationError("--jobs (" + std::to_string(options.jobs) + ") must be >= 0");
 
   const auto identify_one = [&](const std::string& path) -> IdentifyOutcome {
-    switch (*kind) {
-      case ModelKind::kForceCurve:
-        return identification::IdentifyForceCurve(path, identify);
-      case ModelKind::kPiezo:
-        return identification::IdentifyPiezo(path, *series);
-      case ModelKind::kThermal:
-        return identification::IdentifyThermal(path, *series);
-    }
-    throw std::logic_error("unhandled model kind");
+    return WithFlagErrors([&]() -> IdentifyOutcome {
+      switch (*kind) {
+        case ModelKind::kForceCurve:
+          return identification::IdentifyForceCurve(path, identify);
+        case ModelKind::kPiezo:
+          return identification::IdentifyPiezo(path, *series);
+        case ModelKind::kThermal:
+          return identification::IdentifyThermal(path, *series);
+      }
+      throw std::logic_error("unhandled model kind");
+    });
   };
 
   const bool batch = options.data.size() > 1;
@@ -767,7 +823,7 @@ int RunIdentifyCommand(const IdentifyCommandOptions& options) {
   std::size_t failed = 0;
   for (const auto& f : files) {
     if (f.outcome && table_only && !options.quiet) {
-      for (const std::string& warning : f.outcome->warnings) {
+      for (const std::string& warning : WarningsInFlagTerms(*f.outcome)) {
         std::cerr << "nanoteleop: warning: " << identification::FileNameOf(f.file) << ": " << warning << "\n";
       }
     }

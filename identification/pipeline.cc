@@ -25,6 +25,35 @@
 #include "identification/series_csv.h"
 
 namespace nanoteleop::identification {
+
+OptionMessage& OptionMessage::Text(std::string_view text) {
+  pieces_.push_back(Piece{std::string(text), false});
+  return *this;
+}
+
+OptionMessage& OptionMessage::Field(std::string_view qualified_member) {
+  pieces_.push_back(Piece{std::string(qualified_member), true});
+  return *this;
+}
+
+OptionMessage& OptionMessage::Append(const OptionMessage& other) {
+  pieces_.insert(pieces_.end(), other.pieces_.begin(), other.pieces_.end());
+  return *this;
+}
+
+std::string OptionMessage::Render(const std::function<std::string(const std::string& field)>& name_of) const {
+  std::string out;
+  for (const Piece& piece : pieces_) out += piece.is_field ? name_of(piece.text) : piece.text;
+  return out;
+}
+
+std::string OptionMessage::Plain() const {
+  return Render([](const std::string& field) { return field; });
+}
+
+OptionError::OptionError(OptionMessage message)
+    : common::ValidationError(message.Plain()), message_(std::move(message)) {}
+
 namespace {
 
 
@@ -35,6 +64,46 @@ bool NeedsRadius(IndentationModel model) {
 }
 
 void Refuse(const std::string& message) { throw common::ValidationError(message); }
+[[noreturn]] void Refuse(OptionMessage message) { throw OptionError(std::move(message)); }
+
+// The option fields named in messages (OptionMessage).
+constexpr const char* kTipRadius = "IdentifyOptions.tip_radius_m";
+constexpr const char* kHalfAngle = "IdentifyOptions.half_angle_rad";
+constexpr const char* kFaceAngle = "IdentifyOptions.face_angle_rad";
+constexpr const char* kPoissonRatio = "IdentifyOptions.poisson_ratio";
+constexpr const char* kFitRange = "IdentifyOptions.fit_range";
+constexpr const char* kForceRange = "IdentifyOptions.force_range";
+constexpr const char* kSegment = "IdentifyOptions.segment";
+constexpr const char* kColumns = "SeriesIdentifyOptions.columns";
+constexpr const char* kWarmupSamples = "SeriesIdentifyOptions.warmup_samples";
+constexpr const char* kPlayOperators = "SeriesIdentifyOptions.play_operators";
+constexpr const char* kMaxThreshold = "SeriesIdentifyOptions.max_threshold_V";
+constexpr const char* kStepTime = "SeriesIdentifyOptions.step_time_s";
+constexpr const char* kReferenceTime = "SeriesIdentifyOptions.reference_time_s";
+constexpr const char* kKelvinVoigt = "SeriesIdentifyOptions.kelvin_voigt";
+constexpr const char* kTauMin = "SeriesIdentifyOptions.tau_min_s";
+constexpr const char* kTauMax = "SeriesIdentifyOptions.tau_max_s";
+constexpr const char* kElementsPerDecade = "SeriesIdentifyOptions.elements_per_decade";
+constexpr const char* kInputStep = "SeriesIdentifyOptions.input_step";
+constexpr const char* kSampleRate = "SeriesIdentifyOptions.sample_rate_Hz";
+constexpr const char* kTemperature = "SeriesIdentifyOptions.temperature_K";
+constexpr const char* kSensitivity = "SeriesIdentifyOptions.sensitivity_m_per_V";
+constexpr const char* kSegmentLength = "SeriesIdentifyOptions.segment_length";
+constexpr const char* kSaderWidth = "SeriesIdentifyOptions.sader.width";
+constexpr const char* kSaderLength = "SeriesIdentifyOptions.sader.length";
+constexpr const char* kFluidDensity = "SeriesIdentifyOptions.sader.fluid_density";
+constexpr const char* kFluidViscosity = "SeriesIdentifyOptions.sader.fluid_viscosity";
+
+// "<field> (<value>) must be <rule>", the conventions' form of a refusal.
+OptionMessage MustBe(const char* field, const std::string& value, const std::string& rule) {
+  return OptionMessage().Field(field).Text(" (" + value + ") must be " + rule);
+}
+
+std::string Number(double value) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%g", value);
+  return text;
+}
 
 // Robust force noise σ of the first half of a segment (1.4826·MAD), N.
 double RobustSigma(const std::vector<double>& force) {
@@ -119,19 +188,21 @@ std::vector<double> ContactNoiseGain(const FitResult& fit, const IndentationFitO
 }
 
 // The validity warning of a spherical-tip model whose deepest fitted indentation exceeds its stated limit
-// (models_indentation.h, MaxValidIndentationOverRadius); "" within it or for the models without a radius.
-std::string IndentationValidityWarning(IndentationModel model, double deepest_m, double radius_m) {
+// (models_indentation.h, MaxValidIndentationOverRadius); none within it or for the models without a radius.
+std::optional<OptionMessage> IndentationValidityWarning(IndentationModel model, double deepest_m, double radius_m) {
   const std::optional<double> limit = MaxValidIndentationOverRadius(model);
-  if (!limit || !(deepest_m > *limit * radius_m)) return "";
+  if (!limit || !(deepest_m > *limit * radius_m)) return std::nullopt;
   char ratio[32];
   std::snprintf(ratio, sizeof ratio, "%.3g", deepest_m / radius_m);
   char bound[32];
   std::snprintf(bound, sizeof bound, "%.3g", *limit);
-  return std::string(ToString(model)) + ": the deepest fitted indentation " +
-         common::FormatQuantity(deepest_m, "m") + " is delta/R = " + ratio + " of the tip radius " +
-         common::FormatQuantity(radius_m, "m") + ", beyond the model's validity delta/R <= " + bound + " (" +
-         std::string(IndentationValidityRule(model)) + "); limit the fit with --fit-range" +
-         (model == IndentationModel::kHertzParaboloid ? " or fit sneddon-sphere" : "");
+  return OptionMessage()
+      .Text(std::string(ToString(model)) + ": the deepest fitted indentation " + common::FormatQuantity(deepest_m, "m") +
+            " is delta/R = " + ratio + " of the tip radius " + common::FormatQuantity(radius_m, "m") +
+            ", beyond the model's validity delta/R <= " + bound + " (" + std::string(IndentationValidityRule(model)) +
+            "); limit the fit with ")
+      .Field(kFitRange)
+      .Text(model == IndentationModel::kHertzParaboloid ? " or fit sneddon-sphere" : "");
 }
 
 }  // namespace
@@ -148,29 +219,37 @@ bool IsForceCurveModel(const std::string& model) {
 
 void ValidateIdentifyOptions(const IdentifyOptions& options) {
   if (options.model == "vdw-approach") {
-    if (!options.tip_radius_m) Refuse("vdw-approach needs --tip-radius (e.g. --tip-radius \"20 nm\")");
-    if (options.force_range) Refuse("--fit-range-force does not apply to vdw-approach (it fits up to the jump-in)");
+    if (!options.tip_radius_m) Refuse(OptionMessage().Text("vdw-approach needs ").Field(kTipRadius).Text(" (e.g. \"20 nm\")"));
+    if (options.force_range) {
+      Refuse(OptionMessage().Field(kForceRange).Text(" does not apply to vdw-approach (it fits up to the jump-in)"));
+    }
   } else {
     const IndentationModel model = ParseIndentationModel(options.model);
     if (NeedsRadius(model) && !options.tip_radius_m) {
-      Refuse(options.model + " needs --tip-radius (e.g. --tip-radius \"20 nm\")");
+      Refuse(OptionMessage().Text(options.model + " needs ").Field(kTipRadius).Text(" (e.g. \"20 nm\")"));
     }
     if ((model == IndentationModel::kHertzCone || model == IndentationModel::kHertzPyramid4) &&
         !options.half_angle_rad) {
-      Refuse(options.model + " needs --half-angle (e.g. --half-angle \"20 deg\")");
+      Refuse(OptionMessage().Text(options.model + " needs ").Field(kHalfAngle).Text(" (e.g. \"20 deg\")"));
     }
     if (model == IndentationModel::kHertzPyramid && !options.face_angle_rad) {
-      Refuse(options.model + " needs --face-angle (e.g. --face-angle \"35 deg\")");
+      Refuse(OptionMessage().Text(options.model + " needs ").Field(kFaceAngle).Text(" (e.g. \"35 deg\")"));
     }
   }
   if (!options.segment.empty() && options.segment != "approach" && options.segment != "retract") {
-    Refuse("--segment (" + options.segment + ") must be approach or retract");
+    Refuse(MustBe(kSegment, options.segment, "approach or retract"));
   }
-  if (options.tip_radius_m && !(*options.tip_radius_m > 0.0)) Refuse("--tip-radius must be > 0");
-  for (const auto& angle : {options.half_angle_rad, options.face_angle_rad}) {
-    if (angle && !(*angle > 0.0 && *angle < common::kPi / 2)) Refuse("--half-angle/--face-angle must be in (0, 90 deg)");
+  if (options.tip_radius_m && !(*options.tip_radius_m > 0.0)) {
+    Refuse(MustBe(kTipRadius, common::FormatQuantity(*options.tip_radius_m, "m"), "> 0"));
   }
-  if (!(options.poisson_ratio > -1.0 && options.poisson_ratio <= 0.5)) Refuse("--poisson-ratio must be in (-1, 0.5]");
+  for (const auto& [angle, field] : {std::pair{options.half_angle_rad, kHalfAngle}, std::pair{options.face_angle_rad, kFaceAngle}}) {
+    if (angle && !(*angle > 0.0 && *angle < common::kPi / 2)) {
+      Refuse(MustBe(field, Number(*angle * 180.0 / common::kPi) + " deg", "in (0, 90 deg)"));
+    }
+  }
+  if (!(options.poisson_ratio > -1.0 && options.poisson_ratio <= 0.5)) {
+    Refuse(MustBe(kPoissonRatio, Number(options.poisson_ratio), "in (-1, 0.5]"));
+  }
   options.reader.ValidateOrThrow();
 }
 
@@ -269,7 +348,7 @@ IdentifyOutcome IdentifyForceCurve(AfmCurve curve, const std::string& file,
   if (segment_name == "retract") {
     segment = pre.curve.FindSegment(SegmentKind::kRetract);
     if (segment == nullptr || segment->size() == 0) {
-      ThrowAfmDataError(source, "no retract segment; use --segment approach");
+      Refuse(OptionMessage().Text(source + ": no retract segment; fit the approach (").Field(kSegment).Text(" approach)"));
     }
   }
   outcome.segment = segment_name;
@@ -295,10 +374,13 @@ IdentifyOutcome IdentifyForceCurve(AfmCurve curve, const std::string& file,
     // it the law's Jacobian turns non-finite (the covariance then fails inside Ceres).
     const double deepest = *std::max_element(outcome.x_m.begin(), outcome.x_m.end());
     if (deepest > 2.0 * *options.tip_radius_m) {
-      ThrowAfmDataError(source, "sneddon-sphere: indentation up to " + common::FormatQuantity(deepest, "m") +
-                                    " exceeds twice the tip radius (" +
-                                    common::FormatQuantity(*options.tip_radius_m, "m") +
-                                    "); limit it with --fit-range or check --tip-radius");
+      Refuse(OptionMessage()
+                 .Text(source + ": sneddon-sphere: indentation up to " + common::FormatQuantity(deepest, "m") +
+                       " exceeds twice the tip radius (" + common::FormatQuantity(*options.tip_radius_m, "m") +
+                       "); limit it with ")
+                 .Field(kFitRange)
+                 .Text(" or check ")
+                 .Field(kTipRadius));
     }
   }
   IndentationFitOptions fit;
@@ -332,8 +414,8 @@ IdentifyOutcome IdentifyForceCurve(AfmCurve curve, const std::string& file,
       &outcome.fit);
   if (options.tip_radius_m && !outcome.x_m.empty()) {
     const double deepest = *std::max_element(outcome.x_m.begin(), outcome.x_m.end());
-    const std::string warning = IndentationValidityWarning(model, deepest, *options.tip_radius_m);
-    if (!warning.empty()) outcome.warnings.push_back(warning);
+    std::optional<OptionMessage> warning = IndentationValidityWarning(model, deepest, *options.tip_radius_m);
+    if (warning) outcome.warnings.push_back(std::move(*warning));
   }
   return outcome;
 }
@@ -386,17 +468,21 @@ void AddLogCreepScenarioKeys(IdentifyOutcome* outcome, double reference_time_s) 
   }
 }
 
-void RefuseTooFew(const std::string& name, const std::string& model, std::size_t have, int need, const char* what) {
-  ThrowAfmDataError(name, "too few samples (" + std::to_string(have) + ") for " + model +
-                                              "; need at least " + std::to_string(need) + " " + what);
+// "<file>: too few samples (<have>) for <model>; need at least <need> <what>", `model` and `what` naming options.
+[[noreturn]] void RefuseTooFew(const std::string& name, const OptionMessage& model, std::size_t have, int need,
+                               const OptionMessage& what) {
+  OptionMessage message;
+  message.Text(name + ": too few samples (" + std::to_string(have) + ") for ").Append(model);
+  message.Text("; need at least " + std::to_string(need) + " ").Append(what);
+  throw OptionError(std::move(message));
 }
 
-// piezo-creep --creep-law kelvin-voigt on a read log (time t in s, displacement x in m, level before the step
+// piezo-creep with the Kelvin–Voigt chain on a read log (time t in s, displacement x in m, level before the step
 // `offset` in m): the τ grid from the options or the log, NNLS, units and derived quantities, the plotted series.
 IdentifyOutcome IdentifyKelvinVoigtCreep(const std::string& name, const std::vector<double>& t,
                                          const std::vector<double>& x, double offset,
                                          const SeriesIdentifyOptions& options) {
-  const std::string model = "piezo-creep --creep-law kelvin-voigt";
+  const OptionMessage model = OptionMessage().Text("piezo-creep (").Field(kKelvinVoigt).Text(")");
   std::size_t after = 0;
   double first_positive = std::numeric_limits<double>::infinity(), last = 0.0, mean_change = 0.0;
   for (std::size_t i = 0; i < t.size(); ++i) {
@@ -409,7 +495,8 @@ IdentifyOutcome IdentifyKelvinVoigtCreep(const std::string& name, const std::vec
   }
   constexpr int kMinSamples = 3;  // one element + g0 + one degree of freedom
   if (after < static_cast<std::size_t>(kMinSamples) || !(last > first_positive)) {
-    RefuseTooFew(name, model, after, kMinSamples, "at or after --step-time (check --step-time and the time unit)");
+    RefuseTooFew(name, model, after, kMinSamples,
+                 OptionMessage().Text("at or after ").Field(kStepTime).Text(" (check it and the time unit)"));
   }
   KelvinVoigtStepFitOptions fit;
   fit.step_time = options.step_time_s;
@@ -418,10 +505,13 @@ IdentifyOutcome IdentifyKelvinVoigtCreep(const std::string& name, const std::vec
   fit.min_time_constant = options.tau_min_s.value_or(first_positive);
   fit.max_time_constant = options.tau_max_s.value_or(last);
   if (!(fit.max_time_constant > fit.min_time_constant)) {
-    Refuse("--tau-max (" + common::FormatQuantity(fit.max_time_constant, "s") +
-           (options.tau_max_s ? "" : ", the log's last time since the step") + ") must be > --tau-min (" +
-           common::FormatQuantity(fit.min_time_constant, "s") +
-           (options.tau_min_s ? "" : ", the log's first time after the step") + ")");
+    Refuse(OptionMessage()
+               .Field(kTauMax)
+               .Text(" (" + common::FormatQuantity(fit.max_time_constant, "s") +
+                     (options.tau_max_s ? "" : ", the log's last time since the step") + ") must be > ")
+               .Field(kTauMin)
+               .Text(" (" + common::FormatQuantity(fit.min_time_constant, "s") +
+                     (options.tau_min_s ? "" : ", the log's first time after the step") + ")"));
   }
   const int n = fit.elements_per_decade;
   if (fit.ElementCount() > actuators::kMaxCreepElements) {
@@ -432,30 +522,47 @@ IdentifyOutcome IdentifyKelvinVoigtCreep(const std::string& name, const std::vec
     } else if (!options.tau_max_s) {
       fit.max_time_constant = fit.min_time_constant * span;
     } else {
-      Refuse("--tau-min/--tau-max/--elements-per-decade give " + std::to_string(fit.ElementCount()) +
-             " chain elements; at most " + std::to_string(actuators::kMaxCreepElements) +
-             " (narrow the range or lower --elements-per-decade)");
+      Refuse(OptionMessage()
+                 .Field(kTauMin)
+                 .Text("/")
+                 .Field(kTauMax)
+                 .Text("/")
+                 .Field(kElementsPerDecade)
+                 .Text(" give " + std::to_string(fit.ElementCount()) + " chain elements; at most " +
+                       std::to_string(actuators::kMaxCreepElements) + " (narrow the range or lower ")
+                 .Field(kElementsPerDecade)
+                 .Text(")"));
     }
   }
   const int elements = fit.ElementCount();
   if (after < static_cast<std::size_t>(elements + 2)) {
-    const std::string what = "at or after --step-time (the chain has " + std::to_string(elements) +
-                             " elements; narrow --tau-min/--tau-max or lower --elements-per-decade)";
-    RefuseTooFew(name, model, after, elements + 2, what.c_str());
+    RefuseTooFew(name, model, after, elements + 2,
+                 OptionMessage()
+                     .Text("at or after ")
+                     .Field(kStepTime)
+                     .Text(" (the chain has " + std::to_string(elements) + " elements; narrow ")
+                     .Field(kTauMin)
+                     .Text("/")
+                     .Field(kTauMax)
+                     .Text(" or lower ")
+                     .Field(kElementsPerDecade)
+                     .Text(")"));
   }
   fit.step_amplitude = options.input_step.value_or(1.0);
   if (mean_change * fit.step_amplitude <= 0.0) {
-    ThrowAfmDataError(name, options.input_step
-                                ? "the displacement moves against the sign of --step-amplitude"
-                                : "the displacement does not rise after the step; give the step with its sign, "
-                                  "e.g. --step-amplitude \"-10 V\"");
+    Refuse(options.input_step
+               ? OptionMessage().Text(name + ": the displacement moves against the sign of ").Field(kInputStep)
+               : OptionMessage()
+                     .Text(name + ": the displacement does not rise after the step; give the step with its sign in ")
+                     .Field(kInputStep)
+                     .Text(" (e.g. \"-10 V\")"));
   }
   IdentifyOutcome outcome;
   outcome.fit = FitKelvinVoigtStepResponse(t, x, fit).result;
   FitResult& result = outcome.fit;
   result.model = options.model;
   // Gains per unit of Δu: m/V for a voltage step, dimensionless for a length step (the stage's form), and the
-  // displacement amplitudes of this step (m) when no --step-amplitude is given (Δu = 1).
+  // displacement amplitudes of this step (m) when no step amplitude is given (Δu = 1).
   const std::string gain_unit = !options.input_step ? "m" : (options.input_step_is_voltage ? "m/V" : "1");
   const std::string step_unit = !options.input_step ? "1" : (options.input_step_is_voltage ? "V" : "m");
   const std::string offset_unit = "m";  // a named string: assigning the literal trips GCC 12's -Wrestrict
@@ -526,44 +633,63 @@ bool IsPiezoModel(const std::string& model) {
 
 void ValidateSeriesOptions(const SeriesIdentifyOptions& options) {
   if (options.warmup_samples < 0) {
-    Refuse("--warmup-samples (" + std::to_string(options.warmup_samples) + ") must be >= 0");
+    Refuse(MustBe(kWarmupSamples, std::to_string(options.warmup_samples), ">= 0"));
   }
   if (options.play_operators < 1 || options.play_operators > actuators::kMaxPlayOperators) {
-    Refuse("--play-operators (" + std::to_string(options.play_operators) + ") must be in [1, " +
-           std::to_string(actuators::kMaxPlayOperators) + "]");
+    Refuse(MustBe(kPlayOperators, std::to_string(options.play_operators),
+                  "in [1, " + std::to_string(actuators::kMaxPlayOperators) + "]"));
   }
-  if (options.max_threshold_V && !(*options.max_threshold_V > 0.0)) Refuse("--max-threshold must be > 0");
-  if (!std::isfinite(options.step_time_s)) Refuse("--step-time must be finite");
-  if (!(options.reference_time_s > 0.0)) Refuse("--reference-time must be > 0");
+  if (options.max_threshold_V && !(*options.max_threshold_V > 0.0)) {
+    Refuse(MustBe(kMaxThreshold, common::FormatQuantity(*options.max_threshold_V, "V"), "> 0"));
+  }
+  if (!std::isfinite(options.step_time_s)) {
+    Refuse(MustBe(kStepTime, common::FormatQuantity(options.step_time_s, "s"), "finite"));
+  }
+  if (!(options.reference_time_s > 0.0)) {
+    Refuse(MustBe(kReferenceTime, common::FormatQuantity(options.reference_time_s, "s"), "> 0"));
+  }
   if (options.tau_min_s && !(*options.tau_min_s > 0.0)) {
-    Refuse("--tau-min (" + common::FormatQuantity(*options.tau_min_s, "s") + ") must be > 0");
+    Refuse(MustBe(kTauMin, common::FormatQuantity(*options.tau_min_s, "s"), "> 0"));
   }
   if (options.tau_max_s && !(*options.tau_max_s > 0.0)) {
-    Refuse("--tau-max (" + common::FormatQuantity(*options.tau_max_s, "s") + ") must be > 0");
+    Refuse(MustBe(kTauMax, common::FormatQuantity(*options.tau_max_s, "s"), "> 0"));
   }
   if (options.tau_min_s && options.tau_max_s && !(*options.tau_max_s > *options.tau_min_s)) {
-    Refuse("--tau-max (" + common::FormatQuantity(*options.tau_max_s, "s") + ") must be > --tau-min (" +
-           common::FormatQuantity(*options.tau_min_s, "s") + ")");
+    Refuse(MustBe(kTauMax, common::FormatQuantity(*options.tau_max_s, "s"), "> ")
+               .Field(kTauMin)
+               .Text(" (" + common::FormatQuantity(*options.tau_min_s, "s") + ")"));
   }
   if (options.elements_per_decade < 1 || options.elements_per_decade > actuators::kMaxCreepElements) {
-    Refuse("--elements-per-decade (" + std::to_string(options.elements_per_decade) + ") must be in [1, " +
-           std::to_string(actuators::kMaxCreepElements) + "]");
+    Refuse(MustBe(kElementsPerDecade, std::to_string(options.elements_per_decade),
+                  "in [1, " + std::to_string(actuators::kMaxCreepElements) + "]"));
   }
   if (options.input_step && !(std::isfinite(*options.input_step) && *options.input_step != 0.0)) {
-    Refuse("--step-amplitude must be finite and != 0");
+    Refuse(MustBe(kInputStep, Number(*options.input_step), "finite and != 0"));
   }
-  if (options.sample_rate_Hz && !(*options.sample_rate_Hz > 0.0)) Refuse("--sample-rate must be > 0");
-  if (options.temperature_K && !(*options.temperature_K > 0.0)) Refuse("--temperature must be > 0");
-  if (options.sensitivity_m_per_V && !(*options.sensitivity_m_per_V > 0.0)) Refuse("--sensitivity must be > 0");
+  if (options.sample_rate_Hz && !(*options.sample_rate_Hz > 0.0)) {
+    Refuse(MustBe(kSampleRate, common::FormatQuantity(*options.sample_rate_Hz, "Hz"), "> 0"));
+  }
+  if (options.temperature_K && !(*options.temperature_K > 0.0)) {
+    Refuse(MustBe(kTemperature, common::FormatQuantity(*options.temperature_K, "K"), "> 0"));
+  }
+  if (options.sensitivity_m_per_V && !(*options.sensitivity_m_per_V > 0.0)) {
+    Refuse(MustBe(kSensitivity, common::FormatQuantity(*options.sensitivity_m_per_V, "m/V"), "> 0"));
+  }
   if (options.segment_length != 0 && (options.segment_length < 16 ||
                                       (options.segment_length & (options.segment_length - 1)) != 0)) {
-    Refuse("--segment-length (" + std::to_string(options.segment_length) + ") must be a power of two >= 16");
+    Refuse(MustBe(kSegmentLength, std::to_string(options.segment_length), "a power of two >= 16"));
   }
   if (options.sader.enabled) {
-    if (!(options.sader.width > 0.0)) Refuse("--sader-width must be > 0");
-    if (!(options.sader.length > 0.0)) Refuse("--sader-length must be > 0");
-    if (!(options.sader.fluid_density > 0.0)) Refuse("--fluid-density must be > 0");
-    if (!(options.sader.fluid_viscosity > 0.0)) Refuse("--fluid-viscosity must be > 0");
+    if (!(options.sader.width > 0.0)) Refuse(MustBe(kSaderWidth, common::FormatQuantity(options.sader.width, "m"), "> 0"));
+    if (!(options.sader.length > 0.0)) {
+      Refuse(MustBe(kSaderLength, common::FormatQuantity(options.sader.length, "m"), "> 0"));
+    }
+    if (!(options.sader.fluid_density > 0.0)) {
+      Refuse(MustBe(kFluidDensity, common::FormatQuantity(options.sader.fluid_density, "kg/m^3"), "> 0"));
+    }
+    if (!(options.sader.fluid_viscosity > 0.0)) {
+      Refuse(MustBe(kFluidViscosity, common::FormatQuantity(options.sader.fluid_viscosity, "Pa*s"), "> 0"));
+    }
   }
 }
 
@@ -600,8 +726,13 @@ IdentifyOutcome IdentifyPiezo(const std::string& path, const SeriesIdentifyOptio
       return outcome;
     }
     if (after_t0 < static_cast<std::size_t>(kMinCreepSamples)) {
-      RefuseTooFew(name, options.model, after_t0, kMinCreepSamples,
-                   "at least --reference-time after --step-time (check --step-time and the time unit)");
+      RefuseTooFew(name, OptionMessage().Text(options.model), after_t0, kMinCreepSamples,
+                   OptionMessage()
+                       .Text("at least ")
+                       .Field(kReferenceTime)
+                       .Text(" after ")
+                       .Field(kStepTime)
+                       .Text(" (check it and the time unit)"));
     }
     LogCreepFitOptions fit;
     fit.step_time = options.step_time_s;
@@ -634,8 +765,8 @@ IdentifyOutcome IdentifyPiezo(const std::string& path, const SeriesIdentifyOptio
   const std::vector<double>& x = data.values[1];
   const int n = static_cast<int>(u.size());
   if (n - options.warmup_samples < kMinHysteresisSamples) {
-    RefuseTooFew(name, options.model, u.size(), options.warmup_samples + kMinHysteresisSamples,
-                 "(warm-up samples + 20 fitted)");
+    RefuseTooFew(name, OptionMessage().Text(options.model), u.size(), options.warmup_samples + kMinHysteresisSamples,
+                 OptionMessage().Text("(").Field(kWarmupSamples).Text(" + 20 fitted)"));
   }
   const auto [u_min, u_max] = std::minmax_element(u.begin(), u.end());
   if (!(*u_max > *u_min)) ThrowAfmDataError(name, "the voltage is constant; a hysteresis fit needs a voltage sweep");
@@ -686,7 +817,11 @@ IdentifyOutcome IdentifyThermal(const std::string& path, const SeriesIdentifyOpt
     dt = (time.back() - time.front()) / static_cast<double>(time.size() - 1);
   }
   if (!(dt > 0.0)) {
-    Refuse("cantilever-thermal needs --sample-rate (e.g. \"100 kHz\") or --column time=COL:s");
+    Refuse(OptionMessage()
+               .Text("cantilever-thermal needs ")
+               .Field(kSampleRate)
+               .Text(" (e.g. \"100 kHz\") or a time column in ")
+               .Field(kColumns));
   }
   ThermalFitOptions fit;
   if (options.temperature_K) fit.temperature = *options.temperature_K;

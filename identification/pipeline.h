@@ -1,14 +1,18 @@
 #pragma once
 /// The `nanoteleop identify` pipeline (docs/identify.md), as a library so tests can call it without the program:
 /// read an AFM file → preprocess (baseline) → contact point → segment and fit range → fit the model.
-/// All quantities SI. Errors are thrown as one-line exceptions (AfmDataError / common::ValidationError).
+/// All quantities SI. Errors are thrown as one-line exceptions: OptionError when the message names an option,
+/// else AfmDataError / common::ValidationError.
 
 #include <cstddef>
 #include <functional>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
+
+#include "common/validation.h"
 
 #include "identification/contact_point.h"
 #include "identification/fit_options.h"
@@ -18,6 +22,38 @@
 #include "identification/thermal_fit.h"
 
 namespace nanoteleop::identification {
+
+/// A message that names options of the pipeline: literal text and option fields in reading order. A field is an
+/// IdentifyOptions / SeriesIdentifyOptions member by its qualified name ("SeriesIdentifyOptions.tau_min_s"), so a
+/// front end can put its own name for it (a command-line flag) in its place.
+class OptionMessage {
+ public:
+  OptionMessage& Text(std::string_view text);
+  OptionMessage& Field(std::string_view qualified_member);
+  OptionMessage& Append(const OptionMessage& other);
+  /// The message with every field replaced by `name_of(field)`.
+  std::string Render(const std::function<std::string(const std::string& field)>& name_of) const;
+  /// The message with the fields by their qualified member names.
+  std::string Plain() const;
+
+ private:
+  struct Piece {
+    std::string text;
+    bool is_field = false;
+  };
+  std::vector<Piece> pieces_;
+};
+
+/// A refusal that names options: an option value breaking its rule, a missing option the model needs, or data
+/// refused under the options given. what() is message().Plain().
+class OptionError : public common::ValidationError {
+ public:
+  explicit OptionError(OptionMessage message);
+  const OptionMessage& message() const { return message_; }
+
+ private:
+  OptionMessage message_;
+};
 
 /// Force–curve models of `identify`: the IndentationModel names plus "vdw-approach".
 bool IsForceCurveModel(const std::string& model);
@@ -65,7 +101,7 @@ struct IdentifyOutcome {
   std::string scenario_keys_refusal;
   /// One-line warnings about the fit's validity, e.g. a Hertz fit deeper than the model's δ/R limit
   /// (MaxValidIndentationOverRadius). Empty when there is nothing to warn about.
-  std::vector<std::string> warnings;
+  std::vector<OptionMessage> warnings;
 };
 
 /// One file of a batch: its outcome, or the one-line error that refused it.
@@ -82,7 +118,8 @@ std::vector<FileOutcome> IdentifyFiles(const std::vector<std::string>& paths, un
                                        const std::function<IdentifyOutcome(const std::string&)>& identify_one,
                                        const std::function<void(std::size_t, std::size_t)>& on_done = {});
 
-/// Validates the model-specific options (throws common::ValidationError naming the missing option).
+/// Validates the model-specific options (throws OptionError naming the option, its value and the rule, or the
+/// missing option).
 void ValidateIdentifyOptions(const IdentifyOptions& options);
 
 /// Fits one file. Throws on any refusal.
@@ -98,24 +135,24 @@ IdentifyOutcome IdentifyForceCurve(AfmCurve curve, const std::string& file,
 bool IsPiezoModel(const std::string& model);
 
 /// Options of the models fitted to column time series (a CSV/TSV log read with identification/series_csv.h).
-/// All SI. Validity is checked by ValidateSeriesOptions (one line naming the option).
+/// All SI. Validity is checked by ValidateSeriesOptions (an OptionError naming the option).
 struct SeriesIdentifyOptions {
   std::string model;
   std::vector<CsvColumn> columns;  ///< voltage, displacement, time / deflection, time
   std::optional<double> sensitivity_m_per_V;       ///< for a deflection logged in V
   // Piezo hysteresis (bouc-wen, prandtl-ishlinskii).
-  int warmup_samples = 0;                 ///< samples that only drive the hysteresis state (--warmup-samples)
-  int play_operators = 16;                ///< PI: number of play operators (--play-operators), 1..32
-  std::optional<double> max_threshold_V;  ///< PI: largest play threshold (--max-threshold), default max|u|
+  int warmup_samples = 0;                 ///< samples that only drive the hysteresis state
+  int play_operators = 16;                ///< PI: number of play operators, 1..32
+  std::optional<double> max_threshold_V;  ///< PI: largest play threshold, default max|u|
   // Creep (log law).
-  double step_time_s = 0.0;               ///< t_s, time of the voltage step (--step-time)
-  double reference_time_s = 0.1;          ///< t0 of the log law (--reference-time)
-  // Creep (Kelvin–Voigt chain, --creep-law kelvin-voigt; FitKelvinVoigtStepResponse).
-  bool kelvin_voigt = false;              ///< --creep-law kelvin-voigt (else the log law)
-  std::optional<double> tau_min_s;        ///< --tau-min, default the first sample time after the step
-  std::optional<double> tau_max_s;        ///< --tau-max, default the last sample time after the step
-  int elements_per_decade = 2;            ///< --elements-per-decade, 1..kMaxCreepElements
-  std::optional<double> input_step;       ///< --step-amplitude Δu, SI: V (gains in m/V) or m (dimensionless)
+  double step_time_s = 0.0;               ///< t_s, time of the voltage step
+  double reference_time_s = 0.1;          ///< t0 of the log law
+  // Creep (Kelvin–Voigt chain; FitKelvinVoigtStepResponse).
+  bool kelvin_voigt = false;              ///< the Kelvin–Voigt chain (else the log law)
+  std::optional<double> tau_min_s;        ///< shortest time constant, default the first sample time after the step
+  std::optional<double> tau_max_s;        ///< longest time constant, default the last sample time after the step
+  int elements_per_decade = 2;            ///< chain elements per decade of τ, 1..kMaxCreepElements
+  std::optional<double> input_step;       ///< step amplitude Δu, SI: V (gains in m/V) or m (dimensionless)
   bool input_step_is_voltage = false;     ///< the unit of input_step: V (true) or m
   // Thermal.
   std::optional<double> sample_rate_Hz;   ///< else from the time column

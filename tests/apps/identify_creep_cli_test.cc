@@ -162,7 +162,7 @@ TEST(IdentifyCreepCliTest, RefusalsNameTheOptionAndTheRule) {
   // Five samples at and after the step against a chain of four elements (+ g0 + one degree of freedom).
   const std::string short_log = WriteStepLog(5);
   ExpectRefusal("identify piezo-creep " + short_log + kColumns + kChain,
-                BaseName(short_log) + ": too few samples (5) for piezo-creep --creep-law kelvin-voigt; need at least 6 at or after "
+                BaseName(short_log) + ": too few samples (5) for piezo-creep (--creep-law kelvin-voigt); need at least 6 at or after "
                 "--step-time (the chain has 4 elements; narrow --tau-min/--tau-max or lower --elements-per-decade)");
   std::remove(short_log.c_str());
 }

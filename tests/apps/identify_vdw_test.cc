@@ -254,11 +254,11 @@ TEST(IdentifyVdwTest, HertzDepthBeyondTheModelsValidityWarns) {
       const IdentifyOutcome o = IdentifyForceCurve(curve, HertzOptions(model));
       ASSERT_EQ(o.warnings.size(), warns ? 1u : 0u) << model << " depth " << c.depth;
       if (!warns) continue;
-      EXPECT_THAT(o.warnings[0], HasSubstr(model + ": the deepest fitted indentation"));
-      EXPECT_THAT(o.warnings[0], HasSubstr(model == "hertz-paraboloid" ? "delta/R <= 0.1 " : "delta/R <= 0.275 "));
-      const std::size_t at = o.warnings[0].find("delta/R = ");
+      EXPECT_THAT(o.warnings[0].Plain(), HasSubstr(model + ": the deepest fitted indentation"));
+      EXPECT_THAT(o.warnings[0].Plain(), HasSubstr(model == "hertz-paraboloid" ? "delta/R <= 0.1 " : "delta/R <= 0.275 "));
+      const std::size_t at = o.warnings[0].Plain().find("delta/R = ");
       ASSERT_NE(at, std::string::npos);
-      EXPECT_NEAR(std::stod(o.warnings[0].substr(at + 10)), deepest / radius, 0.02 * deepest / radius) << model;
+      EXPECT_NEAR(std::stod(o.warnings[0].Plain().substr(at + 10)), deepest / radius, 0.02 * deepest / radius) << model;
     }
     std::remove(curve.c_str());
   }

@@ -308,7 +308,7 @@ TEST(IdentifySeriesTest, RefusesBadLogs) {
   expect_refusal([&] { IdentifyPiezo(short_creep, creep); }, "too few samples (2) for piezo-creep");
   SeriesIdentifyOptions pi = LoopOptions("piezo-prandtl-ishlinskii");
   pi.play_operators = 40;
-  expect_refusal([&] { IdentifyPiezo(good, pi); }, "--play-operators (40) must be in [1, 32]");
+  expect_refusal([&] { IdentifyPiezo(good, pi); }, "SeriesIdentifyOptions.play_operators (40) must be in [1, 32]");
   SeriesIdentifyOptions kv = creep;
   kv.kelvin_voigt = true;
   kv.tau_min_s = 0.1;
@@ -316,11 +316,11 @@ TEST(IdentifySeriesTest, RefusesBadLogs) {
   kv.elements_per_decade = 1;
   const std::string five = write("t,z\n0,1\n1,1.1\n2,1.2\n3,1.25\n4,1.3\n");
   expect_refusal([&] { IdentifyPiezo(five, kv); },
-                 "too few samples (5) for piezo-creep --creep-law kelvin-voigt; need at least 6 at or after "
-                 "--step-time (the chain has 4 elements");
+                 "too few samples (5) for piezo-creep (SeriesIdentifyOptions.kelvin_voigt); need at least 6 at or "
+                 "after SeriesIdentifyOptions.step_time_s (the chain has 4 elements");
   SeriesIdentifyOptions reversed = kv;
   reversed.tau_max_s = 0.01;
-  expect_refusal([&] { IdentifyPiezo(five, reversed); }, "--tau-max (10 ms) must be > --tau-min (100 ms)");
+  expect_refusal([&] { IdentifyPiezo(five, reversed); }, "SeriesIdentifyOptions.tau_max_s (10 ms) must be > SeriesIdentifyOptions.tau_min_s (100 ms)");
   SeriesIdentifyOptions too_many = kv;
   too_many.tau_min_s = 1e-6;
   too_many.tau_max_s = 1e6;
@@ -330,8 +330,25 @@ TEST(IdentifySeriesTest, RefusesBadLogs) {
   falling.tau_max_s = 1.0;
   falling.input_step = -10.0;
   falling.input_step_is_voltage = true;
-  expect_refusal([&] { IdentifyPiezo(five, falling); }, "the displacement moves against the sign of --step-amplitude");
+  expect_refusal([&] { IdentifyPiezo(five, falling); }, "the displacement moves against the sign of SeriesIdentifyOptions.input_step");
   for (const auto& p : {good, nan, few, flat, backwards, short_creep, five}) std::remove(p.c_str());
+}
+
+// A refusal naming options carries the fields apart from the text, so a front end can name them its own way.
+TEST(IdentifySeriesTest, OptionErrorsLetAFrontEndNameTheFields) {
+  SeriesIdentifyOptions options;
+  options.model = "piezo-creep";
+  options.tau_min_s = 2.0;
+  options.tau_max_s = 1.0;
+  try {
+    ValidateSeriesOptions(options);
+    ADD_FAILURE() << "no refusal";
+  } catch (const OptionError& error) {
+    EXPECT_STREQ(error.what(),
+                 "SeriesIdentifyOptions.tau_max_s (1 s) must be > SeriesIdentifyOptions.tau_min_s (2 s)");
+    const std::string renamed = error.message().Render([](const std::string& field) { return "<" + field + ">"; });
+    EXPECT_EQ(renamed, "<SeriesIdentifyOptions.tau_max_s> (1 s) must be > <SeriesIdentifyOptions.tau_min_s> (2 s)");
+  }
 }
 
 // Sader next to equipartition: the pipeline reports spring_constant_sader with the fitted f0 and Q put through
