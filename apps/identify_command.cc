@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "apps/commands.h"
+#include "apps/fit_result_json.h"
 #include "apps/identify_scenario.h"
 #include "apps/plotting.h"
 #include "apps/progress_bar.h"
@@ -89,34 +90,6 @@ std::vector<std::string> WarningsInFlagTerms(const IdentifyOutcome& o) {
   return out;
 }
 
-// "J/m²" → "J_per_m2", "m^2/Hz" → "m2_per_Hz", "1/V" → "per_V", "1" → "".
-std::string UnitSuffix(const std::string& unit) {
-  if (unit.empty() || unit == "1") return "";
-  std::string out;
-  std::size_t start = 0;
-  if (unit.rfind("1/", 0) == 0) {  // "1/V" → "_per_V"
-    out = "per_";
-    start = 2;
-  }
-  for (std::size_t i = start; i < unit.size(); ++i) {
-    const char c = unit[i];
-    if (c == '/') {
-      out += "_per_";
-    } else if (c == '^' || c == '*' || c == ' ') {
-      continue;
-    } else if (static_cast<unsigned char>(c) == 0xC2 && i + 1 < unit.size()) {  // ² ³ ·
-      const unsigned char next = static_cast<unsigned char>(unit[i + 1]);
-      if (next == 0xB2) out += '2';
-      if (next == 0xB3) out += '3';
-      ++i;
-    } else {
-      out += c;
-    }
-  }
-  return "_" + out;
-}
-
-std::string ColumnName(const FittedParameter& p) { return p.name + UnitSuffix(p.unit); }
 
 // Messages from the solver can span lines: the CLI reports one line.
 // One file's outcome in the batch.
@@ -126,8 +99,6 @@ std::vector<const FittedParameter*> ReportedParameters(const FitResult& fit) {
   for (const auto& p : fit.derived) out.push_back(&p);
   return out;
 }
-
-nlohmann::json Number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
 
 nlohmann::json ToJson(const FileOutcome& f, const std::string& model) {
   nlohmann::json j;
@@ -142,48 +113,24 @@ nlohmann::json ToJson(const FileOutcome& f, const std::string& model) {
   const FitResult& fit = o.fit;
   if (!o.segment.empty()) j["segment"] = o.segment;
   if (fit.Has("youngs_modulus")) {
-    j["youngs_modulus_Pa"] = Number(fit.Value("youngs_modulus"));
-    j["youngs_modulus_Pa_stderr"] = Number(fit.StdErr("youngs_modulus"));
+    j["youngs_modulus_Pa"] = JsonNumber(fit.Value("youngs_modulus"));
+    j["youngs_modulus_Pa_stderr"] = JsonNumber(fit.StdErr("youngs_modulus"));
   } else {
     j["youngs_modulus_Pa"] = nullptr;
     j["youngs_modulus_Pa_stderr"] = nullptr;
   }
   if (identification::IsForceCurveModel(model)) {
-    j["contact_point_m"] = Number(o.contact_point_m);
-    j["contact_point_m_stderr"] = Number(o.contact_point_stderr_m);
-    j["contact_point_estimate_m"] = Number(o.contact_tip_position_m);
+    j["contact_point_m"] = JsonNumber(o.contact_point_m);
+    j["contact_point_m_stderr"] = JsonNumber(o.contact_point_stderr_m);
+    j["contact_point_estimate_m"] = JsonNumber(o.contact_tip_position_m);
   }
-  nlohmann::json parameters = nlohmann::json::object();
-  for (const FittedParameter* p : ReportedParameters(fit)) {
-    const std::string key = ColumnName(*p);
-    if (p->name == "contact_point_offset") {  // the JSON's name of the fitted offset c since its first release
-      parameters["contact_point_offset_m"] = {{"value", Number(p->value)}, {"stderr", Number(p->stderr_)},
-                                              {"unit", p->unit}, {"fixed", p->fixed}};
-    }
-    j[key] = Number(p->value);
-    j[key + "_stderr"] = Number(p->stderr_);
-    if (p->name == "contact_point_offset") continue;
-    parameters[p->name] = {{"value", Number(p->value)}, {"stderr", Number(p->stderr_)}, {"unit", p->unit},
-                           {"fixed", p->fixed}, {"at_bound", p->at_bound}, {"identifiable", p->identifiable}};
+  AddFitResult(fit, &j);
+  // The fitted offset c is "contact_point_offset_m" in the JSON's parameters since its first release.
+  nlohmann::json& parameters = j["parameters"];
+  if (parameters.contains("contact_point_offset")) {
+    parameters["contact_point_offset_m"] = parameters["contact_point_offset"];
+    parameters.erase("contact_point_offset");
   }
-  j["parameters"] = parameters;
-  j["reduced_chi_square"] = Number(fit.reduced_chi_square);
-  j["num_points"] = fit.num_points;
-  j["num_free"] = fit.num_free;
-  j["converged"] = fit.converged;
-  j["covariance_ok"] = fit.covariance_ok;
-  j["termination"] = fit.termination;
-  nlohmann::json names = nlohmann::json::array();
-  for (const auto& p : fit.parameters) {
-    if (!p.fixed) names.push_back(p.name);
-  }
-  nlohmann::json matrix = nlohmann::json::array();
-  for (Eigen::Index r = 0; r < fit.correlation.rows(); ++r) {
-    nlohmann::json row = nlohmann::json::array();
-    for (Eigen::Index c = 0; c < fit.correlation.cols(); ++c) row.push_back(Number(fit.correlation(r, c)));
-    matrix.push_back(row);
-  }
-  j["correlation"] = {{"parameters", names}, {"matrix", matrix}};
   j["warnings"] = WarningsInFlagTerms(o);
   if (!o.scenario_keys.empty()) {
     nlohmann::json keys = nlohmann::json::object();
@@ -269,7 +216,7 @@ std::string MakeTable(const std::vector<FileOutcome>& files, const std::string& 
   for (const auto& f : files) {
     if (!f.outcome) continue;
     for (const FittedParameter* p : ReportedParameters(f.outcome->fit)) {
-      const std::string key = ColumnName(*p);
+      const std::string key = ParameterColumnName(*p);
       if (key == "youngs_modulus_Pa" || key == "contact_point_m") continue;
       if (std::find(extra.begin(), extra.end(), key) == extra.end()) extra.push_back(key);
     }
@@ -298,7 +245,7 @@ std::string MakeTable(const std::vector<FileOutcome>& files, const std::string& 
     for (const auto& key : extra) {
       const FittedParameter* found = nullptr;
       for (const FittedParameter* p : ReportedParameters(fit)) {
-        if (ColumnName(*p) == key) found = p;
+        if (ParameterColumnName(*p) == key) found = p;
       }
       out << "," << (found ? Format(found->value) : "") << "," << (found ? Format(found->stderr_) : "");
     }

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "apps/commands.h"
+#include "apps/fit_result_json.h"
 #include "apps/plotting.h"
 #include "calibration/scenario_fit.h"
 #include "common/quantity.h"
@@ -17,24 +18,6 @@
 
 namespace nanoteleop::apps {
 namespace {
-
-// "N/m" → "_N_per_m", "m^3/mol" → "_m3_per_mol", "" → "".
-std::string UnitSuffix(const std::string& unit) {
-  if (unit.empty()) return "";
-  std::string out = "_";
-  for (char c : unit) {
-    if (c == '/') {
-      out += "_per_";
-    } else if (c == '*') {
-      out += '_';
-    } else if (c != '^' && c != ' ') {
-      out += c;
-    }
-  }
-  return out;
-}
-
-nlohmann::json Number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
 
 std::string Format(double v) {
   char buffer[64];
@@ -67,57 +50,30 @@ nlohmann::json ToJson(const calibration::ScenarioFitResult& result, const calibr
   nlohmann::json j;
   j["file"] = options.data.front();
   j["model"] = "scenario";
-  nlohmann::json parameters = nlohmann::json::object();
-  nlohmann::json names = nlohmann::json::array();
-  for (const auto& p : f.parameters) {
-    const std::string key = p.name + UnitSuffix(p.unit);
-    j[key] = Number(p.value);
-    j[key + "_stderr"] = Number(p.stderr_);
-    parameters[p.name] = {{"value", Number(p.value)}, {"stderr", Number(p.stderr_)}, {"unit", p.unit},
-                          {"lower", Number(p.lower)},  {"upper", Number(p.upper)},   {"at_bound", p.at_bound},
-                          {"identifiable", p.identifiable}};
-    names.push_back(p.name);
-  }
-  j["parameters"] = parameters;
-  nlohmann::json matrix = nlohmann::json::array();
-  for (Eigen::Index r = 0; r < f.correlation.rows(); ++r) {
-    nlohmann::json row = nlohmann::json::array();
-    for (Eigen::Index c = 0; c < f.correlation.cols(); ++c) row.push_back(Number(f.correlation(r, c)));
-    matrix.push_back(row);
-  }
-  j["correlation"] = {{"parameters", names}, {"matrix", matrix}};
+  AddFitResult(f, &j);
   nlohmann::json matches = nlohmann::json::array();
   for (std::size_t m = 0; m < fit.matches.size(); ++m) {
     matches.push_back({{"simulated", fit.matches[m].simulated_column},
                        {"column", fit.matches[m].data_column},
-                       {"sigma", Number(result.sigma[m])},
+                       {"sigma", JsonNumber(result.sigma[m])},
                        {"sigma_given", fit.matches[m].sigma.has_value()},
-                       {"rms_residual", Number(result.rms_residual[m])}});
+                       {"rms_residual", JsonNumber(result.rms_residual[m])}});
   }
   j["matches"] = matches;
   nlohmann::json jumps = nlohmann::json::array();
   for (const auto& jump : result.jumps) {
     jumps.push_back({{"match", fit.matches[static_cast<std::size_t>(jump.match)].simulated_column},
                      {"segment", jump.segment},
-                     {"data_position", Number(jump.data_position)},
-                     {"simulated_position", Number(jump.simulated_position)},
-                     {"data_step", Number(jump.data_step)},
-                     {"normalized_residual", Number(jump.normalized_residual)}});
+                     {"data_position", JsonNumber(jump.data_position)},
+                     {"simulated_position", JsonNumber(jump.simulated_position)},
+                     {"data_step", JsonNumber(jump.data_step)},
+                     {"normalized_residual", JsonNumber(jump.normalized_residual)}});
   }
   j["jumps"] = jumps;
   j["warnings"] = result.warnings;
   j["match_by"] = fit.abscissa.simulated_column;
-  j["reduced_chi_square"] = Number(f.reduced_chi_square);
-  j["num_points"] = f.num_points;
   j["masked_points"] = result.masked_points;
-  j["num_free"] = f.num_free;
   j["evaluations"] = result.evaluations;
-  j["iterations"] = f.iterations;
-  j["converged"] = f.converged;
-  j["noise_known"] = f.noise_known;
-  j["covariance_ok"] = f.covariance_ok;
-  j["covariance_method"] = f.covariance_method;
-  j["termination"] = f.termination;
   j["wall_time_s"] = result.wall_time_s;
   j["fitted_scenario"] = options.out.empty() ? nlohmann::json(nullptr) : nlohmann::json(options.out);
   return j;
