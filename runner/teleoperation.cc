@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <variant>
 #include <nlohmann/json.hpp>
 
 #include "assembly/slave_setup.h"
@@ -74,7 +75,7 @@ session::SessionParams BuildParamsOrThrow(const config::Scenario& scenario) {
   params.slave.slave.piezo = setup.slave.piezo;
   params.slave.sensor.normal_spring_constant = setup.slave.cantilever.stiffness;
 
-  auto& device = params.master.device;
+  auto& device = std::get<teleop::HapticDevice3Params>(params.master.device);
   device.mass = scenario.GetQuantity("master.mass");
   device.damping = scenario.GetQuantity("master.damping");
   device.max_force = scenario.GetQuantity("master.max_force");

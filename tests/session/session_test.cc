@@ -304,7 +304,7 @@ TEST(SessionSlaveModelTest, TenKilohertzLoopGivesTheSamePullOff) {
 
 TEST(SessionDeviceTest, PhantomMasterFeelsTheSamePullOff) {
   SessionParams params = MakeTouchSessionParams();
-  params.master.device_kind = MasterDeviceKind::kPhantom;
+  params.master.device = teleop::PhantomDeviceParams{};
   const SessionSummary m = RunToEnd(params);
   EXPECT_EQ(m.slave_failures, 0u);
   EXPECT_NEAR(m.felt_pull_off_force_N, kAlphaF * m.slave_pull_off_force_N, 0.03 * kAlphaF * m.slave_pull_off_force_N);

@@ -1,0 +1,245 @@
+#include "session/master_side.h"
+
+#include <algorithm>
+#include <optional>
+#include <utility>
+#include <variant>
+#include <vector>
+
+#include "common/validation.h"
+#include "teleop/human_operator.h"
+#include "teleop/intention.h"
+
+namespace nanoteleop::session {
+
+namespace {
+
+teleop::ControllerConfig PrepareControllerConfig(const SessionParams& params, const Eigen::Vector3d& anchor,
+                                                 double dt) {
+  teleop::ControllerConfig config = params.controller;
+  const scaling::ScaleFactors& scales = params.scaling.scale_factors;
+  for (teleop::BilateralCommonParams* common :
+       {&config.force_reflecting.common, &config.position_position.common, &config.four_channel.common,
+        &config.virtual_coupling.common}) {
+    common->scales = scales;
+    common->p_ST_offset = anchor;
+  }
+  config.force_reflecting.force_filter.low_pass.sample_period_s = dt;
+  config.four_channel.force_filter.low_pass.sample_period_s = dt;
+  config.virtual_coupling.force_filter.low_pass.sample_period_s = dt;
+  config.four_channel.sample_period_s = dt;
+  return config;
+}
+
+// The device params with the arm mass m_a added to the handle mass (both devices integrate the Cartesian mass).
+teleop::SimulatedMasterDeviceParams WithArmMass(teleop::SimulatedMasterDeviceParams device, double arm_mass) {
+  struct AddMass {
+    double arm_mass;
+    void operator()(teleop::HapticDevice3Params& p) const { p.mass += arm_mass; }
+    void operator()(teleop::PhantomDeviceParams& p) const { p.cartesian.mass += arm_mass; }
+  };
+  std::visit(AddMass{arm_mass}, device);
+  return device;
+}
+
+}  // namespace
+
+std::unique_ptr<teleop::MasterDevice> MakeSessionMasterDevice(const SessionParams& params) {
+  const teleop::SimulatedMasterDeviceParams device =
+      params.master.lump_arm_mass ? WithArmMass(params.master.device, params.master.human.arm_mass)
+                                  : params.master.device;
+  return teleop::MakeSimulatedMasterDevice(device, 1.0 / params.loop_rate_hz, params.intention.Sample(0.0).position);
+}
+
+// The models are built once and never change; the device and the controller each carry their own state
+// (teleop/master_device.h, teleop/controller.h); everything a tick changes besides is in `State`.
+struct MasterSide::Impl {
+  struct State {
+    teleop::HumanOperatorState human;
+    scaling::ScalingMapState scaling{};
+    teleop::PassivityState passivity{};
+    teleop::SlaveFeedback feedback{};
+    std::uint64_t sequence = 0;  // of the last tick
+    std::uint64_t next_sequence = 0;
+    bool feedback_fresh = false;
+    Eigen::Vector3d f_human = Eigen::Vector3d::Zero();
+    Eigen::Vector3d f_drive = Eigen::Vector3d::Zero();
+    Eigen::Vector3d f_A_applied = Eigen::Vector3d::Zero();
+    teleop::ControllerOutput controller_output{};
+    teleop::PassivityStatus passivity_status = teleop::PassivityStatus::kPassive;
+    teleop::MasterDeviceStatus device_status{};
+    teleop::FixtureForce fixture_force{};
+  };
+
+  Impl(const SessionParams& params, std::unique_ptr<teleop::MasterDevice> master_device,
+       teleop::MasterSideTransport* master_transport, const teleop::SlaveFeedback& initial_feedback);
+  bool ClutchEngaged(double t) const noexcept;
+  void Tick() noexcept;
+
+  const double dt;
+  const bool lump_arm_mass;
+  const bool handle_force_sensor;
+  const double arm_mass;
+  const std::vector<ClutchInterval> clutch;
+  const std::vector<Eigen::Vector3d> recorded_drive;  // replay input, empty = the operator model
+  const teleop::IntentionScript intention;
+  const teleop::HumanOperator human;
+  const scaling::ScalingMap scaling;
+  const teleop::ScaledPassivityController passivity;
+  const teleop::PathGuidanceFixture fixture;
+  Eigen::Vector3d anchor_offset;                                   // o_0, the controller's p_ST_offset
+  std::optional<const teleop::VirtualFixtureRenderer> fixture_renderer;  // with the fixture enabled
+  std::unique_ptr<teleop::MasterDevice> device;
+  std::unique_ptr<teleop::BilateralController> controller;
+  teleop::MasterSideTransport* transport;
+  State state;
+};
+
+MasterSide::Impl::Impl(const SessionParams& params, std::unique_ptr<teleop::MasterDevice> master_device,
+                       teleop::MasterSideTransport* master_transport, const teleop::SlaveFeedback& initial_feedback)
+    : dt(1.0 / params.loop_rate_hz),
+      lump_arm_mass(params.master.lump_arm_mass),
+      handle_force_sensor(params.master.handle_force_sensor),
+      arm_mass(params.master.human.arm_mass),
+      clutch(params.master.clutch),
+      recorded_drive(params.master.recorded_operator_drive_force),
+      intention(params.intention),
+      human(params.master.human, dt),
+      scaling(params.scaling),
+      passivity(MakeSessionPassivityParams(params)),
+      fixture(params.master.path_fixture),
+      device(std::move(master_device)),
+      transport(master_transport) {
+  if (device == nullptr) throw common::ValidationError("session.master.device (null) must be a device");
+  const Eigen::Vector3d p0 = params.intention.Sample(0.0).position;
+  state.human = human.MakeState(p0);
+  state.feedback = initial_feedback;
+  state.scaling = scaling.MakeAnchoredState(p0, params.initial_p_ST);
+  state.scaling.engaged = ClutchEngaged(0.0);
+  anchor_offset = state.scaling.offset_S;
+  controller = teleop::MakeBilateralController(PrepareControllerConfig(params, anchor_offset, dt));
+  state.controller_output.slave.p_ST_reference = state.scaling.last_p_ST;
+  if (params.master.path_fixture_enabled) fixture_renderer.emplace(params.scaling.scale_factors, anchor_offset);
+}
+
+bool MasterSide::Impl::ClutchEngaged(double t) const noexcept {
+  for (const ClutchInterval& c : clutch) {
+    if (t < c.open_s) return true;
+    if (t < c.close_s) return false;
+  }
+  return true;
+}
+
+void MasterSide::Impl::Tick() noexcept {
+  State& s = state;
+  s.sequence = s.next_sequence++;
+  const double t = static_cast<double>(s.sequence) * dt;
+  const scaling::ScaleFactors& scales = scaling.params().scale_factors;
+
+  // 1. Newest feedback (latest-value semantics; the previous one is kept otherwise).
+  s.feedback_fresh = transport->ReceiveLatestFeedback(&s.feedback);
+
+  // 2. Operator.
+  const teleop::HapticDevice3State& handle = device->handle();
+  const teleop::IntentionSample intention_now = intention.Sample(t);
+  teleop::HandState hand;
+  hand.position = handle.p_MH;
+  hand.velocity = handle.v_MH;
+  hand.acceleration = handle.a_MH;
+  teleop::HumanOperatorOutput hand_force;
+  if (recorded_drive.empty()) {
+    hand_force = human.Step(intention_now, hand, &s.human);
+  } else {
+    // Replay: the logged drive force, and F_h from it exactly as HumanOperator::Step forms it.
+    const std::size_t n = std::min<std::size_t>(s.sequence, recorded_drive.size() - 1);
+    hand_force.force_without_inertia = recorded_drive[n];
+    hand_force.f_h_M = lump_arm_mass
+                           ? Eigen::Vector3d(hand_force.force_without_inertia - arm_mass * hand.acceleration)
+                           : hand_force.force_without_inertia;
+  }
+  const Eigen::Vector3d f_hand_applied = lump_arm_mass ? hand_force.force_without_inertia : hand_force.f_h_M;
+  s.f_human = hand_force.f_h_M;
+  s.f_drive = f_hand_applied;
+
+  // 3. Measurement.
+  teleop::MasterMeasurement measurement;
+  measurement.timestamp_s = t;
+  measurement.p_MH = handle.measured_p_MH;
+  measurement.v_MH = handle.velocity_estimate;
+  measurement.has_handle_force = handle_force_sensor;
+  if (handle_force_sensor) measurement.f_H_M = hand_force.f_h_M;
+
+  // 4. Scaling: position command (clutch, workspaces) and force shaping.
+  const bool engage = ClutchEngaged(t);
+  scaling::PositionCommand position;
+  position.p_ST = s.scaling.last_p_ST;
+  scaling.MapPosition(measurement.p_MH, measurement.v_MH, engage, &s.scaling, &position);
+  const Eigen::Vector3d f_T_S_received = teleop::AsEigen(s.feedback.f_T_S);
+  scaling::ForceCommand shaped;
+  shaped.f_H_M = scales.master_newtons_per_tip_newton.cwiseProduct(f_T_S_received);
+  scaling.MapForce(f_T_S_received, &shaped);
+
+  // 5. Controller in controller coordinates (offset shift of the clutch), on the shaped force.
+  teleop::MasterMeasurement controller_measurement = measurement;
+  controller_measurement.p_MH +=
+      (s.scaling.offset_S - anchor_offset).cwiseQuotient(scales.slave_meters_per_master_meter);
+  teleop::SlaveFeedback controller_feedback = s.feedback;
+  controller_feedback.f_T_S = teleop::ToWire(shaped.f_H_M.cwiseQuotient(scales.master_newtons_per_tip_newton));
+  s.controller_output = controller->Update(controller_measurement, controller_feedback, dt);
+  s.controller_output.slave.p_ST_reference = position.p_ST;
+  s.controller_output.slave.v_ST_reference = position.v_ST;
+  if (!s.scaling.engaged) s.controller_output.f_A_M.setZero();
+
+  // 6. Scaled passivity observer / controller on the raw received tip force.
+  const teleop::PassivityOutput passive = passivity.Update(s.controller_output.f_A_M, measurement.v_MH,
+                                                           f_T_S_received, teleop::AsEigen(s.feedback.v_ST),
+                                                           &s.passivity);
+  s.passivity_status = passive.status;
+
+  // 7. Virtual fixture (at the commanded tip of the current engagement), then the device.
+  Eigen::Vector3d f_A_command = passive.f_A_M;
+  s.fixture_force = teleop::FixtureForce{};
+  if (fixture_renderer && s.scaling.engaged) {
+    const Eigen::Vector3d& alpha_p = scales.slave_meters_per_master_meter;
+    s.fixture_force = fixture_renderer->RenderAtSlave(
+        fixture, alpha_p.cwiseProduct(measurement.p_MH) + s.scaling.offset_S, alpha_p.cwiseProduct(measurement.v_MH));
+    f_A_command += s.fixture_force.f_A_M;
+  }
+  s.device_status = device->Step(f_hand_applied, f_A_command);
+  s.f_A_applied = handle.f_a_M;
+
+  // 8. Command to the slave.
+  teleop::MasterCommand command = teleop::MakeMasterCommand(s.sequence, measurement, s.controller_output);
+  if (!s.scaling.engaged) command.flags |= teleop::kMasterClutchOpen;
+  transport->SendCommand(command);
+}
+
+MasterSide::MasterSide(const SessionParams& params, std::unique_ptr<teleop::MasterDevice> device,
+                       teleop::MasterSideTransport* transport, const teleop::SlaveFeedback& initial_feedback)
+    : impl_(std::make_unique<Impl>(params, std::move(device), transport, initial_feedback)) {}
+
+MasterSide::~MasterSide() = default;
+
+void MasterSide::Tick() noexcept { impl_->Tick(); }
+
+std::uint64_t MasterSide::sequence() const noexcept { return impl_->state.sequence; }
+const Eigen::Vector3d& MasterSide::p_MH() const noexcept { return impl_->device->handle().p_MH; }
+const Eigen::Vector3d& MasterSide::f_A_M() const noexcept { return impl_->state.f_A_applied; }
+const Eigen::Vector3d& MasterSide::f_human() const noexcept { return impl_->state.f_human; }
+const Eigen::Vector3d& MasterSide::f_operator_drive() const noexcept { return impl_->state.f_drive; }
+const teleop::ControllerOutput& MasterSide::controller_output() const noexcept {
+  return impl_->state.controller_output;
+}
+teleop::PassivityStatus MasterSide::passivity_status() const noexcept { return impl_->state.passivity_status; }
+const teleop::PassivityState& MasterSide::passivity_state() const noexcept { return impl_->state.passivity; }
+const teleop::MasterDeviceStatus& MasterSide::device_status() const noexcept { return impl_->state.device_status; }
+bool MasterSide::clutch_engaged() const noexcept { return impl_->state.scaling.engaged; }
+bool MasterSide::feedback_fresh() const noexcept { return impl_->state.feedback_fresh; }
+const Eigen::Vector3d& MasterSide::slave_offset() const noexcept { return impl_->state.scaling.offset_S; }
+const scaling::ScalingMap& MasterSide::scaling_map() const noexcept { return impl_->scaling; }
+const teleop::SlaveFeedback& MasterSide::last_feedback() const noexcept { return impl_->state.feedback; }
+double MasterSide::time_step() const noexcept { return impl_->dt; }
+const teleop::FixtureForce& MasterSide::fixture_force() const noexcept { return impl_->state.fixture_force; }
+const teleop::MasterDevice& MasterSide::device() const noexcept { return *impl_->device; }
+
+}  // namespace nanoteleop::session

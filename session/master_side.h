@@ -1,0 +1,94 @@
+#pragma once
+/// The master side of the session (session/session.h): operator, master device, scaling map, bilateral controller,
+/// passivity layer and optional virtual fixture, and the master's end of the transport seam. It talks to the slave
+/// only through `teleop::MasterSideTransport` (MasterCommand out, SlaveFeedback in) and to the device only through
+/// `teleop::MasterDevice` (teleop/master_device.h), so it drives the simulated Cartesian device, the simulated
+/// Phantom or any other device alike.
+///
+/// Master tick n (time t_n = n·T, T = 1/loop_rate):
+///   1. newest SlaveFeedback, if one arrived (else the previous one is reused; stale_ticks counts);
+///   2. intention x_intent(t_n); operator force F_h from the hand = handle state at the start of the tick. With
+///      `lump_arm_mass` the arm mass m_a is part of the device mass (MakeSessionMasterDevice) and
+///      `force_without_inertia` is applied (teleop/human_operator.h), so the coupled hand–device mass is integrated
+///      exactly. A replay (MasterSideParams::recorded_operator_drive_force) applies the logged drive force instead;
+///   3. measurement (the device's measured p_MH and filtered v_MH, optional handle force sensor F_h);
+///   4. ScalingMap: p_ST,c = clamp_S(o_S + α_p∘clamp_M(p_MH)) with the clutch schedule (indexing), and the force
+///      shaping f = shape(α_f∘f_T_S) (compression + saturation, scaling/force_shaping.h);
+///   5. controller (any of the four laws) on the measurement in *controller coordinates*:
+///      p̃_MH = p_MH + (o_S − o_0)⊘α_p (o_0 = the anchor offset the controller was built with; the shift follows the
+///      clutch re-anchoring, so every law sees a consistent master–slave map) and on the feedback whose f_T_S is
+///      replaced by the shaped force f⊘α_f. The slave reference it returns is replaced by the ScalingMap command
+///      (clamped, held while the clutch is open). While the clutch is open f_A_M = 0 (force feedback disengaged);
+///   6. scaled passivity observer (always) and controller (optional) on (f_A_M, v_MH, raw received f_T_S, v_ST);
+///   7. with `path_fixture_enabled` and the clutch engaged, the PathGuidanceFixture (teleop/virtual_fixture.h,
+///      polyline in S) at the commanded tip p_S = α_p∘p_MH + o_S (measured p_MH, v_MH): f_A_M += α_f∘f_S, added
+///      after the passivity controller (the observer watches the bilateral channel only; the fixture is a passive
+///      spring–damper). Then the device step with F_h and f_A_M (the device saturates it: 3 N peak by default);
+///   8. MasterCommand {sequence n, timestamp t_n, p_MH, v_MH, p_ST_command, …} sent.
+/// Real time: everything is built at construction; `Tick()` is noexcept, never allocates and never throws.
+
+#include <cstdint>
+#include <memory>
+
+#include <Eigen/Core>
+
+#include "scaling/scaling_map.h"
+#include "session/session_params.h"
+#include "teleop/controller.h"
+#include "teleop/master_device.h"
+#include "teleop/messages.h"
+#include "teleop/passivity.h"
+#include "teleop/transport.h"
+#include "teleop/virtual_fixture.h"
+
+namespace nanoteleop::session {
+
+/// The simulated device `params.master.device` describes, at rest at the intention's start, stepping at the loop
+/// rate, with the operator's arm mass added to the device mass when `params.master.lump_arm_mass` (step 2 above).
+/// Throws common::ValidationError.
+std::unique_ptr<teleop::MasterDevice> MakeSessionMasterDevice(const SessionParams& params);
+
+/// Master side: operator + device + controller master half + master transport end.
+class MasterSide {
+ public:
+  /// Builds from validated params (Session validates) around `device` (owned, non-null, at the intention's start).
+  /// `transport` must outlive this object.
+  MasterSide(const SessionParams& params, std::unique_ptr<teleop::MasterDevice> device,
+             teleop::MasterSideTransport* transport, const teleop::SlaveFeedback& initial_feedback);
+  ~MasterSide();
+  MasterSide(const MasterSide&) = delete;
+  MasterSide& operator=(const MasterSide&) = delete;
+
+  /// One master tick at t = sequence·T (see the file comment). noexcept, no allocation.
+  void Tick() noexcept;
+
+  // --- what the last tick did (for the sample) ---
+  std::uint64_t sequence() const noexcept;
+  const Eigen::Vector3d& p_MH() const noexcept;   ///< true handle position after the tick, m
+  const Eigen::Vector3d& f_A_M() const noexcept;  ///< applied actuator force, N
+  const Eigen::Vector3d& f_human() const noexcept;
+  /// The force applied to the device integration this tick (see SessionSample::f_operator_drive), N.
+  const Eigen::Vector3d& f_operator_drive() const noexcept;
+  const teleop::ControllerOutput& controller_output() const noexcept;
+  teleop::PassivityStatus passivity_status() const noexcept;
+  const teleop::PassivityState& passivity_state() const noexcept;
+  /// The device's status of the last tick.
+  const teleop::MasterDeviceStatus& device_status() const noexcept;
+  bool clutch_engaged() const noexcept;
+  bool feedback_fresh() const noexcept;
+  /// Offset o_S of the current engagement, m.
+  const Eigen::Vector3d& slave_offset() const noexcept;
+  const scaling::ScalingMap& scaling_map() const noexcept;
+  const teleop::SlaveFeedback& last_feedback() const noexcept;
+  double time_step() const noexcept;
+  /// The fixture force of the last tick (zero when the fixture is off or the clutch open).
+  const teleop::FixtureForce& fixture_force() const noexcept;
+  /// The device the side drives.
+  const teleop::MasterDevice& device() const noexcept;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace nanoteleop::session

@@ -1,0 +1,215 @@
+#include "session/session.h"
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <utility>
+
+namespace nanoteleop::session {
+
+namespace {
+
+std::array<double, 3> ToArray(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+
+double SessionDuration(const SessionParams& params) {
+  return params.duration_s > 0.0 ? params.duration_s : params.intention.duration();
+}
+
+}  // namespace
+
+struct Session::Impl {
+  // What the summary accumulates between ticks.
+  struct SummaryState {
+    double force_error_sq_sum = 0.0;
+    double position_error_sq_sum = 0.0;
+    Eigen::Vector3d position_error_sq_axis = Eigen::Vector3d::Zero();
+    std::uint64_t position_error_count = 0;
+    bool contact_seen = false;
+    double previous_cantilever_force = 0.0;
+    double pre_jump_master_force = 0.0;
+    std::uint64_t jump_tick = 0;
+    std::uint64_t jump_window = 0;
+  };
+
+  // `simulated_device`: build the device of params.master.device; else `device` is the caller's.
+  Impl(const SessionParams& params, std::unique_ptr<teleop::MasterDevice> device, bool simulated_device,
+       SampleRingBuffer* ring, SampleCallback callback);
+  const SessionSample& Step() noexcept;
+  void UpdateSummary() noexcept;
+
+  const SessionParams params;
+  std::unique_ptr<teleop::InProcessLink> link;
+  std::unique_ptr<SlaveSide> slave;
+  std::unique_ptr<MasterSide> master;
+  SampleRingBuffer* const ring;
+  const SampleCallback callback;
+  std::uint64_t total_ticks = 0;
+  SessionSample sample{};
+  SessionSummary summary{};
+  SummaryState accumulated{};
+};
+
+Session::Impl::Impl(const SessionParams& session_params, std::unique_ptr<teleop::MasterDevice> device,
+                    bool simulated_device, SampleRingBuffer* sample_ring, SampleCallback sample_callback)
+    : params((session_params.ValidateOrThrow(), session_params)),
+      ring(sample_ring),
+      callback(std::move(sample_callback)) {
+  teleop::InProcessLinkParams link_params = params.link;
+  link_params.command.seed = MakeSessionStream(params.seed, "transport.command").key();
+  link_params.feedback.seed = MakeSessionStream(params.seed, "transport.feedback").key();
+  link = std::make_unique<teleop::InProcessLink>(link_params);
+  slave = std::make_unique<SlaveSide>(params, &link->slave_side());
+  if (simulated_device) device = MakeSessionMasterDevice(params);
+  master = std::make_unique<MasterSide>(params, std::move(device), &link->master_side(), slave->last_feedback());
+  total_ticks = static_cast<std::uint64_t>(std::ceil(SessionDuration(params) * params.loop_rate_hz - 1e-6));
+  if (!params.master.recorded_operator_drive_force.empty()) {
+    total_ticks = std::min<std::uint64_t>(total_ticks, params.master.recorded_operator_drive_force.size());
+  }
+  accumulated.previous_cantilever_force = slave->state().cantilever_force;
+}
+
+const SessionSample& Session::Impl::Step() noexcept {
+  const auto start = std::chrono::steady_clock::now();
+  master->Tick();
+  slave->Tick();
+
+  SessionSample& s = sample;
+  const simulation::SlaveState& state = slave->state();
+  s.sequence = master->sequence();
+  s.time_s = static_cast<double>(master->sequence() + 1) * master->time_step();
+  s.p_MH = ToArray(master->p_MH());
+  s.f_H_M = ToArray(master->f_A_M());
+  s.f_human = ToArray(master->f_human());
+  s.f_operator_drive = ToArray(master->f_operator_drive());
+  s.p_ST = ToArray(slave->p_ST());
+  s.p_ST_reference = ToArray(slave->reference());
+  s.f_T_S = ToArray(slave->CalcTrueTipForce());
+  s.f_T_S_measured = slave->last_feedback().f_T_S;
+  s.gap_m = state.gap;
+  s.deflection_m = state.deflection;
+  s.in_contact = state.in_contact;
+  s.neck_formed = state.neck_formed;
+  s.clutch_engaged = master->clutch_engaged();
+  s.feedback_fresh = master->feedback_fresh();
+  s.energy_observed_J = ToArray(master->passivity_state().energy_J);
+  s.controller_status = static_cast<std::int32_t>(master->controller_output().status);
+  s.passivity_status = static_cast<std::int32_t>(master->passivity_status());
+  s.device_status = master->device_status().code;
+  s.slave_status = static_cast<std::int32_t>(slave->status());
+  s.slave_flags = slave->last_feedback().status_flags;
+  s.num_slave_events = slave->num_events_last_tick();
+  s.p_PS = {slave->particle_state().p_PS.x(), slave->particle_state().p_PS.y()};
+  s.push_force_N = slave->last_push().push_force;
+  s.pushing_mode = static_cast<std::int32_t>(slave->last_push().mode);
+  s.f_fixture_M = ToArray(master->fixture_force().f_A_M);
+  s.fixture_deviation_m = master->fixture_force().deviation_m;
+
+  UpdateSummary();
+  summary.wall_time_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (ring != nullptr) ring->Push(s);
+  if (callback) callback(s);
+  return s;
+}
+
+void Session::Impl::UpdateSummary() noexcept {
+  SessionSummary& m = summary;
+  SummaryState& a = accumulated;
+  const SessionSample& s = sample;
+  const scaling::ScaleFactors& scales = params.scaling.scale_factors;
+  const Eigen::Vector3d f_A = master->f_A_M();
+  const Eigen::Vector3d f_T = slave->CalcTrueTipForce();
+  const double cantilever_force = f_T.z();
+  const std::uint64_t n = m.num_ticks;
+  ++m.num_ticks;
+  m.simulated_time_s = s.time_s;
+
+  if (master->clutch_engaged()) {
+    a.force_error_sq_sum += (scales.master_newtons_per_tip_newton.cwiseProduct(f_T) - f_A).squaredNorm();
+    const Eigen::Vector3d error =
+        slave->p_ST() - (scales.slave_meters_per_master_meter.cwiseProduct(master->p_MH()) + master->slave_offset());
+    a.position_error_sq_sum += error.squaredNorm();
+    a.position_error_sq_axis += error.cwiseAbs2();
+    ++a.position_error_count;
+    m.position_tracking_max_m = std::max(m.position_tracking_max_m, error.norm());
+  }
+  m.max_master_force_N = std::max(m.max_master_force_N, f_A.norm());
+
+  // Jump-in: the first tick in which the slave is in contact or has formed a neck.
+  if (!a.contact_seen && (s.in_contact || s.neck_formed)) {
+    a.contact_seen = true;
+    m.jump_in_detected = true;
+    m.jump_in_time_s = s.time_s;
+    m.slave_jump_in_force_N = cantilever_force - a.previous_cantilever_force;
+    a.jump_tick = n;
+    a.pre_jump_master_force = f_A.z();  // this tick's master force was computed before the jump was known
+    a.jump_window =
+        static_cast<std::uint64_t>(params.link.feedback.delay_ticks + params.link.command.delay_ticks) + 3;
+  } else if (a.contact_seen) {
+    if (n <= a.jump_tick + a.jump_window) {
+      const double change = f_A.z() - a.pre_jump_master_force;
+      if (change < m.felt_jump_in_force_N) {
+        m.felt_jump_in_force_N = change;
+        m.felt_jump_in_ticks = static_cast<int>(n - a.jump_tick);
+      }
+    }
+    m.slave_pull_off_force_N = std::max(m.slave_pull_off_force_N, -cantilever_force);
+    m.felt_pull_off_force_N = std::max(m.felt_pull_off_force_N, -f_A.z());
+  }
+  a.previous_cantilever_force = cantilever_force;
+
+  const teleop::PassivityState& ps = master->passivity_state();
+  m.min_energy_observed_J = std::min(m.min_energy_observed_J, ps.energy_J.minCoeff());
+  m.dissipated_energy_J = ps.dissipated_J.sum();
+  m.passive = m.min_energy_observed_J >= -params.passivity_tolerance_J;
+  if (!master->feedback_fresh()) ++m.stale_feedback_ticks;
+  if (master->controller_output().status == teleop::ControllerStatus::kSaturated) ++m.controller_saturated_ticks;
+  if (master->device_status().force_saturated) ++m.device_saturated_ticks;
+  if (slave->status() != simulation::SlaveStatus::kOk) ++m.slave_failures;
+}
+
+Session::Session(const SessionParams& params, SampleRingBuffer* ring, SampleCallback callback)
+    : impl_(std::make_unique<Impl>(params, nullptr, true, ring, std::move(callback))) {}
+
+Session::Session(const SessionParams& params, std::unique_ptr<teleop::MasterDevice> device, SampleRingBuffer* ring,
+                 SampleCallback callback)
+    : impl_(std::make_unique<Impl>(params, std::move(device), false, ring, std::move(callback))) {}
+
+Session::~Session() = default;
+
+const SessionSample& Session::Step() noexcept { return impl_->Step(); }
+
+std::uint64_t Session::Run(std::uint64_t max_ticks) noexcept {
+  std::uint64_t n = 0;
+  while (!finished() && (max_ticks == 0 || n < max_ticks)) {
+    Step();
+    ++n;
+  }
+  return n;
+}
+
+std::uint64_t Session::num_ticks_total() const noexcept { return impl_->total_ticks; }
+bool Session::finished() const noexcept { return impl_->summary.num_ticks >= impl_->total_ticks; }
+const SessionSample& Session::last_sample() const noexcept { return impl_->sample; }
+
+SessionSummary Session::summary() const noexcept {
+  SessionSummary m = impl_->summary;
+  const Impl::SummaryState& a = impl_->accumulated;
+  if (a.position_error_count > 0) {
+    const double count = static_cast<double>(a.position_error_count);
+    m.force_tracking_rms_N = std::sqrt(a.force_error_sq_sum / count);
+    m.position_tracking_rms_m = std::sqrt(a.position_error_sq_sum / count);
+    m.position_tracking_rms_axis_m = (a.position_error_sq_axis / count).cwiseSqrt();
+  }
+  m.commands_lost = impl_->link->command_channel().lost();
+  m.feedback_lost = impl_->link->feedback_channel().lost();
+  m.real_time_factor = m.wall_time_s > 0.0 ? m.simulated_time_s / m.wall_time_s : 0.0;
+  return m;
+}
+
+const SessionParams& Session::params() const noexcept { return impl_->params; }
+const MasterSide& Session::master() const noexcept { return *impl_->master; }
+const SlaveSide& Session::slave() const noexcept { return *impl_->slave; }
+const teleop::InProcessLink& Session::link() const noexcept { return *impl_->link; }
+
+}  // namespace nanoteleop::session
