@@ -51,6 +51,9 @@ CLI::App* AddAnalyzeCommand(CLI::App& app, AnalyzeOptions& options) {
       ->allow_extra_args(false);
   command->add_flag("--json", options.json, "Print one JSON object instead of the readable report.");
   command->add_option("--plot", options.plot_path, "Draw |Z_t| against α_f·α_p·|Z_e| over frequency as a PNG.");
+  SetExamples(command, {
+                          "nanoteleop analyze",
+                          "nanoteleop analyze --set controller.architecture=four_channel --json"});
   return command;
 }
 
@@ -86,7 +89,8 @@ int RunAnalyzeCommand(const AnalyzeOptions& options) {
 
   const double m_m = scenario.GetQuantity("master.mass");
   const double b_m = scenario.GetQuantity("master.damping");
-  const teleop::StabilityBounds bounds = teleop::CalcStabilityBounds(assembly::BuildStabilityBoundsParams(scenario), architecture);
+  const teleop::StabilityBounds bounds =
+      teleop::CalcStabilityBounds(assembly::BuildStabilityBoundsParams(scenario), architecture);
   const double colgate = bounds.colgate_schenkel_max_stiffness;
   const double abbott = teleop::CalcAbbottOkamuraMaxStiffness(
       b_m, period, scenario.GetQuantity("master.coulomb_friction"), scenario.GetQuantity("master.encoder_resolution"));

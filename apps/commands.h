@@ -6,6 +6,7 @@
 #include <CLI/CLI.hpp>
 
 #include <atomic>
+#include <initializer_list>
 #include <optional>
 #include <string>
 #include <vector>
@@ -13,6 +14,11 @@
 #include "config/scenario.h"
 
 namespace nanoteleop::apps {
+
+/// The house style of every subcommand's --help (docs/conventions.md, "Command line"): a default is written in the
+/// option's text as "(default: X)", and the help ends with an "Examples:" block of commands that run as written
+/// from the repository root (tests/docs/check_doc_examples.py runs them).
+void SetExamples(CLI::App* command, std::initializer_list<const char*> examples);
 
 struct KeysOptions {
   bool markdown = false;
@@ -70,6 +76,7 @@ struct RunCommandOptions {
   bool force = false;
   bool no_plot = false;
   bool quiet = false;
+  bool json = false;  ///< print summary.json on stdout
 };
 CLI::App* AddRunCommand(CLI::App& app, RunCommandOptions& options);
 int RunRunCommand(const RunCommandOptions& options);
@@ -77,6 +84,7 @@ int RunRunCommand(const RunCommandOptions& options);
 struct ReplayCommandOptions {
   std::string dir;
   bool quiet = false;
+  bool json = false;  ///< the report as one JSON object on stdout
 };
 CLI::App* AddReplayCommand(CLI::App& app, ReplayCommandOptions& options);
 int RunReplayCommand(const ReplayCommandOptions& options);

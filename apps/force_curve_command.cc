@@ -78,6 +78,10 @@ CLI::App* AddForceCurveCommand(CLI::App& app, ForceCurveOptions& options) {
   command->add_flag("--json", options.json, "Print the summary as one JSON object on stdout.");
   command->add_option("--plot", options.plot_path, "Also draw force against piezo position as a PNG (matplotlib).");
   command->add_flag("--quiet,-q", options.quiet, "No progress bar and no summary on stderr.");
+  SetExamples(command, {
+                          "nanoteleop force-curve --json --out curve.csv",
+                          "nanoteleop force-curve --model dynamic --set cantilever.stiffness=\"0.1 N/m\" --out curve.csv "
+                          "--plot curve.png"});
   return command;
 }
 

@@ -27,13 +27,18 @@ CLI::App* AddForcesCommand(CLI::App& app, ForcesOptions& options) {
                       "lists them).")
       ->allow_extra_args(false);
   command->add_option("--gaps", options.gaps, "Comma-separated gaps with units, e.g. \"0.5 nm,1 nm,2 nm\".");
-  command->add_option("--from", options.from, "First gap of an even grid (with unit).")->capture_default_str();
-  command->add_option("--to", options.to, "Last gap of an even grid (with unit).")->capture_default_str();
-  command->add_option("--points", options.points, "Number of grid points.")->capture_default_str();
+  command->add_option("--from", options.from, "First gap of an even grid (with unit; default: 0 nm).");
+  command->add_option("--to", options.to, "Last gap of an even grid (with unit; default: 5 nm).");
+  command->add_option("--points", options.points, "Number of grid points (default: 51).");
   command->add_option("--out", options.out_path, "Write the CSV to this file instead of stdout.");
   command->add_option("--plot", options.plot_path,
                       "Also draw the table as a PNG (needs python3-matplotlib; a warning if it is missing).");
   command->add_flag("--quiet,-q", options.quiet, "Do not print the derived quantities on stderr.");
+  SetExamples(command, {
+                          "nanoteleop forces --gaps \"0.5 nm,1 nm,2 nm\"",
+                          "nanoteleop forces experiments/scenarios/gold_in_humid_air.yaml "
+                          "--from \"0 nm\" --to \"3 nm\" "
+                          "--points 31 --out forces.csv"});
   return command;
 }
 

@@ -498,6 +498,12 @@ CLI::App* AddIdentifyCommand(CLI::App& app, IdentifyCommandOptions& options) {
   command->add_flag("--no-jump-mask", options.no_jump_mask,
                     "scenario: compare points on different jump branches too (docs/identify.md).");
   command->add_option("--fitted-scenario", options.fitted_scenario, "scenario: write the fitted scenario YAML here.");
+  SetExamples(command,
+              {"nanoteleop identify hertz-paraboloid tests/data/afm/fmt-igor-fd_U3_3_p10004.ibw --tip-radius \"20 nm\"",
+               "nanoteleop identify hertz-paraboloid tests/data/afm/fmt-igor-fd_U3_3_p10004.ibw --tip-radius \"20 nm\" "
+               "--json --plot fit.png",
+               "nanoteleop identify piezo-creep examples/data/piezo_creep_step.csv --column time=t_s:s "
+               "--column displacement=z_um:um --step-time \"1 s\""});
   return command;
 }
 

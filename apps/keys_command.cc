@@ -32,6 +32,9 @@ std::string KindText(const config::KeySpec& spec) {
 CLI::App* AddKeysCommand(CLI::App& app, KeysOptions& options) {
   CLI::App* command = app.add_subcommand("keys", "List every scenario key with its default and meaning.");
   command->add_flag("--markdown", options.markdown, "Print a Markdown table (as in docs/scenario.md).");
+  SetExamples(command, {
+                          "nanoteleop keys",
+                          "nanoteleop keys --markdown"});
   return command;
 }
 

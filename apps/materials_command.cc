@@ -15,6 +15,9 @@ CLI::App* AddMaterialsCommand(CLI::App& app, MaterialsOptions& options) {
       "materials", "List the material table: Hamaker constant, Young's modulus, Poisson ratio, density, "
                    "dispersive surface energy and water contact angle of each material.");
   command->add_flag("--markdown", options.markdown, "Print a Markdown table (as in docs/materials.md).");
+  SetExamples(command, {
+                          "nanoteleop materials",
+                          "nanoteleop materials --markdown"});
   return command;
 }
 

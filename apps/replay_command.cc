@@ -2,6 +2,7 @@
 #include <unistd.h>
 
 #include <iostream>
+#include <nlohmann/json.hpp>
 
 #include "apps/commands.h"
 #include "apps/progress_bar.h"
@@ -18,6 +19,12 @@ CLI::App* AddReplayCommand(CLI::App& app, ReplayCommandOptions& options) {
       ->required()
       ->check(CLI::ExistingDirectory);
   command->add_flag("--quiet,-q", options.quiet, "No progress bar.");
+  command->add_flag("--json", options.json,
+                    "Print the report as one JSON object (match, rows_compared, first_mismatch_row, column, logged, "
+                    "replayed, input, message) instead of the sentence.");
+  SetExamples(command, {
+                          "nanoteleop replay runs/ar",
+                          "nanoteleop replay runs/touch --json"});
   return command;
 }
 
@@ -26,7 +33,21 @@ int RunReplayCommand(const ReplayCommandOptions& options) {
   const runner::ReplayReport report =
       runner::ReplayExperiment(options.dir, [&progress](double fraction) { progress.Update(fraction); });
   progress.Finish();
-  std::cout << report.message << "\n";
+  if (options.json) {
+    const nlohmann::json json = {
+        {"match", report.match},
+        {"rows_compared", report.rows_compared},
+        {"first_mismatch_row", report.first_mismatch_row >= 0 ? nlohmann::json(report.first_mismatch_row) : nullptr},
+        {"column", report.column},
+        {"logged", report.logged},
+        {"replayed", report.replayed},
+        {"input", report.input},
+        {"message", report.message},
+    };
+    std::cout << json.dump(2) << "\n";
+  } else {
+    std::cout << report.message << "\n";
+  }
   return report.match ? 0 : 1;
 }
 

@@ -5,6 +5,7 @@
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 
 #include "apps/commands.h"
@@ -55,6 +56,11 @@ CLI::App* AddRunCommand(CLI::App& app, RunCommandOptions& options) {
   command->add_flag("--force", options.force, "Allow a non-empty output directory (its run files are replaced).");
   command->add_flag("--no-plot", options.no_plot, "Do not draw the plots.");
   command->add_flag("--quiet,-q", options.quiet, "No progress bar and no summary line on stderr.");
+  command->add_flag("--json", options.json, "Also print OUT/summary.json on stdout.");
+  SetExamples(command, {
+                          "nanoteleop run experiments/approach_retract.yaml --out runs/ar",
+                          "nanoteleop run experiments/teleoperated_touch.yaml --set scaling.force=5e7 --out runs/touch "
+                          "--json --no-plot"});
   return command;
 }
 
@@ -94,6 +100,7 @@ int RunRunCommand(const RunCommandOptions& options) {
     }
     std::cerr << "\n";
   }
+  if (options.json) std::cout << std::ifstream(dir / "summary.json").rdbuf();
   if (result.interrupted) {
     std::cerr << "nanoteleop: interrupted: the log up to the stop and a summary marked \"interrupted\" are in "
               << run_options.out_dir << "\n";

@@ -31,6 +31,9 @@ CLI::App* AddSweepCommand(CLI::App& app, SweepCommandOptions& options) {
   command->add_flag("--force", options.force, "Allow a non-empty output directory.");
   command->add_flag("--no-plot", options.no_plot, "Do not draw the plot.");
   command->add_flag("--quiet,-q", options.quiet, "No progress bar and no summary line.");
+  SetExamples(command, {
+                          "nanoteleop sweep experiments/humidity_sweep.yaml --vary environment.relative_humidity=10%:90%:5 "
+                          "--out sweeps/rh"});
   return command;
 }
 

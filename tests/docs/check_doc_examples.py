@@ -9,6 +9,10 @@ that holds the repository's experiments/, examples/ and tests/data/ (read-only l
 earlier examples wrote (a run directory, a log). Each must exit 0; a failure prints the page, the line, the
 command and its stderr.
 
+Without PAGE arguments it also checks every subcommand's --help (the house style, docs/conventions.md): it ends
+with an "Examples:" block, whose commands run in order in one scratch directory like a page's, and defaults are
+written as "(default: X)" in the option text, never in CLI11's TYPE=VALUE form.
+
 Usage: check_doc_examples.py SOURCE_ROOT NANOTELEOP_BINARY [PAGE.md ...]
 """
 import os
@@ -65,6 +69,40 @@ def strip_comment(line: str) -> str:
     return shlex.join(list(lexer))
 
 
+def subcommands(binary: Path):
+    """The subcommand names listed by `nanoteleop --help`."""
+    text = subprocess.run([str(binary), "--help"], capture_output=True, text=True, check=True).stdout
+    names, listing = [], False
+    for line in text.splitlines():
+        if line.strip() == "Subcommands:":
+            listing = True
+        elif listing and line.startswith("  ") and line.split():
+            names.append(line.split()[0])
+        elif listing and line.strip():
+            listing = False
+    return names
+
+
+def help_examples(binary: Path):
+    """(problems, [(command name, line number, command, None)]) from every subcommand's --help."""
+    problems, commands = [], []
+    for name in subcommands(binary):
+        text = subprocess.run([str(binary), name, "--help"], capture_output=True, text=True, check=True).stdout
+        lines = text.splitlines()
+        if "Examples:" not in [l.strip() for l in lines]:
+            problems.append(f"nanoteleop {name} --help: no Examples: block")
+            continue
+        start = [l.strip() for l in lines].index("Examples:")
+        found = [l.strip() for l in lines[start + 1:] if l.strip().startswith("nanoteleop ")]
+        if not found:
+            problems.append(f"nanoteleop {name} --help: the Examples: block has no command")
+        commands += [[f"nanoteleop {name} --help", i + 1, c, None] for i, c in enumerate(found)]
+        for line in lines[:start]:
+            if re.match(r"^\s+-.*\b(TEXT|INT|UINT|FLOAT|NUMBER)=\S", line):
+                problems.append(f"nanoteleop {name} --help: a default in CLI11's TYPE=VALUE form: {line.strip()}")
+    return problems, commands
+
+
 def main() -> int:
     root = Path(sys.argv[1]).resolve()
     binary = Path(sys.argv[2]).resolve()
@@ -72,8 +110,14 @@ def main() -> int:
         [root / "README.md", *(root / "docs").glob("*.md"), *(root / "experiments").glob("*.md")])
     failures = 0
     total = 0
-    for page in pages:
-        found = examples(page)
+    runs = [(page.relative_to(root) if page.is_relative_to(root) else page, examples(page)) for page in pages]
+    if not sys.argv[3:]:
+        problems, from_help = help_examples(binary)
+        for problem in problems:
+            print(problem, file=sys.stderr)
+        failures += len(problems)
+        runs.append(("--help", [c[1:] for c in from_help]))
+    for where, found in runs:
         if not found:
             continue
         with tempfile.TemporaryDirectory(prefix="nanoteleop-doc-") as scratch:
@@ -95,7 +139,6 @@ def main() -> int:
                     ok = result.returncode == 2 and expected_error in result.stderr
                 if not ok:
                     failures += 1
-                    where = page.relative_to(root) if page.is_relative_to(root) else page
                     wanted = "exit 0" if expected_error is None else f"exit 2 with: {expected_error}"
                     print(f"{where}:{number}: exit {result.returncode} (documented: {wanted}): {command}\n"
                           f"  {result.stderr.strip()[-600:]}", file=sys.stderr)
