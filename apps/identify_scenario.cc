@@ -11,6 +11,7 @@
 #include "apps/commands.h"
 #include "apps/fit_result_json.h"
 #include "apps/plotting.h"
+#include "apps/scenario_fit_arguments.h"
 #include "calibration/scenario_fit.h"
 #include "common/quantity.h"
 #include "common/validation.h"
@@ -113,9 +114,9 @@ int RunIdentifyScenario(const IdentifyScenarioOptions& options, std::ostream& ou
   const config::Scenario scenario = LoadScenarioWithSets(options.scenario_path, options.sets);
   calibration::ScenarioFitOptions fit;
   fit.data_path = options.data.front();
-  for (const auto& text : options.frees) fit.free.push_back(calibration::ParseFreeKey(scenario, text));
-  for (const auto& text : options.matches) fit.matches.push_back(calibration::ParseMatch(text));
-  if (!options.match_by.empty()) fit.abscissa = calibration::ParseMatchBy(options.match_by);
+  for (const auto& text : options.frees) fit.free.push_back(ParseFreeKey(scenario, text));
+  for (const auto& text : options.matches) fit.matches.push_back(ParseMatch(text));
+  if (!options.match_by.empty()) fit.abscissa = ParseMatchBy(options.match_by);
   fit.segment = options.segment;
   fit.segment_column = options.segment_column;
   if (!options.match_range.empty()) ParseRange(options.match_range, fit.abscissa.simulated_column, &fit);

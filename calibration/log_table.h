@@ -15,6 +15,8 @@
 #include <string_view>
 #include <vector>
 
+#include "common/quantity.h"
+
 namespace nanoteleop::calibration {
 
 struct LogTable {
@@ -29,6 +31,10 @@ struct LogTable {
   /// "a, b, c" for messages.
   std::string ColumnList() const;
 };
+
+/// The dimension a log column's name declares by its unit suffix (_N, _m, _s, _J, _Pa, _V, _Hz, as `nanoteleop run`
+/// names them); dimensionless for none of these.
+common::Dimension ColumnDimension(std::string_view column);
 
 /// Parses CSV text. Throws common::ValidationError.
 LogTable ParseCsvTable(std::string_view text, std::string source, std::string_view text_column);

@@ -64,13 +64,12 @@
 /// exit path), the scenario's run.seed fixed, so every evaluation is deterministic. A failing simulation makes
 /// the evaluation infeasible (Ceres shortens the step).
 ///
-/// Errors: bad options throw config::ScenarioError with one line naming the option, the key and the rule
-/// (`--free tip.radius=5 nm:10 nm:8 nm: lower bound (10 nm) must be < upper bound (8 nm)`); data problems throw
-/// common::ValidationError naming the file and column.
+/// Options arrive parsed (the command line's `--free`/`--match`/`--match-by` are parsed by
+/// apps/scenario_fit_arguments.h). Errors: bad options throw config::ScenarioError with one line naming the option
+/// and the rule; data problems throw common::ValidationError naming the file and column.
 
 #include <optional>
 #include <string>
-#include <string_view>
 #include <vector>
 
 #include "config/scenario.h"
@@ -79,7 +78,7 @@
 
 namespace nanoteleop::calibration {
 
-/// A free key: `--free key=initial[:lower:upper]`, values SI in the key's dimension.
+/// A free key: a quantity key of the scenario, its initial value and optional bounds, SI in the key's dimension.
 struct FreeKey {
   std::string key;
   std::string unit;  ///< SI unit symbol of the key's dimension ("m", "J", "N/m", "" for dimensionless)
@@ -88,33 +87,22 @@ struct FreeKey {
   std::optional<double> upper;
 };
 
-/// Parses "key=initial[:lower:upper]" against the scenario's schema. The key must be a quantity key (not a
-/// choice, boolean, text or integer key); values carry units of its dimension ("20 nm"; dimensionless keys
-/// take bare numbers); lower < upper, lower ≤ initial ≤ upper, and the key's own rule (e.g. > 0) must hold.
-/// Throws config::ScenarioError "--free <text>: <rule>".
-FreeKey ParseFreeKey(const config::Scenario& scenario, std::string_view text);
-
-/// A channel to match: `--match SIM=COLUMN[:UNIT[:SIGMA]]`, e.g. `force_N=F:nN:0.05` (σ = 0.05 nN) or
-/// `tip_force_N=tip_force_N`. UNIT is the data column's unit (empty = SI of the simulated column, whose unit is
-/// its name's suffix: _N, _m, _s, _J, _Pa, _V, _Hz); SIGMA is a quantity or a bare number in UNIT.
+/// A channel to match: a simulated log column (SI, its unit the name's suffix: _N, _m, _s, _J, _Pa, _V, _Hz) against
+/// a data column, whose values times `data_factor` are SI.
 struct MatchSpec {
   std::string simulated_column;
   std::string data_column;
-  std::string unit;
+  std::string unit;             ///< the data column's unit as given ("" = SI)
   double data_factor = 1.0;     ///< SI per data unit
-  std::optional<double> sigma;  ///< SI
+  std::optional<double> sigma;  ///< the data's noise σ, SI; none: estimated from the data
 };
-/// Throws config::ScenarioError "--match <text>: <rule>".
-MatchSpec ParseMatch(std::string_view text);
 
-/// The abscissa: `--match-by SIM=COLUMN[:UNIT]` (default time_s=time_s).
+/// The abscissa both are matched along (default time_s = time_s).
 struct AbscissaSpec {
   std::string simulated_column = "time_s";
   std::string data_column = "time_s";
   double data_factor = 1.0;  ///< SI per data unit
 };
-/// Throws config::ScenarioError "--match-by <text>: <rule>".
-AbscissaSpec ParseMatchBy(std::string_view text);
 
 struct ScenarioFitOptions {
   std::vector<FreeKey> free;

@@ -80,8 +80,8 @@ MonteCarloOptions ReferenceMonteCarloOptions(const std::string& work_dir, int tr
   // The data's start is raised by up to one sample (the grid phase): the fit's simulation starts one sample
   // higher so that it covers every data point (the free approach there is the same curve).
   options.fit.ApplySet("force_curve.start=40.2 nm");
-  options.free.push_back(ParseFreeKey(truth, "interaction.van_der_waals.hamaker_constant=8e-20 J:1e-20 J:3e-19 J"));
-  options.free.push_back(ParseFreeKey(truth, "cantilever.stiffness=0.17 N/m:0.05 N/m:1 N/m"));
+  options.free.push_back(FreeKey{"interaction.van_der_waals.hamaker_constant", "J", 8e-20, 1e-20, 3e-19});
+  options.free.push_back(FreeKey{"cantilever.stiffness", "N/m", 0.17, 0.05, 1.0});
   options.true_values = {6.5e-20, 0.2};
   options.noise_sigma_N = 0.03e-9;
   options.trials = trials;
@@ -110,11 +110,9 @@ MonteCarloStudy RunScenarioFitMonteCarlo(const MonteCarloOptions& options) {
     ScenarioFitOptions fit;
     fit.data_path = WriteTrialData(options, trial.grid_phase, random, dir);
     fit.free = options.free;
-    fit.abscissa = ParseMatchBy("piezo_position_m=Z");
+    fit.abscissa = AbscissaSpec{"piezo_position_m", "Z", 1.0};
     fit.segment_column = "seg";
-    MatchSpec match = ParseMatch("force_N=F");
-    match.sigma = options.noise_sigma_N;
-    fit.matches.push_back(match);
+    fit.matches.push_back(MatchSpec{"force_N", "F", "", 1.0, options.noise_sigma_N});
     const ScenarioFitResult result = FitScenario(options.fit, fit);
     for (const FreeKey& key : options.free) {
       const auto& parameter = result.fit.Get(key.key);

@@ -1,4 +1,6 @@
 nanoteleop_add_test(apps_forces_table_test SOURCES forces_table_test.cc LIBS nanoteleop::cli LABELS apps)
+nanoteleop_add_test(apps_scenario_fit_arguments_test SOURCES scenario_fit_arguments_test.cc LIBS nanoteleop::cli
+                    LABELS apps)
 nanoteleop_add_test(apps_fit_result_json_test SOURCES fit_result_json_test.cc
                     LIBS nanoteleop::cli nlohmann_json::nlohmann_json LABELS apps)
 nanoteleop_add_test(apps_cli_test SOURCES cli_test.cc LIBS nanoteleop::common nanoteleop::contact LABELS apps)

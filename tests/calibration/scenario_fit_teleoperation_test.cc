@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <optional>
 #include <string>
 
 #include "calibration/log_table.h"
@@ -68,9 +69,9 @@ TEST_F(ScenarioFitTeleoperationTest, RecoversForceScalingAndHamakerFromTipForceB
   const config::Scenario scenario = ShortTouch();
   ScenarioFitOptions options;
   options.data_path = TruthLog(scenario);
-  options.free.push_back(ParseFreeKey(scenario, "scaling.force=1.2e8:5e7:2e8"));
-  options.free.push_back(ParseFreeKey(scenario, "interaction.van_der_waals.hamaker_constant=5.5e-20 J:1e-20 J:3e-19 J"));
-  options.matches.push_back(ParseMatch("tip_force_N=tip_force_N"));  // by time_s (the default)
+  options.free.push_back(FreeKey{"scaling.force", "", 1.2e8, 5e7, 2e8});
+  options.free.push_back(FreeKey{"interaction.van_der_waals.hamaker_constant", "J", 5.5e-20, 1e-20, 3e-19});
+  options.matches.push_back(MatchSpec{"tip_force_N", "tip_force_N", "", 1.0, std::nullopt});  // by time_s (the default)
   const ScenarioFitResult result = FitScenario(scenario, options);
   EXPECT_TRUE(result.fit.converged) << result.fit.termination;
   // Noiseless: the data are the run's own log (%.12g), so at the true keys every residual is 0; the fit ends

@@ -1,5 +1,6 @@
-// The scenario fit: simulate → log → identify → simulate round trips (noiseless and seeded noise), and every
-// refusal of its options and data with the message checked.
+// The scenario fit: simulate → log → identify → simulate round trips (noiseless and seeded noise), and the
+// refusals of its options and data with the message checked (the parsing of --free/--match is
+// tests/apps/scenario_fit_arguments_test.cc).
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -10,10 +11,12 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <optional>
 #include <string>
 
 #include "calibration/log_table.h"
 #include "calibration/scenario_fit.h"
+#include "common/quantity.h"
 #include "common/random.h"
 #include "common/validation.h"
 #include "config/scenario_schema.h"
@@ -27,6 +30,9 @@ using ::testing::HasSubstr;
 
 constexpr double kTrueHamaker = 6.5e-20;   // J
 constexpr double kTrueStiffness = 0.2;     // N/m
+// SI per data unit of the lab CSV's columns, as the command line's unit parser gives them.
+const double kNanometre = common::ParseQuantity("1 nm").value;
+const double kNanonewton = common::ParseQuantity("1 nN").value;
 
 // A short quasi-static force curve without the capillary neck: van der Waals approach, jump-in at ≈ 1.9 nm,
 // DMT contact, pull-off at ≈ A·R/(6·a0²·k_c) ≈ 40 nm, 0.2 nm per logged sample (≈ 900 rows, a few ms per run).
@@ -81,11 +87,11 @@ class ScenarioFitTest : public ::testing::Test {
     return path;
   }
 
-  ScenarioFitOptions TwoKeyOptions(const config::Scenario& scenario, const std::string& data) {
+  ScenarioFitOptions TwoKeyOptions(const std::string& data) {
     ScenarioFitOptions options;
     options.data_path = data;
-    options.free.push_back(ParseFreeKey(scenario, "interaction.van_der_waals.hamaker_constant=8e-20 J:1e-20 J:3e-19 J"));
-    options.free.push_back(ParseFreeKey(scenario, "cantilever.stiffness=0.17 N/m:0.05 N/m:1 N/m"));
+    options.free.push_back(FreeKey{"interaction.van_der_waals.hamaker_constant", "J", 8e-20, 1e-20, 3e-19});
+    options.free.push_back(FreeKey{"cantilever.stiffness", "N/m", 0.17, 0.05, 1.0});
     return options;
   }
 
@@ -94,8 +100,8 @@ class ScenarioFitTest : public ::testing::Test {
 
 TEST_F(ScenarioFitTest, NoiselessRoundTripRecoversTheKeys) {
   const config::Scenario scenario = TruthScenario();
-  ScenarioFitOptions options = TwoKeyOptions(scenario, SimulatedLog());
-  options.matches.push_back(ParseMatch("force_N=force_N"));
+  ScenarioFitOptions options = TwoKeyOptions(SimulatedLog());
+  options.matches.push_back(MatchSpec{"force_N", "force_N", "", 1.0, std::nullopt});
   const ScenarioFitResult result = FitScenario(scenario, options);
   // The data are the simulation's own log (same %.12g text): at the true keys every residual is exactly 0, so
   // the fit ends where LM's parameter tolerance (1e-10 in θ) and the 12 printed digits allow; 1e-6 relative is
@@ -121,10 +127,10 @@ TEST_F(ScenarioFitTest, NoiselessRoundTripRecoversTheKeys) {
 TEST_F(ScenarioFitTest, NoisyLabCsvByPiezoPositionRecoversWithinThreeSigma) {
   const config::Scenario scenario = TruthScenario();
   constexpr double kSigma = 0.03e-9;  // N: the thermal force noise of a 0.2 N/m lever, √(k_B·T·k_c) ≈ 0.03 nN
-  ScenarioFitOptions options = TwoKeyOptions(scenario, NoisyLabCsv(kSigma, 20261214));
-  options.abscissa = ParseMatchBy("piezo_position_m=Z:nm");
+  ScenarioFitOptions options = TwoKeyOptions(NoisyLabCsv(kSigma, 20261214));
+  options.abscissa = AbscissaSpec{"piezo_position_m", "Z", kNanometre};
   options.segment_column = "seg";
-  options.matches.push_back(ParseMatch("force_N=F:nN:0.03"));
+  options.matches.push_back(MatchSpec{"force_N", "F", "nN", kNanonewton, 0.03 * kNanonewton});
   const ScenarioFitResult result = FitScenario(scenario, options);
   EXPECT_TRUE(result.fit.converged) << result.fit.termination;
   EXPECT_TRUE(result.fit.noise_known);
@@ -155,46 +161,6 @@ TEST_F(ScenarioFitTest, NoisyLabCsvByPiezoPositionRecoversWithinThreeSigma) {
 
 class ScenarioFitRefusalTest : public ScenarioFitTest {};
 
-std::string FreeError(const std::string& text) {
-  const config::Scenario scenario = TruthScenario();
-  try {
-    ParseFreeKey(scenario, text);
-  } catch (const config::ScenarioError& error) {
-    return error.what();
-  }
-  return "no error";
-}
-
-TEST_F(ScenarioFitRefusalTest, UnknownKey) {
-  EXPECT_THAT(FreeError("tip.radiu=20 nm"), HasSubstr("--free tip.radiu=20 nm: unknown scenario key 'tip.radiu' (did you mean tip.radius?)"));
-}
-
-TEST_F(ScenarioFitRefusalTest, NonNumericKeys) {
-  EXPECT_THAT(FreeError("slave.model=1"), HasSubstr("slave.model is a choice key; only quantity keys"));
-  EXPECT_THAT(FreeError("interaction.capillary.enabled=1"), HasSubstr("is a boolean key"));
-  EXPECT_THAT(FreeError("logging.every=2"), HasSubstr("is an integer key"));
-}
-
-TEST_F(ScenarioFitRefusalTest, BadUnitOrDimension) {
-  EXPECT_THAT(FreeError("tip.radius=20"), HasSubstr("initial value \"20\" has no unit; expected a length (m)"));
-  EXPECT_THAT(FreeError("tip.radius=20 nm:1 nN:50 nm"), HasSubstr("lower bound \"1 nN\" is a force (N); expected a length"));
-  EXPECT_THAT(FreeError("tip.radius=20 parsecs"), HasSubstr("initial value"));
-  EXPECT_THAT(FreeError("tip.radius=-20 nm"), HasSubstr("must be > 0"));
-  try {
-    ParseMatch("force_N=F:nm");
-    ADD_FAILURE() << "no error";
-  } catch (const config::ScenarioError& error) {
-    EXPECT_THAT(error.what(), HasSubstr("--match force_N=F:nm: unit \"nm\" is a length (m); expected a force (N)"));
-  }
-}
-
-TEST_F(ScenarioFitRefusalTest, BoundsOrderAndInitialInside) {
-  EXPECT_THAT(FreeError("tip.radius=20 nm:30 nm:10 nm"), HasSubstr("lower bound (30 nm) must be < upper bound (10 nm)"));
-  EXPECT_THAT(FreeError("tip.radius=20 nm:20 nm:20 nm"), HasSubstr("must be < upper bound"));
-  EXPECT_THAT(FreeError("tip.radius=60 nm:10 nm:50 nm"), HasSubstr("initial value (60 nm) must lie within [10 nm, 50 nm]"));
-  EXPECT_THAT(FreeError("tip.radius=20 nm:10 nm"), HasSubstr("one value or three"));
-}
-
 std::string FitError(const config::Scenario& scenario, const ScenarioFitOptions& options) {
   try {
     FitScenario(scenario, options);
@@ -206,15 +172,15 @@ std::string FitError(const config::Scenario& scenario, const ScenarioFitOptions&
 
 TEST_F(ScenarioFitRefusalTest, MissingDataColumn) {
   const config::Scenario scenario = TruthScenario();
-  ScenarioFitOptions options = TwoKeyOptions(scenario, SimulatedLog());
-  options.matches.push_back(ParseMatch("force_N=F:nN"));
+  ScenarioFitOptions options = TwoKeyOptions(SimulatedLog());
+  options.matches.push_back(MatchSpec{"force_N", "F", "nN", kNanonewton, std::nullopt});
   EXPECT_THAT(FitError(scenario, options), HasSubstr("log.csv: no column 'F' for --match force_N=F; its columns: sequence, time_s"));
 }
 
 TEST_F(ScenarioFitRefusalTest, SimulatedColumnAbsent) {
   const config::Scenario scenario = TruthScenario();
-  ScenarioFitOptions options = TwoKeyOptions(scenario, SimulatedLog());
-  options.matches.push_back(ParseMatch("tip_force_N=force_N"));
+  ScenarioFitOptions options = TwoKeyOptions(SimulatedLog());
+  options.matches.push_back(MatchSpec{"tip_force_N", "force_N", "", 1.0, std::nullopt});
   EXPECT_THAT(FitError(scenario, options),
               HasSubstr("--match tip_force_N=force_N: the simulated log has no column 'tip_force_N'; its columns:"));
 }
@@ -227,9 +193,9 @@ TEST_F(ScenarioFitRefusalTest, NoOverlapOfAbscissae) {
     out << "t,F\n";
     for (int i = 0; i < 20; ++i) out << 10.0 + i << "," << 1e-10 << "\n";  // 10–29 s; the run lasts ≈ 0.1 s
   }
-  ScenarioFitOptions options = TwoKeyOptions(scenario, path);
-  options.abscissa = ParseMatchBy("time_s=t:s");
-  options.matches.push_back(ParseMatch("force_N=F"));
+  ScenarioFitOptions options = TwoKeyOptions(path);
+  options.abscissa = AbscissaSpec{"time_s", "t", 1.0};
+  options.matches.push_back(MatchSpec{"force_N", "F", "", 1.0, std::nullopt});
   EXPECT_THAT(FitError(scenario, options), HasSubstr("late.csv: no overlap: none of the 20 data points lies within the simulated time_s range"));
 }
 
@@ -241,19 +207,10 @@ TEST_F(ScenarioFitRefusalTest, PartialOverlapIsNotExtrapolated) {
     out << "t,F\n";
     for (int i = 0; i < 20; ++i) out << 0.01 * i << "," << 1e-10 << "\n";  // 0–0.19 s, the run ends at ≈ 0.1 s
   }
-  ScenarioFitOptions options = TwoKeyOptions(scenario, path);
-  options.abscissa = ParseMatchBy("time_s=t:s");
-  options.matches.push_back(ParseMatch("force_N=F"));
+  ScenarioFitOptions options = TwoKeyOptions(path);
+  options.abscissa = AbscissaSpec{"time_s", "t", 1.0};
+  options.matches.push_back(MatchSpec{"force_N", "F", "", 1.0, std::nullopt});
   EXPECT_THAT(FitError(scenario, options), HasSubstr("data points lie outside the simulated time_s range"));
-}
-
-TEST_F(ScenarioFitRefusalTest, ParseErrorsOfMatch) {
-  EXPECT_THROW(ParseMatch("force_N"), config::ScenarioError);
-  EXPECT_THROW(ParseMatch("force_N=F:nN:-1"), config::ScenarioError);
-  EXPECT_THROW(ParseMatchBy("=Z"), config::ScenarioError);
-  const MatchSpec match = ParseMatch("force_N=F:nN:50 pN");
-  EXPECT_DOUBLE_EQ(match.data_factor, 1e-9);
-  EXPECT_DOUBLE_EQ(*match.sigma, 50e-12);
 }
 
 }  // namespace
