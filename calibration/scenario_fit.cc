@@ -495,6 +495,12 @@ class ScenarioCost final : public ceres::CostFunction {
   mutable std::vector<double> cache_residuals_;
 };
 
+const config::KeySpec* FindKeySpec(const config::Scenario& scenario, const std::string& key) {
+  const std::vector<config::KeySpec>& schema = scenario.schema();
+  const auto spec = std::find_if(schema.begin(), schema.end(), [&](const config::KeySpec& s) { return s.key == key; });
+  return spec == schema.end() ? nullptr : &*spec;
+}
+
 int ParseDataSegment(const std::string& label) {
   std::string lower;
   for (char c : label) lower += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
@@ -525,8 +531,7 @@ config::Scenario ApplyFreeValues(const config::Scenario& scenario, const std::ve
   return out;
 }
 
-ScenarioFitResult FitScenario(const config::Scenario& scenario, const ScenarioFitOptions& options) {
-  const auto wall_start = std::chrono::steady_clock::now();
+void ValidateScenarioFitOptions(const config::Scenario& scenario, const ScenarioFitOptions& options) {
   if (options.free.empty()) throw config::ScenarioError("identify scenario: give at least one --free key=initial");
   if (options.matches.empty()) throw config::ScenarioError("identify scenario: give at least one --match SIMULATED=COLUMN");
   for (std::size_t a = 0; a < options.free.size(); ++a) {
@@ -545,15 +550,53 @@ ScenarioFitResult FitScenario(const config::Scenario& scenario, const ScenarioFi
   if (options.loss != identification::RobustLoss::kNone && !(options.loss_scale_sigmas > 0.0)) {
     throw config::ScenarioError("--loss: the scale must be > 0");
   }
-  const std::vector<config::KeySpec>& schema = scenario.schema();
-  std::vector<ParameterMap> maps;
   for (const FreeKey& free : options.free) {
-    const auto spec = std::find_if(schema.begin(), schema.end(), [&](const config::KeySpec& s) { return s.key == free.key; });
-    if (spec == schema.end() || spec->kind != config::ValueKind::kQuantity) {
+    const config::KeySpec* spec = FindKeySpec(scenario, free.key);
+    if (spec == nullptr || spec->kind != config::ValueKind::kQuantity) {
       throw config::ScenarioError("--free " + free.key + ": not a quantity key of the scenario");
     }
-    maps.push_back(MakeMap(free, *spec));
   }
+}
+
+std::vector<int> LabelDataSegments(const LogTable& data, const std::vector<double>& data_x, const LogTable& simulated,
+                                   const ScenarioFitOptions& options) {
+  const bool by_time = options.abscissa.simulated_column == "time_s";
+  const bool sim_segments = !simulated.text.empty();
+  std::vector<int> label(data.rows(), -1);
+  if (!data.text.empty()) {
+    for (std::size_t r = 0; r < data.rows(); ++r) {
+      label[r] = ParseDataSegment(data.text[r]);
+      if (label[r] < 0) {
+        throw common::ValidationError(data.source + ": data row " + std::to_string(r + 1) + ": segment '" +
+                                      data.text[r] + "' is not approach or retract");
+      }
+    }
+  } else if (sim_segments && !by_time) {
+    std::size_t lowest = 0;
+    for (std::size_t r = 0; r < data.rows(); ++r) {
+      if (std::isfinite(data_x[r]) && (!std::isfinite(data_x[lowest]) || data_x[r] < data_x[lowest])) lowest = r;
+    }
+    for (std::size_t r = 0; r < data.rows(); ++r) label[r] = r <= lowest ? kApproach : kRetract;
+  } else if (sim_segments) {
+    const std::vector<double>& t = simulated.numeric[*simulated.Find("time_s")];
+    for (std::size_t r = 0; r < data.rows(); ++r) {
+      const double at = data_x[r] * options.abscissa.data_factor;
+      if (!std::isfinite(at) || t.empty()) continue;
+      const auto upper = std::lower_bound(t.begin(), t.end(), at);
+      std::size_t i = static_cast<std::size_t>(
+          std::min<std::ptrdiff_t>(upper - t.begin(), static_cast<std::ptrdiff_t>(t.size()) - 1));
+      if (i > 0 && std::abs(t[i - 1] - at) < std::abs(t[i] - at)) --i;
+      label[r] = ParseDataSegment(simulated.text[i]);
+    }
+  }
+  return label;
+}
+
+ScenarioFitResult FitScenario(const config::Scenario& scenario, const ScenarioFitOptions& options) {
+  const auto wall_start = std::chrono::steady_clock::now();
+  ValidateScenarioFitOptions(scenario, options);
+  std::vector<ParameterMap> maps;
+  for (const FreeKey& free : options.free) maps.push_back(MakeMap(free, *FindKeySpec(scenario, free.key)));
 
   // Data.
   const LogTable data = ReadCsvTable(options.data_path, options.segment_column);
@@ -601,36 +644,8 @@ ScenarioFitResult FitScenario(const config::Scenario& scenario, const ScenarioFi
   const bool per_segment = sim_segments && !by_time;
   const bool data_segments = !data.text.empty();
 
-  // Segment labels of the data rows (-1 = unknown): the data's own column, else split at the lowest abscissa
-  // (matching by position), else the simulated segment at the same time.
   const std::vector<double>& data_x = data.numeric[*data_x_column];
-  std::vector<int> label(data.rows(), -1);
-  if (data_segments) {
-    for (std::size_t r = 0; r < data.rows(); ++r) {
-      label[r] = ParseDataSegment(data.text[r]);
-      if (label[r] < 0) {
-        throw common::ValidationError(data.source + ": data row " + std::to_string(r + 1) + ": segment '" +
-                                      data.text[r] + "' is not approach or retract");
-      }
-    }
-  } else if (sim_segments && !by_time) {
-    std::size_t lowest = 0;
-    for (std::size_t r = 0; r < data.rows(); ++r) {
-      if (std::isfinite(data_x[r]) && (!std::isfinite(data_x[lowest]) || data_x[r] < data_x[lowest])) lowest = r;
-    }
-    for (std::size_t r = 0; r < data.rows(); ++r) label[r] = r <= lowest ? kApproach : kRetract;
-  } else if (sim_segments) {
-    const std::vector<double>& t = simulated.numeric[*simulated.Find("time_s")];
-    for (std::size_t r = 0; r < data.rows(); ++r) {
-      const double at = data_x[r] * options.abscissa.data_factor;
-      if (!std::isfinite(at) || t.empty()) continue;
-      const auto upper = std::lower_bound(t.begin(), t.end(), at);
-      std::size_t i = static_cast<std::size_t>(
-          std::min<std::ptrdiff_t>(upper - t.begin(), static_cast<std::ptrdiff_t>(t.size()) - 1));
-      if (i > 0 && std::abs(t[i - 1] - at) < std::abs(t[i] - at)) --i;
-      label[r] = ParseDataSegment(simulated.text[i]);
-    }
-  }
+  const std::vector<int> label = LabelDataSegments(data, data_x, simulated, options);
   const int wanted = options.segment == "approach" ? kApproach : options.segment == "retract" ? kRetract : -1;
   if (wanted >= 0 && !sim_segments && !data_segments) {
     throw config::ScenarioError("--segment " + options.segment +

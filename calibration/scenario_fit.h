@@ -72,6 +72,7 @@
 #include <string>
 #include <vector>
 
+#include "calibration/log_table.h"
 #include "config/scenario.h"
 #include "identification/fit_options.h"
 #include "identification/fit_result.h"
@@ -158,6 +159,19 @@ struct ScenarioFitResult {
   std::vector<JumpMatch> jumps;      ///< the data's jumps, one residual each (rule 3)
   std::vector<std::string> warnings; ///< one line each, e.g. a data jump without a simulated partner
 };
+
+/// The checks of the options alone, before any data are read: at least one free key and one match, no key twice,
+/// every free key a quantity key of `scenario`, `segment` "", approach or retract, range_low < range_high, a
+/// positive loss scale. Throws config::ScenarioError.
+void ValidateScenarioFitOptions(const config::Scenario& scenario, const ScenarioFitOptions& options);
+
+/// The segment of each data row, 0 approach, 1 retract, -1 unknown: the data's own segment column
+/// (`LogTable::text`: approach, extend, 0, false / retract, 1, true; anything else throws
+/// common::ValidationError naming the row); else, when the simulated log has segments, the rows up to the lowest
+/// abscissa `data_x` are the approach (matching by position) or each row takes the simulated segment nearest in
+/// time (matching by time_s, `data_x` scaled by options.abscissa.data_factor); else all unknown.
+std::vector<int> LabelDataSegments(const LogTable& data, const std::vector<double>& data_x, const LogTable& simulated,
+                                   const ScenarioFitOptions& options);
 
 /// Checks the options against `scenario` and the data file, runs the fit. Throws config::ScenarioError or
 /// common::ValidationError for bad options or data (before fitting: the initial simulation is run once to

@@ -213,5 +213,72 @@ TEST_F(ScenarioFitRefusalTest, PartialOverlapIsNotExtrapolated) {
   EXPECT_THAT(FitError(scenario, options), HasSubstr("data points lie outside the simulated time_s range"));
 }
 
+// --- the pieces of FitScenario ---
+
+std::string OptionsError(const ScenarioFitOptions& options) {
+  try {
+    ValidateScenarioFitOptions(TruthScenario(), options);
+  } catch (const config::ScenarioError& error) {
+    return error.what();
+  }
+  return "no error";
+}
+
+TEST(ScenarioFitPiecesTest, OptionChecksBeforeAnyData) {
+  ScenarioFitOptions options;
+  EXPECT_THAT(OptionsError(options), HasSubstr("give at least one --free"));
+  options.free.push_back(FreeKey{"cantilever.stiffness", "N/m", 0.17, std::nullopt, std::nullopt});
+  EXPECT_THAT(OptionsError(options), HasSubstr("give at least one --match"));
+  options.matches.push_back(MatchSpec{"force_N", "F", "", 1.0, std::nullopt});
+  EXPECT_EQ(OptionsError(options), "no error");
+  ScenarioFitOptions twice = options;
+  twice.free.push_back(options.free[0]);
+  EXPECT_THAT(OptionsError(twice), HasSubstr("--free cantilever.stiffness: given twice"));
+  ScenarioFitOptions choice = options;
+  choice.free[0].key = "slave.model";
+  EXPECT_THAT(OptionsError(choice), HasSubstr("--free slave.model: not a quantity key"));
+  ScenarioFitOptions segment = options;
+  segment.segment = "both";
+  EXPECT_THAT(OptionsError(segment), HasSubstr("--segment both: must be approach or retract"));
+  ScenarioFitOptions range = options;
+  range.range_low = 2e-9;
+  range.range_high = 1e-9;
+  EXPECT_THAT(OptionsError(range), HasSubstr("the lower end must be below the upper end"));
+  ScenarioFitOptions loss = options;
+  loss.loss = identification::RobustLoss::kHuber;
+  loss.loss_scale_sigmas = 0.0;
+  EXPECT_THAT(OptionsError(loss), HasSubstr("--loss: the scale must be > 0"));
+}
+
+TEST(ScenarioFitPiecesTest, DataSegmentLabels) {
+  const LogTable simulated = ParseCsvTable(
+      "time_s,piezo_position_m,segment\n0,3,approach\n1,2,approach\n2,1,retract\n3,2,retract\n", "sim", "segment");
+  ScenarioFitOptions by_position;
+  by_position.abscissa = AbscissaSpec{"piezo_position_m", "Z", 1.0};
+  // The data's own column wins; its labels are read case-blind in every accepted spelling.
+  const LogTable labelled = ParseCsvTable("Z,F,seg\n5,0,extend\n4,0,0\n3,0,Retract\n2,0,1\n", "lab", "seg");
+  const std::vector<double>& z = labelled.numeric[0];
+  EXPECT_EQ(LabelDataSegments(labelled, z, simulated, by_position), (std::vector<int>{0, 0, 1, 1}));
+  // No column, matched by position: approach up to the lowest abscissa (inclusive), retract after it.
+  const LogTable unlabelled = ParseCsvTable("Z,F\n5,0\n4,0\n3,0\n4,0\n6,0\n", "lab", "seg");
+  EXPECT_EQ(LabelDataSegments(unlabelled, unlabelled.numeric[0], simulated, by_position),
+            (std::vector<int>{0, 0, 0, 1, 1}));
+  // Matched by time: the simulated segment nearest in time (data in ms: factor 1e-3).
+  ScenarioFitOptions by_time;
+  by_time.abscissa = AbscissaSpec{"time_s", "t", 1e-3};
+  const LogTable timed = ParseCsvTable("t,F\n0,0\n1400,0\n1600,0\n9000,0\n", "lab", "seg");
+  EXPECT_EQ(LabelDataSegments(timed, timed.numeric[0], simulated, by_time), (std::vector<int>{0, 0, 1, 1}));
+  // No segments anywhere: unknown.
+  const LogTable plain = ParseCsvTable("time_s,piezo_position_m\n0,3\n1,2\n", "sim", "segment");
+  EXPECT_EQ(LabelDataSegments(unlabelled, unlabelled.numeric[0], plain, by_position), (std::vector<int>(5, -1)));
+  const LogTable bad = ParseCsvTable("Z,F,seg\n5,0,approach\n4,0,sideways\n", "lab.csv", "seg");
+  try {
+    LabelDataSegments(bad, bad.numeric[0], simulated, by_position);
+    ADD_FAILURE() << "no refusal";
+  } catch (const common::ValidationError& error) {
+    EXPECT_THAT(error.what(), HasSubstr("lab.csv: data row 2: segment 'sideways' is not approach or retract"));
+  }
+}
+
 }  // namespace
 }  // namespace nanoteleop::calibration
