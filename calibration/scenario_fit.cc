@@ -592,6 +592,38 @@ std::vector<int> LabelDataSegments(const LogTable& data, const std::vector<doubl
   return label;
 }
 
+MatchedData SelectMatchedPoints(const LogTable& data, const std::vector<double>& data_x,
+                                const std::vector<std::size_t>& data_y_columns, const std::vector<int>& label,
+                                const ScenarioFitOptions& options) {
+  const int wanted = options.segment == "approach" ? kApproach : options.segment == "retract" ? kRetract : -1;
+  MatchedData matched;
+  for (std::size_t m = 0; m < options.matches.size(); ++m) {
+    const std::vector<double>& y = data.numeric[data_y_columns[m]];
+    std::vector<double> used_y;
+    for (std::size_t r = 0; r < data.rows(); ++r) {
+      const double x = data_x[r] * options.abscissa.data_factor;
+      const double value = y[r] * options.matches[m].data_factor;
+      if (!std::isfinite(x) || !std::isfinite(value)) continue;
+      if (wanted >= 0 && label[r] != wanted) continue;
+      if (options.range_low && x < *options.range_low) continue;
+      if (options.range_high && x > *options.range_high) continue;
+      ResidualPoint point;
+      point.match = static_cast<int>(m);
+      point.abscissa = x;
+      point.data = value;
+      point.segment = label[r] >= 0 ? kSeriesNames[label[r]] : "";
+      matched.points.push_back(point);
+      used_y.push_back(value);
+    }
+    if (used_y.empty()) {
+      throw common::ValidationError(data.source + ": no finite data points in column '" + options.matches[m].data_column +
+                                    "' after the --segment / --match-range selection");
+    }
+    matched.sigma.push_back(options.matches[m].sigma ? *options.matches[m].sigma : EstimateNoise(used_y));
+  }
+  return matched;
+}
+
 ScenarioFitResult FitScenario(const config::Scenario& scenario, const ScenarioFitOptions& options) {
   const auto wall_start = std::chrono::steady_clock::now();
   ValidateScenarioFitOptions(scenario, options);
@@ -652,36 +684,14 @@ ScenarioFitResult FitScenario(const config::Scenario& scenario, const ScenarioFi
                                 ": neither the data nor the simulated log has a segment column");
   }
 
-  // Matched points.
+  // Matched points; matched per segment, every label is approach or retract (LabelDataSegments).
+  MatchedData matched = SelectMatchedPoints(data, data_x, data_y_columns, label, options);
+  std::vector<ResidualPoint>& series = matched.points;
+  const std::vector<double>& sigma = matched.sigma;
   std::vector<DataPoint> points;
-  std::vector<ResidualPoint> series;
-  std::vector<double> sigma;
-  {
-    for (std::size_t m = 0; m < options.matches.size(); ++m) {
-      const std::vector<double>& y = data.numeric[data_y_columns[m]];
-      std::vector<double> used_y;
-      for (std::size_t r = 0; r < data.rows(); ++r) {
-        const double x = data_x[r] * options.abscissa.data_factor;
-        const double value = y[r] * options.matches[m].data_factor;
-        if (!std::isfinite(x) || !std::isfinite(value)) continue;
-        if (wanted >= 0 && label[r] != wanted) continue;
-        if (options.range_low && x < *options.range_low) continue;
-        if (options.range_high && x > *options.range_high) continue;
-        points.push_back(DataPoint{static_cast<int>(m), per_segment ? label[r] : kWhole, x, value});
-        ResidualPoint point;
-        point.match = static_cast<int>(m);
-        point.abscissa = x;
-        point.data = value;
-        point.segment = label[r] >= 0 ? kSeriesNames[label[r]] : "";
-        series.push_back(point);
-        used_y.push_back(value);
-      }
-      if (used_y.empty()) {
-        throw common::ValidationError(data.source + ": no finite data points in column '" + options.matches[m].data_column +
-                                      "' after the --segment / --match-range selection");
-      }
-      sigma.push_back(options.matches[m].sigma ? *options.matches[m].sigma : EstimateNoise(used_y));
-    }
+  for (const ResidualPoint& p : series) {
+    const int segment = p.segment == kSeriesNames[kRetract] ? kRetract : kApproach;
+    points.push_back(DataPoint{p.match, per_segment ? segment : kWhole, p.abscissa, p.data});
   }
   if (points.size() <= options.free.size()) {
     throw common::ValidationError(data.source + ": " + std::to_string(points.size()) + " data points for " +

@@ -173,6 +173,19 @@ void ValidateScenarioFitOptions(const config::Scenario& scenario, const Scenario
 std::vector<int> LabelDataSegments(const LogTable& data, const std::vector<double>& data_x, const LogTable& simulated,
                                    const ScenarioFitOptions& options);
 
+/// The data points each match fits, and the σ of each match.
+struct MatchedData {
+  /// Match by match, in row order: the rows with a finite abscissa and value, in `options.segment` (by `label`)
+  /// and within range_low..range_high; match, abscissa, data (SI) and segment are set.
+  std::vector<ResidualPoint> points;
+  std::vector<double> sigma;  ///< per match: the given σ, else the noise estimate of its selected values
+};
+/// `data_x` the abscissa column as written, `data_y_columns` each match's column, `label` the rows' segments
+/// (LabelDataSegments). Throws common::ValidationError for a match left without points.
+MatchedData SelectMatchedPoints(const LogTable& data, const std::vector<double>& data_x,
+                                const std::vector<std::size_t>& data_y_columns, const std::vector<int>& label,
+                                const ScenarioFitOptions& options);
+
 /// Checks the options against `scenario` and the data file, runs the fit. Throws config::ScenarioError or
 /// common::ValidationError for bad options or data (before fitting: the initial simulation is run once to
 /// check the simulated columns and the overlap of abscissae).

@@ -280,5 +280,46 @@ TEST(ScenarioFitPiecesTest, DataSegmentLabels) {
   }
 }
 
+TEST(ScenarioFitPiecesTest, MatchedPointsAndTheirSigma) {
+  // F in nN; the NaN row drops out of F's match only.
+  const LogTable data = ParseCsvTable("Z,F,G,seg\n5,1,2,approach\n4,2,nan,approach\n3,4,8,retract\n"
+                                      "4,5,6,retract\n",
+                                      "lab.csv", "seg");
+  ScenarioFitOptions options;
+  options.abscissa = AbscissaSpec{"piezo_position_m", "Z", 1e-9};
+  options.matches = {MatchSpec{"force_N", "F", "nN", 1e-9, std::nullopt},
+                     MatchSpec{"tip_force_N", "G", "", 1.0, 0.5}};
+  const std::vector<int> label{0, 0, 1, 1};
+  const MatchedData all = SelectMatchedPoints(data, data.numeric[0], {1, 2}, label, options);
+  ASSERT_EQ(all.points.size(), 7u);
+  EXPECT_EQ(all.points[0].match, 0);
+  EXPECT_DOUBLE_EQ(all.points[0].abscissa, 5e-9);
+  EXPECT_DOUBLE_EQ(all.points[0].data, 1e-9);
+  EXPECT_EQ(all.points[2].segment, "retract");
+  EXPECT_EQ(all.points[4].match, 1);
+  EXPECT_DOUBLE_EQ(all.points[5].data, 8.0);  // the NaN row skipped
+  // σ: the given one, or 1.4826·MAD of the second differences / √6 (upper middle of an even count): (1, 2, 4, 5) nN
+  // has second differences {1, −1} nN, median 1, deviations {2, 0}, MAD 2 nN. Tolerance: a few ulps of 1.2e-9.
+  EXPECT_NEAR(all.sigma[0], 1.4826 * 2e-9 / std::sqrt(6.0), 1e-24);
+  EXPECT_EQ(all.sigma[1], 0.5);
+
+  ScenarioFitOptions retract = options;
+  retract.segment = "retract";
+  retract.range_high = 3.5e-9;
+  const MatchedData selected = SelectMatchedPoints(data, data.numeric[0], {1, 2}, label, retract);
+  ASSERT_EQ(selected.points.size(), 2u);  // Z = 3 nm of each match
+  EXPECT_DOUBLE_EQ(selected.points[0].data, 4e-9);
+  EXPECT_DOUBLE_EQ(selected.points[1].data, 8.0);
+
+  ScenarioFitOptions none = options;
+  none.range_low = 1e-6;
+  try {
+    SelectMatchedPoints(data, data.numeric[0], {1, 2}, label, none);
+    ADD_FAILURE() << "no refusal";
+  } catch (const common::ValidationError& error) {
+    EXPECT_THAT(error.what(), HasSubstr("lab.csv: no finite data points in column 'F'"));
+  }
+}
+
 }  // namespace
 }  // namespace nanoteleop::calibration
