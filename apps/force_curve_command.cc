@@ -14,6 +14,7 @@
 #include "apps/plotting.h"
 #include "apps/progress_bar.h"
 #include "assembly/slave_setup.h"
+#include "common/error.h"
 #include "common/validation.h"
 #include "config/scenario_schema.h"
 
@@ -34,7 +35,7 @@ class CurveCsvWriter {
  public:
   explicit CurveCsvWriter(std::string path) : path_(std::move(path)), partial_(path_ + ".partial") {
     out_.open(partial_);
-    if (!out_) throw std::runtime_error(path_ + ": cannot open for writing");
+    if (!out_) throw common::IoError(path_ + ": cannot open for writing");
     out_ << "time_s,piezo_position_m,deflection_m,gap_m,force_N,segment\n";
   }
   void Write(const simulation::ForceCurveSample& s) {
@@ -46,9 +47,9 @@ class CurveCsvWriter {
   }
   void Finish() {
     out_.close();
-    if (!out_) throw std::runtime_error(path_ + ": write failed");
+    if (!out_) throw common::IoError(path_ + ": write failed");
     if (std::rename(partial_.c_str(), path_.c_str()) != 0) {
-      throw std::runtime_error(path_ + ": cannot move the finished curve into place");
+      throw common::IoError(path_ + ": cannot move the finished curve into place");
     }
   }
   const std::string& partial_path() const { return partial_; }
@@ -193,7 +194,7 @@ int RunForceCurveCommand(const ForceCurveOptions& options) {
     if (!plot.written) std::cerr << "nanoteleop: warning: " << plot.warning << "\n";
   }
   if (result.status != simulation::SlaveStatus::kOk) {
-    throw std::runtime_error("slave model failed: " + result.message +
+    throw common::Error("slave model failed: " + result.message +
                              (options.out_path.empty() ? "" : " (the curve up to the failure is in " + options.out_path + ")"));
   }
   return 0;

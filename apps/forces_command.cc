@@ -8,6 +8,7 @@
 #include "apps/forces_table.h"
 #include "assembly/interaction_setup.h"
 #include "apps/plotting.h"
+#include "common/error.h"
 #include "common/quantity.h"
 #include "common/validation.h"
 #include "config/scenario_schema.h"
@@ -68,7 +69,7 @@ int RunForcesCommand(const ForcesOptions& options) {
   rows.reserve(gaps.size());
   for (double gap : gaps) {
     if (!(gap > -tip_radius)) {
-      throw std::invalid_argument("gap " + common::FormatQuantity(gap, "m") + " must be > -tip.radius (" +
+      throw common::ValidationError("gap " + common::FormatQuantity(gap, "m") + " must be > -tip.radius (" +
                                   common::FormatQuantity(-tip_radius, "m") + ")");
     }
     rows.push_back(EvaluateForceRow(*model, gap));
@@ -85,7 +86,7 @@ int RunForcesCommand(const ForcesOptions& options) {
     const std::string table = options.plot_path + ".csv.partial";
     {
       std::ofstream out(table);
-      if (!out) throw std::runtime_error(options.plot_path + ": cannot write next to the plot");
+      if (!out) throw common::IoError(options.plot_path + ": cannot write next to the plot");
       WriteForcesCsv(out, rows);
     }
     const PlotResult plot = RunPlotScript("plot_forces.py", {table, options.plot_path, "--title",
@@ -96,19 +97,19 @@ int RunForcesCommand(const ForcesOptions& options) {
   if (options.out_path.empty()) {
     WriteForcesCsv(std::cout, rows);
     std::cout.flush();
-    if (!std::cout) throw std::runtime_error("cannot write the table to stdout");
+    if (!std::cout) throw common::IoError("cannot write the table to stdout");
   } else {
     // Written to a temporary name first so a failure never leaves a truncated table under the final name.
     const std::string temporary = options.out_path + ".partial";
     {
       std::ofstream out(temporary);
-      if (!out) throw std::runtime_error(options.out_path + ": cannot open for writing");
+      if (!out) throw common::IoError(options.out_path + ": cannot open for writing");
       WriteForcesCsv(out, rows);
       out.close();
-      if (!out) throw std::runtime_error(options.out_path + ": write failed");
+      if (!out) throw common::IoError(options.out_path + ": write failed");
     }
     if (std::rename(temporary.c_str(), options.out_path.c_str()) != 0) {
-      throw std::runtime_error(options.out_path + ": cannot move the finished table into place");
+      throw common::IoError(options.out_path + ": cannot move the finished table into place");
     }
   }
   return 0;

@@ -46,13 +46,13 @@ std::vector<double> ParseGapList(std::string_view text, std::string_view option)
 }
 
 std::vector<double> MakeGapRange(double from, double to, int points) {
-  if (points < 1) throw std::invalid_argument("--points (" + std::to_string(points) + ") must be >= 1");
+  if (points < 1) throw common::ValidationError("--points (" + std::to_string(points) + ") must be >= 1");
   if (points == 1) {
-    if (from != to) throw std::invalid_argument("--points 1 needs --from equal to --to");
+    if (from != to) throw common::ValidationError("--points 1 needs --from equal to --to");
     return {from};
   }
   if (!(to > from)) {
-    throw std::invalid_argument("--to (" + FormatQuantity(to, "m") + ") must be > --from (" + FormatQuantity(from, "m") + ")");
+    throw common::ValidationError("--to (" + FormatQuantity(to, "m") + ") must be > --from (" + FormatQuantity(from, "m") + ")");
   }
   std::vector<double> gaps(static_cast<std::size_t>(points));
   for (int i = 0; i < points; ++i) gaps[static_cast<std::size_t>(i)] = from + (to - from) * i / (points - 1);

@@ -25,9 +25,9 @@ struct ForceRow {
 /// Evaluates every term at `gap` on both branches (static: gap rate 0, so no viscous term).
 ForceRow EvaluateForceRow(const contact::TipSampleContact& model, double gap);
 
-/// "0.5 nm,1 nm,2 nm" → SI gaps. Throws std::invalid_argument naming `option` and the bad item.
+/// "0.5 nm,1 nm,2 nm" → SI gaps. Throws common::QuantityError naming `option` and the bad item.
 std::vector<double> ParseGapList(std::string_view text, std::string_view option);
-/// `points` evenly spaced gaps from `from` to `to` (inclusive). Throws std::invalid_argument.
+/// `points` evenly spaced gaps from `from` to `to` (inclusive). Throws common::ValidationError.
 std::vector<double> MakeGapRange(double from, double to, int points);
 
 /// Header `gap_m,van_der_waals_N,capillary_approach_N,capillary_retract_N,electrostatic_N,contact_N,`

@@ -20,6 +20,7 @@
 #include "apps/identify_scenario.h"
 #include "apps/plotting.h"
 #include "apps/progress_bar.h"
+#include "common/error.h"
 #include "common/quantity.h"
 #include "common/validation.h"
 #include "identification/pipeline.h"
@@ -743,14 +744,14 @@ int RunIdentifyCommand(const IdentifyCommandOptions& options) {
   progress.Finish();
 
   // A single file: its error is the command's one-line error.
-  if (!batch && !files[0].outcome) throw std::runtime_error(files[0].error);
+  if (!batch && !files[0].outcome) throw common::Error(files[0].error);
 
   if (!options.out_path.empty()) {
     std::ofstream out(options.out_path);
-    if (!out) throw std::runtime_error(options.out_path + ": cannot open for writing");
+    if (!out) throw common::IoError(options.out_path + ": cannot open for writing");
     out << MakeTable(files, options.model);
     out.close();
-    if (!out) throw std::runtime_error(options.out_path + ": write failed");
+    if (!out) throw common::IoError(options.out_path + ": write failed");
   }
   if (options.json) {
     if (batch) {

@@ -5,6 +5,7 @@
 #include <iostream>
 
 #include "apps/commands.h"
+#include "common/error.h"
 #include "identification/process_setup.h"
 
 int main(int argc, char** argv) {
@@ -61,9 +62,13 @@ int main(int argc, char** argv) {
     if (replay->parsed()) return RunReplayCommand(replay_options);
     if (sweep->parsed()) return RunSweepCommand(sweep_options);
     if (identify->parsed()) return RunIdentifyCommand(identify_options);
-  } catch (const std::exception& error) {
+  } catch (const nanoteleop::common::Error& error) {
     std::cerr << "nanoteleop: error: " << error.what() << "\n";
     return 2;
+  } catch (const std::exception& error) {
+    // Not the library family: a bug (std::logic_error) or a failure no library turned into a message.
+    std::cerr << "nanoteleop: internal error: " << error.what() << "\n";
+    return 70;  // EX_SOFTWARE (sysexits.h)
   }
   return 0;
 }

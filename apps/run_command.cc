@@ -11,9 +11,10 @@
 #include "apps/commands.h"
 #include "apps/plotting.h"
 #include "apps/progress_bar.h"
-#include "runner/experiment_kinds.h"
+#include "common/error.h"
 #include "common/quantity.h"
 #include "config/scenario_schema.h"
+#include "runner/experiment_kinds.h"
 #include "runner/runner.h"
 
 namespace nanoteleop::apps {
@@ -106,7 +107,7 @@ int RunRunCommand(const RunCommandOptions& options) {
               << run_options.out_dir << "\n";
     return 130;
   }
-  if (!result.ok) throw std::runtime_error(result.message + " (the log up to the failure is in " + run_options.out_dir + ")");
+  if (!result.ok) throw common::Error(result.message + " (the log up to the failure is in " + run_options.out_dir + ")");
   return 0;
 }
 

@@ -16,7 +16,7 @@ const nanophysics::Material& MaterialOrFail(const config::Scenario& scenario, st
   const std::string& name = scenario.GetText(key);
   try {
     return nanophysics::FindMaterial(name);
-  } catch (const std::invalid_argument& error) {
+  } catch (const common::ValidationError& error) {
     std::string reason = error.what();
     // The material table's message starts with `unknown material "x"; known: …`; keep the list.
     const auto known = reason.find("known:");

@@ -16,6 +16,7 @@
 #include <ceres/ceres.h>
 
 #include "calibration/log_table.h"
+#include "common/error.h"
 #include "common/quantity.h"
 #include "common/robust_statistics.h"
 #include "common/validation.h"
@@ -57,7 +58,7 @@ class TempDir {
  public:
   TempDir() {
     std::string pattern = (fs::temp_directory_path() / "nanoteleop-fit-XXXXXX").string();
-    if (!::mkdtemp(pattern.data())) throw std::runtime_error("cannot create a temporary directory for the fit");
+    if (!::mkdtemp(pattern.data())) throw common::IoError("cannot create a temporary directory for the fit");
     path_ = pattern;
   }
   TempDir(const TempDir&) = delete;

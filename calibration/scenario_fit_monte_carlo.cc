@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "calibration/log_table.h"
+#include "common/error.h"
 #include "common/random.h"
 #include "runner/runner.h"
 
@@ -38,7 +39,7 @@ std::string WriteTrialData(const MonteCarloOptions& options, double phase, commo
   run.out_dir = (dir / "truth").string();
   run.force = true;
   const runner::RunResult result = runner::RunExperiment(scenario, run);
-  if (!result.ok) throw std::runtime_error("Monte-Carlo truth run failed: " + result.message);
+  if (!result.ok) throw common::Error("Monte-Carlo truth run failed: " + result.message);
   const LogTable log = ReadCsvTable((dir / "truth" / "log.csv").string(), "segment");
   const auto z = log.Find("piezo_position_m");
   const auto f = log.Find("force_N");
@@ -54,7 +55,7 @@ std::string WriteTrialData(const MonteCarloOptions& options, double phase, commo
                   log.numeric[*f][r] + random.Normal(0.0, options.noise_sigma_N), log.text[r] == "retract" ? 1 : 0);
     out << line;
   }
-  if (!out) throw std::runtime_error(path + ": write failed");
+  if (!out) throw common::IoError(path + ": write failed");
   return path;
 }
 

@@ -17,6 +17,8 @@
 #include <string>
 #include <string_view>
 
+#include "common/error.h"
+
 namespace nanoteleop::common {
 
 /// Exponents of the SI base dimensions plus plane angle.
@@ -90,9 +92,9 @@ struct Quantity {
 };
 
 /// Thrown when text is not a quantity or has the wrong dimension. Message is one line, user-facing.
-class QuantityError : public std::invalid_argument {
+class QuantityError : public ValidationError {
  public:
-  using std::invalid_argument::invalid_argument;
+  using ValidationError::ValidationError;
 };
 
 /// Parses "number [unit]" into SI. Throws QuantityError with the reason (not prefixed by a field name).

@@ -15,13 +15,9 @@
 #include <string>
 #include <string_view>
 
-namespace nanoteleop::common {
+#include "common/error.h"
 
-/// Thrown for bad configuration or input. The message is complete and user-facing (one line).
-class ValidationError : public std::invalid_argument {
- public:
-  using std::invalid_argument::invalid_argument;
-};
+namespace nanoteleop::common {
 
 /// Formats `value` in `unit` for messages and tables: `FormatQuantity(2e-8, "m")` → "20 nm";
 /// compound units are printed with %g ("0.2 N/m"). An empty unit prints the bare number.

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "common/physical_constants.h"
+#include "common/text.h"
 #include "common/validation.h"
 
 namespace nanoteleop::config {
@@ -168,18 +169,12 @@ void Scenario::Parse(Entry& entry, std::string_view text, const ValueSource& sou
       return;
     }
     case ValueKind::kInteger: {
-      std::size_t used = 0;
-      long value = 0;
-      try {
-        value = std::stol(std::string(text), &used);
-      } catch (const std::exception&) {
-        used = 0;
-      }
-      if (used == 0 || used != text.size()) Throw(source, spec.key, text, "must be an integer");
-      if (!Satisfies(spec.rule, static_cast<double>(value))) {
+      const std::optional<long> value = common::ParseInteger(text);
+      if (!value) Throw(source, spec.key, text, "must be an integer");
+      if (!Satisfies(spec.rule, static_cast<double>(*value))) {
         Throw(source, spec.key, text, RuleText(spec.rule, spec.dimension));
       }
-      entry.number = static_cast<double>(value);
+      entry.number = static_cast<double>(*value);
       return;
     }
     case ValueKind::kText:

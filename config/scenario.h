@@ -17,14 +17,15 @@
 #include <string_view>
 #include <vector>
 
+#include "common/error.h"
 #include "common/quantity.h"
 
 namespace nanoteleop::config {
 
 /// Thrown for any scenario problem; the message is one complete line.
-class ScenarioError : public std::invalid_argument {
+class ScenarioError : public common::ValidationError {
  public:
-  using std::invalid_argument::invalid_argument;
+  using common::ValidationError::ValidationError;
 };
 
 enum class ValueKind { kQuantity, kBoolean, kChoice, kInteger, kText };

@@ -1,7 +1,8 @@
 #pragma once
 /// Bounds-checked reading of fixed-width integers and IEEE-754 floats of either byte order from a byte buffer,
 /// for the binary AFM formats (JPK channel data are big-endian, Igor binary waves are either).
-/// Out-of-range reads throw std::out_of_range; readers turn that into a one-line AfmDataError naming the file.
+/// Out-of-range reads throw std::out_of_range, a std::logic_error: readers check the sizes first (and throw
+/// AfmDataError naming the file), so one reaching a user is a bug.
 
 #include <bit>
 #include <cstddef>

@@ -74,21 +74,6 @@ std::vector<std::string_view> SplitLines(std::string_view text) {
   return lines;
 }
 
-std::optional<double> ParseDouble(std::string_view text) {
-  text = common::Trim(text);
-  if (text.empty()) return std::nullopt;
-  if (text.front() == '+') text.remove_prefix(1);
-  double value = 0.0;
-  const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
-  if (error == std::errc::result_out_of_range) {
-    // Subnormal underflow or overflow: from_chars leaves value unset; fall back to strtod semantics.
-    const std::string copy(text);
-    return std::strtod(copy.c_str(), nullptr);
-  }
-  if (error != std::errc() || end != text.data() + text.size()) return std::nullopt;
-  return value;
-}
-
 namespace {
 
 void AppendUtf8(std::string& out, unsigned code) {
@@ -208,12 +193,12 @@ class JsonScanner {
   }
   char Peek() {
     SkipSpace();
-    if (pos_ >= text_.size()) throw std::invalid_argument("unexpected end of JSON");
+    if (pos_ >= text_.size()) throw common::ValidationError("unexpected end of JSON");
     return text_[pos_];
   }
   void Expect(char c) {
     if (Peek() != c) {
-      throw std::invalid_argument(std::string("expected '") + c + "' at offset " + std::to_string(pos_));
+      throw common::ValidationError(std::string("expected '") + c + "' at offset " + std::to_string(pos_));
     }
     ++pos_;
   }
@@ -221,14 +206,14 @@ class JsonScanner {
     Expect('"');
     std::string out;
     while (true) {
-      if (pos_ >= text_.size()) throw std::invalid_argument("unterminated JSON string");
+      if (pos_ >= text_.size()) throw common::ValidationError("unterminated JSON string");
       const char c = text_[pos_++];
       if (c == '"') break;
       if (c != '\\') {
         out.push_back(c);
         continue;
       }
-      if (pos_ >= text_.size()) throw std::invalid_argument("unterminated JSON escape");
+      if (pos_ >= text_.size()) throw common::ValidationError("unterminated JSON escape");
       const char e = text_[pos_++];
       switch (e) {
         case 'n': out.push_back('\n'); break;
@@ -238,10 +223,10 @@ class JsonScanner {
         case 'f': out.push_back('\f'); break;
         case 'u': {
           unsigned code = 0;
-          if (pos_ + 4 > text_.size()) throw std::invalid_argument("bad \\u escape in JSON");
+          if (pos_ + 4 > text_.size()) throw common::ValidationError("bad \\u escape in JSON");
           const auto [ptr, error] = std::from_chars(text_.data() + pos_, text_.data() + pos_ + 4, code, 16);
           if (error != std::errc() || ptr != text_.data() + pos_ + 4) {
-            throw std::invalid_argument("bad \\u escape in JSON");
+            throw common::ValidationError("bad \\u escape in JSON");
           }
           AppendUtf8(out, code);
           pos_ += 4;
@@ -279,13 +264,13 @@ class JsonScanner {
           }
         }
       }
-      throw std::invalid_argument("unterminated JSON value");
+      throw common::ValidationError("unterminated JSON value");
     }
     while (pos_ < text_.size() && text_[pos_] != ',' && text_[pos_] != '}' && text_[pos_] != ']' &&
            text_[pos_] != ' ' && text_[pos_] != '\n' && text_[pos_] != '\r' && text_[pos_] != '\t') {
       ++pos_;
     }
-    if (pos_ == start) throw std::invalid_argument("empty JSON value at offset " + std::to_string(start));
+    if (pos_ == start) throw common::ValidationError("empty JSON value at offset " + std::to_string(start));
     return std::string(text_.substr(start, pos_ - start));
   }
   bool AtEnd() {
@@ -319,7 +304,7 @@ std::map<std::string, std::string, std::less<>> ParseFlatJsonObject(std::string_
     scanner.Expect('}');
     break;
   }
-  if (!scanner.AtEnd()) throw std::invalid_argument("text after the JSON object");
+  if (!scanner.AtEnd()) throw common::ValidationError("text after the JSON object");
   return result;
 }
 

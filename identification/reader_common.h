@@ -39,9 +39,6 @@ bool EndsWith(std::string_view text, std::string_view suffix);
 /// Splits at '\n' (a trailing '\r' is removed from every line).
 std::vector<std::string_view> SplitLines(std::string_view text);
 
-/// Parses a whole (trimmed) field as a double: decimal or exponent notation, "NaN", "inf". nullopt otherwise.
-std::optional<double> ParseDouble(std::string_view text);
-
 /// A Java .properties file: key → value (escapes \: \= \\ \t \n \uXXXX resolved, continuation lines joined,
 /// '#' / '!' comments skipped).
 using Properties = std::map<std::string, std::string, std::less<>>;
@@ -51,7 +48,7 @@ Properties ParseProperties(std::string_view text);
 const std::string* FindProperty(const Properties& properties, std::string_view key);
 
 /// A flat JSON object: key → value text (strings unescaped, numbers/true/false/null verbatim; nested values
-/// kept as their raw text). Throws std::invalid_argument on malformed JSON.
+/// kept as their raw text). Throws common::ValidationError on malformed JSON.
 std::map<std::string, std::string, std::less<>> ParseFlatJsonObject(std::string_view json);
 
 /// Checks and applies ReaderOptions overrides common to all readers, records `format` and `source_path`, runs

@@ -14,9 +14,9 @@
 namespace nanoteleop::identification {
 namespace {
 
+using common::ParseDouble;
 using common::SplitFields;
 using common::Trim;
-using reader_detail::ParseDouble;
 using reader_detail::StartsWith;
 using reader_detail::ToLower;
 

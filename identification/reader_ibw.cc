@@ -27,10 +27,10 @@
 namespace nanoteleop::identification {
 namespace {
 
+using common::ParseDouble;
 using common::SplitFields;
 using common::Trim;
 using reader_detail::FormatNumber;
-using reader_detail::ParseDouble;
 using reader_detail::ToLower;
 
 constexpr std::size_t kBinHeaderSize = 64;

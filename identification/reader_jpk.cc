@@ -25,11 +25,11 @@
 namespace nanoteleop::identification {
 namespace {
 
+using common::ParseDouble;
 using common::SplitFields;
 using common::Trim;
 using reader_detail::FindProperty;
 using reader_detail::FormatNumber;
-using reader_detail::ParseDouble;
 using reader_detail::Properties;
 using reader_detail::StartsWith;
 

@@ -19,10 +19,10 @@
 namespace nanoteleop::identification {
 namespace {
 
+using common::ParseDouble;
 using common::SplitFields;
 using common::Trim;
 using reader_detail::FormatNumber;
-using reader_detail::ParseDouble;
 using reader_detail::StartsWith;
 
 constexpr std::string_view kKnownColumns[] = {"force",       "height (measured)", "height (piezo)", "segment",
@@ -91,7 +91,7 @@ AfmCurve ParseAfmformatsTab(std::string_view text, const std::string& source_pat
   std::map<std::string, std::string, std::less<>> meta_json;
   try {
     meta_json = reader_detail::ParseFlatJsonObject(json);
-  } catch (const std::invalid_argument& error) {
+  } catch (const common::ValidationError& error) {
     fail(std::string("metadata JSON is malformed (") + error.what() + ")");
   }
   const auto text_of = [&](std::string_view key) -> std::optional<std::string> {

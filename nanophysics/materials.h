@@ -40,7 +40,7 @@ std::span<const Material> Materials();
 /// The names of Materials(), in table order.
 std::vector<std::string_view> MaterialNames();
 
-/// The material called `name`. Throws common::ValidationError (a std::invalid_argument):
+/// The material called `name`. Throws common::ValidationError:
 /// `unknown material "foo"; known: silicon, silicon_dioxide, ...`.
 const Material& FindMaterial(std::string_view name);
 

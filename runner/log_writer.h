@@ -10,7 +10,7 @@ namespace nanoteleop::runner {
 
 class LogWriter {
  public:
-  /// Truncates `path` and writes `header` + "\n". Throws std::runtime_error.
+  /// Truncates `path` and writes `header` + "\n". Throws common::IoError.
   LogWriter(std::string path, std::string_view header, long block_rows);
   LogWriter(const LogWriter&) = delete;
   LogWriter& operator=(const LogWriter&) = delete;
@@ -18,7 +18,7 @@ class LogWriter {
 
   /// `line` must end with '\n'.
   void Append(std::string_view line);
-  /// Writes the last (partial) block and closes; idempotent. Throws std::runtime_error on a write error.
+  /// Writes the last (partial) block and closes; idempotent. Throws common::IoError on a write error.
   void Finish();
   long rows() const { return rows_; }
 

@@ -12,6 +12,8 @@
 #include <stdexcept>
 #include <vector>
 
+#include "common/error.h"
+#include "common/validation.h"
 #include "config/scenario_schema.h"
 #include "runner/experiment_kinds.h"
 #include "runner/runner.h"
@@ -22,7 +24,7 @@ namespace {
 
 std::vector<std::string> ReadLines(const fs::path& path) {
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error(path.string() + ": cannot open");
+  if (!in) throw common::IoError(path.string() + ": cannot open");
   std::vector<std::string> lines;
   for (std::string line; std::getline(in, line);) lines.push_back(line);
   return lines;
@@ -52,7 +54,7 @@ struct TempDir {
   fs::path path;
   TempDir() {
     std::string pattern = (fs::temp_directory_path() / "nanoteleop-replay-XXXXXX").string();
-    if (!::mkdtemp(pattern.data())) throw std::runtime_error("cannot create a temporary directory for the replay");
+    if (!::mkdtemp(pattern.data())) throw common::IoError("cannot create a temporary directory for the replay");
     path = pattern;
   }
   ~TempDir() {
@@ -87,7 +89,7 @@ std::vector<std::array<double, 3>> ReadOperatorInput(const std::vector<std::stri
       char* end = nullptr;
       const double value = std::strtod(text.c_str(), &end);
       if (end == text.c_str() || *end != '\0' || !std::isfinite(value)) {
-        throw std::runtime_error("log.csv row " + std::to_string(i) + ": " + header[static_cast<std::size_t>(columns[axis])] +
+        throw common::ValidationError("log.csv row " + std::to_string(i) + ": " + header[static_cast<std::size_t>(columns[axis])] +
                                  " (\"" + text + "\") must be a finite number: it is the replay input");
       }
       force[static_cast<std::size_t>(axis)] = value;

@@ -13,6 +13,7 @@
 #include <stdexcept>
 
 #include "assembly/interaction_setup.h"
+#include "common/error.h"
 #include "common/quantity.h"
 #include "common/validation.h"
 #include "config/scenario_schema.h"
@@ -29,13 +30,13 @@ const char* const kOurFiles[] = {"log.csv", "log.csv.partial", "summary.json", "
                                  "scenario.resolved.yaml", "scenario.resolved.yaml.partial"};
 
 void PrepareOutDir(const std::string& dir, bool force) {
-  if (dir.empty()) throw std::runtime_error("no output directory given");
+  if (dir.empty()) throw common::ValidationError("no output directory given");
   std::error_code error;
   if (fs::exists(dir, error)) {
-    if (!fs::is_directory(dir, error)) throw std::runtime_error(dir + ": exists and is not a directory");
+    if (!fs::is_directory(dir, error)) throw common::IoError(dir + ": exists and is not a directory");
     if (!fs::is_empty(dir, error)) {
       if (!force) {
-        throw std::runtime_error(dir + ": exists and is not empty; nothing was written (choose another --out, or "
+        throw common::IoError(dir + ": exists and is not empty; nothing was written (choose another --out, or "
                                        "--force to replace the run in it)");
       }
       for (const char* name : kOurFiles) fs::remove(fs::path(dir) / name, error);
@@ -43,7 +44,7 @@ void PrepareOutDir(const std::string& dir, bool force) {
     }
   } else {
     fs::create_directories(dir, error);
-    if (error) throw std::runtime_error(dir + ": cannot create the output directory: " + error.message());
+    if (error) throw common::IoError(dir + ": cannot create the output directory: " + error.message());
   }
 }
 
@@ -53,12 +54,12 @@ void WriteFileAtomically(const std::string& path, const std::string& contents) {
   const std::string partial = path + ".partial";
   {
     std::ofstream out(partial, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::runtime_error(partial + ": cannot open for writing");
+    if (!out) throw common::IoError(partial + ": cannot open for writing");
     out << contents;
     out.close();
-    if (!out) throw std::runtime_error(partial + ": write failed");
+    if (!out) throw common::IoError(partial + ": write failed");
   }
-  if (std::rename(partial.c_str(), path.c_str()) != 0) throw std::runtime_error(path + ": cannot move into place");
+  if (std::rename(partial.c_str(), path.c_str()) != 0) throw common::IoError(path + ": cannot move into place");
 }
 
 void ValidateExperiment(const config::Scenario& scenario) { FindExperimentKind(scenario).validate(scenario); }

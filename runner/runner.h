@@ -62,7 +62,7 @@ struct RunResult {
 /// config::ScenarioError (every model validation error is reported as one, naming the scenario).
 void ValidateExperiment(const config::Scenario& scenario);
 
-/// Runs the scenario's experiment. Throws config::ScenarioError for a bad scenario and std::runtime_error for an
+/// Runs the scenario's experiment. Throws config::ScenarioError for a bad scenario and common::IoError for an
 /// out_dir that exists and is not empty (unless options.force) or cannot be written.
 RunResult RunExperiment(const config::Scenario& scenario, const RunOptions& options);
 
@@ -81,7 +81,7 @@ struct ReplayReport {
 };
 ReplayReport ReplayExperiment(const std::string& dir, const std::function<void(double)>& progress = {});
 
-/// Writes `contents` to `path` via `path.partial` + rename. Throws std::runtime_error.
+/// Writes `contents` to `path` via `path.partial` + rename. Throws common::IoError.
 void WriteFileAtomically(const std::string& path, const std::string& contents);
 
 }  // namespace nanoteleop::runner

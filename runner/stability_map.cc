@@ -263,7 +263,7 @@ void ValidateStabilityMap(const config::Scenario& scenario) {
         const session::SessionParams params = BuildCellParams(cell, grid);
         try {
           session::Session probe(params);
-        } catch (const std::invalid_argument& error) {
+        } catch (const common::ValidationError& error) {
           throw config::ScenarioError("stability_map cell " + controller + ", α_f = " + Number(alpha_f) +
                                       ", α_p = " + Number(alpha_p) + ": " + error.what());
         }
@@ -274,7 +274,7 @@ void ValidateStabilityMap(const config::Scenario& scenario) {
     EnvironmentStiffness(scenario);
   } catch (const config::ScenarioError&) {
     throw;
-  } catch (const std::invalid_argument& error) {
+  } catch (const common::ValidationError& error) {
     throw config::ScenarioError(std::string("stability_map: the contact environment: ") + error.what());
   }
 }

@@ -7,6 +7,7 @@
 #include <mutex>
 #include <thread>
 
+#include "common/error.h"
 #include "common/quantity.h"
 #include "common/text.h"
 #include "runner/runner.h"
@@ -68,13 +69,9 @@ SweepAxis ParseVary(const std::vector<config::KeySpec>& schema, std::string_view
   if (!(parts.size() == 3 || log_spacing)) Refuse(spec, "must be key=start:stop:count or key=start:stop:count:log");
   const auto parse = [&](const std::string& text) {
     if (key.kind == config::ValueKind::kInteger) {
-      try {
-        std::size_t used = 0;
-        const long value = std::stol(text, &used);
-        if (used == text.size()) return static_cast<double>(value);
-      } catch (const std::exception&) {
-      }
-      Refuse(spec, "\"" + text + "\" must be an integer");
+      const std::optional<long> value = common::ParseInteger(text);
+      if (!value) Refuse(spec, "\"" + text + "\" must be an integer");
+      return static_cast<double>(*value);
     }
     common::Quantity quantity;
     try {
@@ -88,14 +85,7 @@ SweepAxis ParseVary(const std::vector<config::KeySpec>& schema, std::string_view
   };
   const double start = parse(parts[0]);
   const double stop = parse(parts[1]);
-  long count = 0;
-  try {
-    std::size_t used = 0;
-    count = std::stol(parts[2], &used);
-    if (used != parts[2].size()) count = 0;
-  } catch (const std::exception&) {
-    count = 0;
-  }
+  const long count = common::ParseInteger(parts[2]).value_or(0);
   if (count < 1 || count > 100000) Refuse(spec, "count \"" + parts[2] + "\" must be an integer in [1, 100000]");
   if (log_spacing && !(start * stop > 0)) Refuse(spec, "log spacing needs start and stop of the same sign, non-zero");
 
@@ -144,7 +134,7 @@ SweepResult RunSweep(const config::Scenario& scenario, const std::vector<SweepAx
 
   std::error_code error;
   if (fs::exists(options.out_dir, error) && !fs::is_empty(options.out_dir, error) && !options.force) {
-    throw std::runtime_error(options.out_dir + ": exists and is not empty; nothing was written (choose another --out, "
+    throw common::IoError(options.out_dir + ": exists and is not empty; nothing was written (choose another --out, "
                                                "or --force to replace the sweep in it)");
   }
   fs::create_directories(options.out_dir, error);

@@ -44,7 +44,7 @@ struct SweepResult {
 };
 
 /// Runs the sweep and writes OUT/sweep.csv (via .partial + rename). Every point is checked (ValidateExperiment)
-/// before anything runs, so a bad point refuses the whole sweep. Throws config::ScenarioError / std::runtime_error.
+/// before anything runs, so a bad point refuses the whole sweep. Throws config::ScenarioError / common::IoError.
 SweepResult RunSweep(const config::Scenario& scenario, const std::vector<SweepAxis>& axes,
                      const SweepOptions& options);
 

@@ -17,6 +17,7 @@
 #include <type_traits>
 #include <utility>
 
+#include "common/error.h"
 #include "common/validation.h"
 
 namespace nanoteleop::simulation {
@@ -69,7 +70,7 @@ void Check(int flag, const char* call) {
     std::string text = std::string("CVODE setup failed: ") + call + " returned " + (name ? name : "?") + " (" +
                        std::to_string(flag) + ")";
     std::free(name);
-    throw std::runtime_error(text);
+    throw common::Error(text);
   }
 }
 
@@ -279,26 +280,26 @@ CvodeIntegrator::CvodeIntegrator(const OdeSystem& system, const CvodeOptions& op
 
   SUNContext context = nullptr;
   if (SUNContext_Create(nullptr, &context) != 0 || context == nullptr) {
-    throw std::runtime_error("CVODE setup failed: SUNContext_Create");
+    throw common::Error("CVODE setup failed: SUNContext_Create");
   }
   m.context.reset(context);
   m.y.reset(N_VNew_Serial(m.n, context));
   m.abstol.reset(N_VNew_Serial(m.n, context));
   m.work.reset(N_VNew_Serial(m.n, context));
-  if (!m.y || !m.abstol || !m.work) throw std::runtime_error("CVODE setup failed: N_VNew_Serial");
+  if (!m.y || !m.abstol || !m.work) throw common::Error("CVODE setup failed: N_VNew_Serial");
   N_VConst(0.0, m.y.get());
   m.matrix.reset(SUNDenseMatrix(m.n, m.n, context));
-  if (!m.matrix) throw std::runtime_error("CVODE setup failed: SUNDenseMatrix");
+  if (!m.matrix) throw common::Error("CVODE setup failed: SUNDenseMatrix");
   m.solver.reset(SUNLinSol_Dense(m.y.get(), m.matrix.get(), context));
-  if (!m.solver) throw std::runtime_error("CVODE setup failed: SUNLinSol_Dense");
+  if (!m.solver) throw common::Error("CVODE setup failed: SUNLinSol_Dense");
   m.cvode.reset(CVodeCreate(options.method == CvodeMethod::kBdf ? CV_BDF : CV_ADAMS, context));
-  if (!m.cvode) throw std::runtime_error("CVODE setup failed: CVodeCreate");
+  if (!m.cvode) throw common::Error("CVODE setup failed: CVodeCreate");
   void* mem = m.cvode.get();
   Check(CVodeSetErrHandlerFn(mem, &Impl::ErrorHandler, &m), "CVodeSetErrHandlerFn");
   Check(CVodeInit(mem, &Impl::Rhs, 0.0, m.y.get()), "CVodeInit");
   Check(CVodeSetUserData(mem, &m), "CVodeSetUserData");
   if (m.ApplyTolerances(options.relative_tolerance, options.absolute_tolerances) != IntegratorStatus::kOk) {
-    throw std::runtime_error(std::string(m.summary.message()));
+    throw common::Error(std::string(m.summary.message()));
   }
   Check(CVodeSetLinearSolver(mem, m.solver.get(), m.matrix.get()), "CVodeSetLinearSolver");
   if (system.jacobian) Check(CVodeSetJacFn(mem, &Impl::Jacobian), "CVodeSetJacFn");

@@ -99,7 +99,7 @@ struct IntegratorSummary {
 class CvodeIntegrator {
  public:
   /// Creates the solver for `system` with `options` (validated; throws common::ValidationError, or
-  /// std::runtime_error naming the CVODE call if SUNDIALS setup fails). The initial state is set by Initialize.
+  /// common::Error naming the CVODE call if SUNDIALS setup fails). The initial state is set by Initialize.
   CvodeIntegrator(const OdeSystem& system, const CvodeOptions& options);
   ~CvodeIntegrator();
   CvodeIntegrator(CvodeIntegrator&&) noexcept;

@@ -10,6 +10,7 @@
 #include <sstream>
 #include <string>
 
+#include "common/error.h"
 #include "common/physical_constants.h"
 #include "config/scenario_schema.h"
 #include "contact/jkr.h"
@@ -174,14 +175,14 @@ TEST(ForcesTableTest, GapListsAndRanges) {
   const auto gaps = ParseGapList("0.5 nm,1 nm, 2 nm", "--gaps");
   ASSERT_EQ(gaps.size(), 3u);
   EXPECT_DOUBLE_EQ(gaps[2], 2e-9);
-  EXPECT_THROW(ParseGapList("0.5 nm,1", "--gaps"), std::invalid_argument);
-  EXPECT_THROW(ParseGapList("0.5 nm,,1 nm", "--gaps"), std::invalid_argument);
+  EXPECT_THROW(ParseGapList("0.5 nm,1", "--gaps"), common::ValidationError);
+  EXPECT_THROW(ParseGapList("0.5 nm,,1 nm", "--gaps"), common::ValidationError);
   const auto range = MakeGapRange(0.0, 5e-9, 51);
   ASSERT_EQ(range.size(), 51u);
   EXPECT_DOUBLE_EQ(range[10], 1e-9);
   EXPECT_DOUBLE_EQ(range.back(), 5e-9);
-  EXPECT_THROW(MakeGapRange(1e-9, 0.0, 5), std::invalid_argument);
-  EXPECT_THROW(MakeGapRange(0.0, 1e-9, 0), std::invalid_argument);
+  EXPECT_THROW(MakeGapRange(1e-9, 0.0, 5), common::ValidationError);
+  EXPECT_THROW(MakeGapRange(0.0, 1e-9, 0), common::ValidationError);
 }
 
 TEST(ForcesTableTest, CsvHeaderIsTheContract) {

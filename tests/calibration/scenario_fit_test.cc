@@ -164,7 +164,7 @@ class ScenarioFitRefusalTest : public ScenarioFitTest {};
 std::string FitError(const config::Scenario& scenario, const ScenarioFitOptions& options) {
   try {
     FitScenario(scenario, options);
-  } catch (const std::invalid_argument& error) {  // config::ScenarioError and common::ValidationError
+  } catch (const common::ValidationError& error) {  // config::ScenarioError is one
     return error.what();
   }
   return "no error";

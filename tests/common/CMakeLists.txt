@@ -3,3 +3,4 @@ nanoteleop_add_test(common_validation_test SOURCES validation_test.cc LIBS nanot
 nanoteleop_add_test(common_random_test SOURCES random_test.cc LIBS nanoteleop::common LABELS common)
 nanoteleop_add_test(common_text_test SOURCES text_test.cc LIBS nanoteleop::common LABELS common)
 nanoteleop_add_test(common_robust_statistics_test SOURCES robust_statistics_test.cc LIBS nanoteleop::common LABELS common)
+nanoteleop_add_test(common_error_test SOURCES error_test.cc LIBS nanoteleop::common LABELS common)

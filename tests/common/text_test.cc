@@ -3,6 +3,9 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <limits>
+
 namespace nanoteleop::common {
 namespace {
 
@@ -28,6 +31,27 @@ TEST(TextTest, SplitFieldsKeepsEmptyAndUntrimmedFields) {
   EXPECT_THAT(SplitFields(" x : y ", ':'), ElementsAre(" x ", " y "));
   EXPECT_THAT(SplitFields("", ','), ElementsAre(""));
   EXPECT_THAT(SplitFields("abc", ';'), ElementsAre("abc"));
+}
+
+TEST(TextTest, ParseDoubleTakesOnlyAWholeNumber) {
+  EXPECT_EQ(ParseDouble(" 2.5e-9 "), 2.5e-9);
+  EXPECT_EQ(ParseDouble("+4"), 4.0);
+  EXPECT_EQ(ParseDouble("-inf"), -std::numeric_limits<double>::infinity());
+  EXPECT_TRUE(std::isnan(*ParseDouble("NaN")));
+  EXPECT_EQ(ParseDouble("1e999"), std::numeric_limits<double>::infinity());  // strtod's overflow value
+  EXPECT_FALSE(ParseDouble("2.5 nm").has_value());
+  EXPECT_FALSE(ParseDouble("").has_value());
+  EXPECT_FALSE(ParseDouble("+").has_value());
+}
+
+TEST(TextTest, ParseIntegerTakesOnlyAWholeIntegerInRange) {
+  EXPECT_EQ(ParseInteger("42"), 42L);
+  EXPECT_EQ(ParseInteger(" +7\t"), 7L);
+  EXPECT_EQ(ParseInteger("-3"), -3L);
+  EXPECT_FALSE(ParseInteger("1.5").has_value());
+  EXPECT_FALSE(ParseInteger("3x").has_value());
+  EXPECT_FALSE(ParseInteger("99999999999999999999").has_value());
+  EXPECT_FALSE(ParseInteger("").has_value());
 }
 
 }  // namespace

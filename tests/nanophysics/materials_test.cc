@@ -28,7 +28,7 @@ TEST(MaterialsTest, UnknownNameListsKnownNames) {
   try {
     FindMaterial("foo");
     FAIL();
-  } catch (const std::invalid_argument& error) {  // common::ValidationError is a std::invalid_argument
+  } catch (const common::ValidationError& error) {
     EXPECT_STREQ(error.what(),
                  "unknown material \"foo\"; known: silicon, silicon_dioxide, silicon_bare, silicon_nitride, gold, "
                  "mica, graphite, polystyrene, pmma, ptfe, glass, diamond, tungsten, water");

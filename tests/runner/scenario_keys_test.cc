@@ -60,6 +60,13 @@ TEST(RunnerKeys, RefusesNonIntegerSeed) {
   EXPECT_EQ(RefusalOf("run:\n  seed: 1.5\n"), "s.yaml:2: run.seed: 1.5: must be an integer");
 }
 
+TEST(RunnerKeys, RefusesSeedsThatAreNotWhollyAnInteger) {
+  EXPECT_EQ(RefusalOf("run:\n  seed: 3x\n"), "s.yaml:2: run.seed: 3x: must be an integer");
+  EXPECT_EQ(RefusalOf("run:\n  seed: 99999999999999999999\n"),
+            "s.yaml:2: run.seed: 99999999999999999999: must be an integer");  // beyond long
+  EXPECT_EQ(RefusalOf("run:\n  seed: +7\n"), "");
+}
+
 TEST(RunnerKeys, RefusesDurationWithoutTimeUnit) {
   EXPECT_THAT(RefusalOf("run:\n  duration: 2 m\n"), HasSubstr("s.yaml:2: run.duration: 2 m: is a length (m); expected a time (s)"));
 }
@@ -143,6 +150,12 @@ TEST(RunnerVary, RefusesWrongShape) {
 TEST(RunnerVary, RefusesBadCount) {
   EXPECT_EQ(VaryRefusal("tip.radius=1 nm:2 nm:0"),
             "--vary: tip.radius=1 nm:2 nm:0: count \"0\" must be an integer in [1, 100000]");
+}
+
+TEST(RunnerVary, RefusesNonNumericCountAndIntegerValues) {
+  EXPECT_EQ(VaryRefusal("tip.radius=1 nm:2 nm:3.5"),
+            "--vary: tip.radius=1 nm:2 nm:3.5: count \"3.5\" must be an integer in [1, 100000]");
+  EXPECT_EQ(VaryRefusal("run.seed=1:2x:2"), "--vary: run.seed=1:2x:2: \"2x\" must be an integer");
 }
 
 TEST(RunnerVary, RefusesWrongDimension) {
