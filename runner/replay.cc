@@ -65,7 +65,7 @@ struct TempDir {
 
 // The teleoperation replay input: the logged operator drive force of every tick, when the log has it for every
 // tick (logging.every = 1). Empty otherwise (the operator model is re-simulated from the script). A field that is
-// not a finite number throws std::runtime_error naming the row and the column.
+// not a finite number throws common::ValidationError naming the row and the column.
 std::vector<std::array<double, 3>> ReadOperatorInput(const std::vector<std::string>& lines) {
   std::vector<std::array<double, 3>> drive;
   if (lines.empty()) return drive;

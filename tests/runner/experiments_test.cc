@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "assembly/interaction_setup.h"
+#include "common/error.h"
 #include "config/scenario_schema.h"
 #include "runner/runner.h"
 #include "runner/sweep.h"
@@ -221,7 +222,7 @@ TEST_F(ExperimentsTest, TeleoperationReplayRefusesANonNumericOperatorInput) {
   try {
     ReplayExperiment((root_ / "touch").string());
     FAIL() << "a NaN operator input was accepted";
-  } catch (const std::runtime_error& error) {
+  } catch (const common::ValidationError& error) {
     EXPECT_STREQ(error.what(),
                  "log.csv row 20: operator_drive_force_z_N (\"nan\") must be a finite number: it is the replay input");
   }

@@ -15,6 +15,7 @@
 #include <utility>
 #include <vector>
 
+#include "common/error.h"
 #include "common/validation.h"
 #include "config/scenario_schema.h"
 #include "runner/log_writer.h"
@@ -316,7 +317,7 @@ TEST_F(RunnerTest, RefusesANonEmptyOutDirAndKeepsItsLog) {
   try {
     RunExperiment(other, options);
     ADD_FAILURE() << "expected a refusal";
-  } catch (const std::runtime_error& error) {
+  } catch (const common::IoError& error) {
     EXPECT_THAT(error.what(), HasSubstr("exists and is not empty; nothing was written"));
   }
   EXPECT_EQ(ReadFile(fs::path(options.out_dir) / "log.csv"), before);
