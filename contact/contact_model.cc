@@ -20,7 +20,7 @@ constexpr double kMaxMaugisParameter = 1e3;
 
 }  // namespace
 
-std::string_view ContactModelName(ContactModel model) {
+std::string_view ContactModelName(ContactModel model) noexcept {
   for (const auto& [m, name] : kModelNames) {
     if (m == model) return name;
   }

@@ -40,7 +40,7 @@ namespace nanoteleop::contact {
 enum class ContactModel { kHertz, kDmt, kJkr, kMaugisDugdale };
 
 /// "hertz", "dmt", "jkr", "maugis_dugdale".
-std::string_view ContactModelName(ContactModel model);
+std::string_view ContactModelName(ContactModel model) noexcept;
 /// Inverse of ContactModelName; std::nullopt for an unknown name.
 std::optional<ContactModel> ParseContactModel(std::string_view name);
 

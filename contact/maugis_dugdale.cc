@@ -201,7 +201,7 @@ AdhesionRegime ClassifyAdhesionRegime(double maugis_parameter) {
   return AdhesionRegime::kMaugisDugdale;
 }
 
-std::string_view AdhesionRegimeName(AdhesionRegime regime) {
+std::string_view AdhesionRegimeName(AdhesionRegime regime) noexcept {
   switch (regime) {
     case AdhesionRegime::kDmt:
       return "DMT";

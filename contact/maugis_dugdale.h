@@ -58,7 +58,7 @@ double CalcMaugisParameter(double reduced_modulus, double radius, double work_of
 enum class AdhesionRegime { kDmt, kMaugisDugdale, kJkr };
 AdhesionRegime ClassifyAdhesionRegime(double maugis_parameter);
 /// "DMT", "Maugis-Dugdale", "JKR".
-std::string_view AdhesionRegimeName(AdhesionRegime regime);
+std::string_view AdhesionRegimeName(AdhesionRegime regime) noexcept;
 
 /// COS transition parameter α(λ) = (1 − exp(−λ/0.924))/1.02, the inverse of λ = −0.924·ln(1 − 1.02α).
 double CalcCosAlpha(double maugis_parameter);

@@ -15,7 +15,7 @@ void ThrowAfmDataError(std::string_view source, std::string_view message) {
   throw AfmDataError(text);
 }
 
-std::string_view SegmentKindName(SegmentKind kind) {
+std::string_view SegmentKindName(SegmentKind kind) noexcept {
   switch (kind) {
     case SegmentKind::kApproach: return "approach";
     case SegmentKind::kRetract: return "retract";
@@ -25,7 +25,7 @@ std::string_view SegmentKindName(SegmentKind kind) {
   return "unknown";
 }
 
-std::string_view AfmChannelName(AfmChannel channel) {
+std::string_view AfmChannelName(AfmChannel channel) noexcept {
   switch (channel) {
     case AfmChannel::kTime: return "time";
     case AfmChannel::kHeightPiezo: return "height (piezo)";

@@ -50,13 +50,13 @@ enum class SegmentKind {
 };
 
 /// "approach", "retract", "pause", "unknown".
-std::string_view SegmentKindName(SegmentKind kind);
+std::string_view SegmentKindName(SegmentKind kind) noexcept;
 
 /// The channels of a segment, for generic access (`AfmSegment::Channel`, `ConcatenateChannel`).
 enum class AfmChannel { kTime, kHeightPiezo, kHeightMeasured, kDeflection, kForce, kTipPosition };
 
 /// "time", "height (piezo)", "height (measured)", "deflection", "force", "tip position".
-std::string_view AfmChannelName(AfmChannel channel);
+std::string_view AfmChannelName(AfmChannel channel) noexcept;
 
 /// One segment of a force curve. All non-empty arrays have the same length `size()`.
 struct AfmSegment {

@@ -146,7 +146,7 @@ std::size_t LastAtOrBelow(const std::vector<double>& value, double level) {
 
 }  // namespace
 
-std::string_view ContactMethodName(ContactMethod method) {
+std::string_view ContactMethodName(ContactMethod method) noexcept {
   switch (method) {
     case ContactMethod::kBaselineDeviation: return "baseline-deviation";
     case ContactMethod::kThreshold: return "threshold";

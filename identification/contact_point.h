@@ -45,7 +45,7 @@ namespace nanoteleop::identification {
 enum class ContactMethod { kBaselineDeviation, kThreshold, kPiecewiseFit, kGradient };
 
 /// "baseline-deviation", "threshold", "piecewise-fit", "gradient".
-std::string_view ContactMethodName(ContactMethod method);
+std::string_view ContactMethodName(ContactMethod method) noexcept;
 /// Inverse of ContactMethodName; throws common::ValidationError listing the names.
 ContactMethod ParseContactMethod(std::string_view name);
 

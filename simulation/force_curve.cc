@@ -21,7 +21,7 @@ void ForceCurveParams::ValidateOrThrow() const {
   v.Require(output_interval >= tick, "output_interval", output_interval, "s", ">= tick");
 }
 
-std::string_view PullOffStatusName(PullOffStatus status) {
+std::string_view PullOffStatusName(PullOffStatus status) noexcept {
   switch (status) {
     case PullOffStatus::kReleased:
       return "released";
@@ -35,7 +35,7 @@ std::string_view PullOffStatusName(PullOffStatus status) {
   return "incomplete";
 }
 
-std::string_view PullOffBranchEndName(PullOffBranchEnd end) {
+std::string_view PullOffBranchEndName(PullOffBranchEnd end) noexcept {
   switch (end) {
     case PullOffBranchEnd::kFold:
       return "fold";

@@ -71,11 +71,11 @@ struct ForceCurveSample {
 
 enum class PullOffStatus { kReleased, kNeverReleased, kNoContact, kIncomplete };
 /// "released", "never released within retract_end", "no contact", "incomplete".
-std::string_view PullOffStatusName(PullOffStatus status);
+std::string_view PullOffStatusName(PullOffStatus status) noexcept;
 
 enum class PullOffBranchEnd { kFold, kKink, kNoJump };
 /// "fold", "kink", "no jump".
-std::string_view PullOffBranchEndName(PullOffBranchEnd end);
+std::string_view PullOffBranchEndName(PullOffBranchEnd end) noexcept;
 
 struct ForceCurveSummary {
   std::optional<double> jump_in_piezo_position_m;

@@ -6,7 +6,7 @@
 
 namespace nanoteleop::simulation {
 
-std::string_view SlaveModelKindName(SlaveModelKind kind) {
+std::string_view SlaveModelKindName(SlaveModelKind kind) noexcept {
   switch (kind) {
     case SlaveModelKind::kQuasiStatic:
       return "quasi_static";
@@ -22,7 +22,7 @@ std::optional<SlaveModelKind> ParseSlaveModelKind(std::string_view name) {
   return std::nullopt;
 }
 
-std::string_view SlaveEventTypeName(SlaveEventType type) {
+std::string_view SlaveEventTypeName(SlaveEventType type) noexcept {
   switch (type) {
     case SlaveEventType::kJumpToContact:
       return "jump_to_contact";

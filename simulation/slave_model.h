@@ -24,7 +24,7 @@ namespace nanoteleop::simulation {
 
 enum class SlaveModelKind { kQuasiStatic, kDynamic };
 /// "quasi_static", "dynamic".
-std::string_view SlaveModelKindName(SlaveModelKind kind);
+std::string_view SlaveModelKindName(SlaveModelKind kind) noexcept;
 /// Inverse of SlaveModelKindName; std::nullopt for an unknown name.
 std::optional<SlaveModelKind> ParseSlaveModelKind(std::string_view name);
 
@@ -86,7 +86,7 @@ enum class SlaveEventType {
   /// to at least k_c. `force_before` is F_ts just before (for a neck: without the neck).
   kFoldReached,
 };
-std::string_view SlaveEventTypeName(SlaveEventType type);
+std::string_view SlaveEventTypeName(SlaveEventType type) noexcept;
 
 /// A discontinuity: for quasi-static jumps the last stable state where the branch ended (inside the step, at its
 /// own piezo position) and the equilibrium landed on at that Z; for contact and neck events the state is
