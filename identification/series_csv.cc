@@ -2,10 +2,8 @@
 #include "identification/series_csv.h"
 
 #include <cmath>
-#include <cstdlib>
-#include <fstream>
 
-#include "common/text.h"
+#include "common/csv_table.h"
 #include "common/validation.h"
 #include "identification/afm_curve.h"
 
@@ -17,25 +15,6 @@ std::string Describe(const CsvColumn& c) {
 }
 
 }  // namespace
-
-std::vector<std::string> SplitCsvRow(std::string_view line, char delimiter) {
-  std::vector<std::string> fields;
-  std::string field;
-  bool quoted = false;
-  for (char c : line) {
-    if (c == '"') {
-      quoted = !quoted;
-    } else if (c == delimiter && !quoted) {
-      fields.push_back(field);
-      field.clear();
-    } else if (c != '\r') {
-      field += c;
-    }
-  }
-  fields.push_back(field);
-  for (auto& f : fields) f = std::string(common::Trim(f));
-  return fields;
-}
 
 SeriesData ReadSeriesCsv(const std::string& path, const std::vector<CsvColumn>& columns,
                          const std::vector<SeriesRequest>& requests, const std::string& model,
@@ -69,62 +48,34 @@ SeriesData ReadSeriesCsv(const std::string& path, const std::vector<CsvColumn>& 
     }
   }
 
-  std::ifstream in(path);
-  if (!in) ThrowAfmDataError(name, "cannot open the file; check the path");
-  std::string line;
-  std::vector<std::string> header;
-  char delimiter = ',';
-  while (std::getline(in, line)) {
-    if (line.empty() || line[0] == '#') continue;
-    delimiter = line.find('\t') != std::string::npos ? '\t' : line.find(';') != std::string::npos ? ';' : ',';
-    header = SplitCsvRow(line, delimiter);
-    break;
-  }
-  if (header.empty()) ThrowAfmDataError(name, "no header line; the first non-comment line must name the columns");
+  const common::CsvTable table = common::ReadCsvTable(path);
   std::vector<std::size_t> index(requests.size(), 0);
   for (std::size_t r = 0; r < requests.size(); ++r) {
     const CsvColumn* c = mapped[r];
     if (c == nullptr) continue;
-    bool found = false;
-    if (!c->column.empty() && c->column[0] == '#') {
-      const long i = std::strtol(c->column.c_str() + 1, nullptr, 10);
-      if (i >= 1 && static_cast<std::size_t>(i) <= header.size()) {
-        index[r] = static_cast<std::size_t>(i - 1);
-        found = true;
-      }
-    }
-    for (std::size_t i = 0; i < header.size() && !found; ++i) {
-      if (header[i] == c->column) {
-        index[r] = i;
-        found = true;
-      }
-    }
+    const std::optional<std::size_t> found = table.Find(c->column);
     if (!found) ThrowAfmDataError(name, "no column '" + c->column + "' (" + Describe(*c) + "); check --column");
+    index[r] = *found;
   }
 
   SeriesData data;
   data.values.resize(requests.size());
   data.present.resize(requests.size());
   for (std::size_t r = 0; r < requests.size(); ++r) data.present[r] = mapped[r] != nullptr;
-  std::size_t row = 0;
-  while (std::getline(in, line)) {
-    if (line.empty() || line[0] == '#' || line == "\r") continue;
-    ++row;
-    const auto fields = SplitCsvRow(line, delimiter);
+  for (std::size_t row = 0; row < table.rows(); ++row) {
     for (std::size_t r = 0; r < requests.size(); ++r) {
       if (mapped[r] == nullptr) continue;
-      const std::size_t i = index[r];
-      char* end = nullptr;
-      const double v = i < fields.size() ? std::strtod(fields[i].c_str(), &end) : NAN;
-      if (i >= fields.size() || fields[i].empty() || end != fields[i].c_str() + fields[i].size() || !std::isfinite(v)) {
-        ThrowAfmDataError(name, "data row " + std::to_string(row) + " has no finite number in column '" + header[i] +
-                                    "' (" + (i < fields.size() ? "'" + fields[i] + "'" : "missing field") +
+      const double v = table.numeric[index[r]][row];
+      if (!std::isfinite(v)) {
+        ThrowAfmDataError(name, "data row " + std::to_string(row + 1) + " has no finite number in column '" +
+                                    table.columns[index[r]] + "' (" +
+                                    (std::isnan(v) ? "text, empty or NaN" : v > 0 ? "inf" : "-inf") +
                                     "); remove or fix the row");
       }
       data.values[r].push_back(v * factor[r]);
     }
   }
-  data.rows = row;
+  data.rows = table.rows();
   for (std::size_t r = 0; r < requests.size(); ++r) {
     if (mapped[r] == nullptr || requests[r].quantity != "time") continue;
     const std::vector<double>& t = data.values[r];

@@ -2,14 +2,15 @@
 /// Column time series from a CSV/TSV log (piezo voltage–displacement records, deflection noise series), for the
 /// non-force-curve models of `nanoteleop identify` (docs/identify.md).
 ///
-/// File: optional `#` comment lines, one header line of column names, then rows; the delimiter (tab, ';' or ',')
-/// is detected on the header line; fields may be double-quoted. A column is named by its header text or by its
-/// 1-based index `#3`. Each requested quantity comes from a `CsvColumn` (readers.h) whose unit (any
-/// common::ParseQuantity unit, e.g. "um", "mV", "ms") must have the quantity's dimension; an empty unit means
-/// SI. A length in volts (deflection logged in V) is converted with the given sensitivity (m/V).
+/// File: a table as common::CsvTable reads it (common/csv_table.h: `#` comment lines, one header line of column
+/// names, then rows; the delimiter detected on the header line; fields may be double-quoted). A column is named by
+/// its header text or by its 1-based index `#3`. Each requested quantity comes from a `CsvColumn` (readers.h)
+/// whose unit (any common::ParseQuantity unit, e.g. "um", "mV", "ms") must have the quantity's dimension; an
+/// empty unit means SI. A length in volts (deflection logged in V) is converted with the given sensitivity (m/V).
 /// Values returned are SI (m, V, s).
 ///
-/// Refusals, one line each (AfmDataError for the data, common::ValidationError for the mapping):
+/// Refusals, one line each (AfmDataError for the data, common::ValidationError for the mapping and the table's
+/// format, common::IoError for a file that cannot be opened):
 ///   a required quantity without a --column mapping (`piezo-bouc-wen needs --column voltage=COLUMN:UNIT ...`),
 ///   a mapped column missing from the header, a row without a finite number in a used column (NaN, empty,
 ///   text), a unit of the wrong dimension, a time column that does not strictly increase.
@@ -23,10 +24,6 @@
 #include "identification/readers.h"
 
 namespace nanoteleop::identification {
-
-/// One CSV/TSV line split at `delimiter`: double quotes group a field (and are dropped), '\r' is dropped, and
-/// every field is trimmed of spaces and tabs. Shared by the log readers of identification/ and calibration/.
-std::vector<std::string> SplitCsvRow(std::string_view line, char delimiter);
 
 /// One quantity wanted from the log.
 struct SeriesRequest {

@@ -4,3 +4,4 @@ nanoteleop_add_test(common_random_test SOURCES random_test.cc LIBS nanoteleop::c
 nanoteleop_add_test(common_text_test SOURCES text_test.cc LIBS nanoteleop::common LABELS common)
 nanoteleop_add_test(common_robust_statistics_test SOURCES robust_statistics_test.cc LIBS nanoteleop::common LABELS common)
 nanoteleop_add_test(common_error_test SOURCES error_test.cc LIBS nanoteleop::common LABELS common)
+nanoteleop_add_test(common_csv_table_test SOURCES csv_table_test.cc LIBS nanoteleop::common LABELS common)

@@ -286,7 +286,12 @@ TEST(IdentifySeriesTest, RefusesBadLogs) {
   wrong_unit.columns[0].unit = "nm";
   expect_refusal([&] { IdentifyPiezo(good, wrong_unit); }, "--column voltage=U:nm");
   const std::string nan = write("U,z_um\n0,0\n1,0.1\n2,nan\n3,0.3\n");
-  expect_refusal([&] { IdentifyPiezo(nan, bw); }, "data row 3 has no finite number in column 'z_um'");
+  expect_refusal([&] { IdentifyPiezo(nan, bw); },
+                 "bad.csv: data row 3 has no finite number in column 'z_um' (text, empty or NaN); remove or fix the row");
+  const std::string infinite = write("U,z_um\n0,0\n-inf,0.1\n");
+  expect_refusal([&] { IdentifyPiezo(infinite, bw); }, "bad.csv: data row 2 has no finite number in column 'U' (-inf)");
+  const std::string ragged = write("U,z_um\n0,0\n1\n");
+  expect_refusal([&] { IdentifyPiezo(ragged, bw); }, "bad.csv: line 3 has 1 fields, the header 2; fix the file");
   const std::string few = write("U,z_um\n0,0\n1,0.1\n2,0.2\n3,0.3\n");
   expect_refusal([&] { IdentifyPiezo(few, bw); }, "too few samples (4) for piezo-bouc-wen");
   SeriesIdentifyOptions warm = bw;
