@@ -39,12 +39,14 @@ struct Session::Impl {
   void UpdateSummary() noexcept;
 
   const SessionParams params;
-  std::unique_ptr<teleop::InProcessLink> link;
+  teleop::ManualClock clock;  // the link's time: the start of the current tick, n·T
+  std::unique_ptr<teleop::EmulatedInProcessLink> link;
   std::unique_ptr<SlaveSide> slave;
   std::unique_ptr<MasterSide> master;
   SampleRingBuffer* const ring;
   const SampleCallback callback;
   std::uint64_t total_ticks = 0;
+  std::uint64_t ticks_stepped = 0;
   SessionSample sample{};
   SessionSummary summary{};
   SummaryState accumulated{};
@@ -55,10 +57,10 @@ Session::Impl::Impl(const SessionParams& session_params, std::unique_ptr<teleop:
     : params((session_params.ValidateOrThrow(), session_params)),
       ring(sample_ring),
       callback(std::move(sample_callback)) {
-  teleop::InProcessLinkParams link_params = params.link;
+  teleop::LinkParams link_params = params.link;
   link_params.command.seed = MakeSessionStream(params.seed, "transport.command").key();
   link_params.feedback.seed = MakeSessionStream(params.seed, "transport.feedback").key();
-  link = std::make_unique<teleop::InProcessLink>(link_params);
+  link = std::make_unique<teleop::EmulatedInProcessLink>(link_params, params.loop_rate_hz, params.loop_rate_hz, clock);
   slave = std::make_unique<SlaveSide>(params, &link->slave_side());
   if (simulated_device) device = MakeSessionMasterDevice(params);
   master = std::make_unique<MasterSide>(params, std::move(device), &link->master_side(), slave->last_feedback());
@@ -71,6 +73,8 @@ Session::Impl::Impl(const SessionParams& session_params, std::unique_ptr<teleop:
 
 const SessionSample& Session::Impl::Step() noexcept {
   const auto start = std::chrono::steady_clock::now();
+  // n·T as the master side computes its tick time, so that a delay of whole ticks arrives on its tick.
+  clock.Set(static_cast<double>(ticks_stepped++) * master->time_step());
   master->Tick();
   slave->Tick();
 
@@ -143,8 +147,10 @@ void Session::Impl::UpdateSummary() noexcept {
     m.slave_jump_in_force_N = cantilever_force - a.previous_cantilever_force;
     a.jump_tick = n;
     a.pre_jump_master_force = f_A.z();  // this tick's master force was computed before the jump was known
-    a.jump_window =
-        static_cast<std::uint64_t>(params.link.feedback.delay_ticks + params.link.command.delay_ticks) + 3;
+    const auto& link = params.link;
+    const double round_trip_s =
+        link.command.delay_s + link.command.jitter_s + link.feedback.delay_s + link.feedback.jitter_s;
+    a.jump_window = static_cast<std::uint64_t>(std::ceil(round_trip_s * params.loop_rate_hz - 1e-9)) + 3;
   } else if (a.contact_seen) {
     if (n <= a.jump_tick + a.jump_window) {
       const double change = f_A.z() - a.pre_jump_master_force;
@@ -201,8 +207,11 @@ SessionSummary Session::summary() const noexcept {
     m.position_tracking_rms_m = std::sqrt(a.position_error_sq_sum / count);
     m.position_tracking_rms_axis_m = (a.position_error_sq_axis / count).cwiseSqrt();
   }
-  m.commands_lost = impl_->link->command_channel().lost();
-  m.feedback_lost = impl_->link->feedback_channel().lost();
+  m.command_link = impl_->link->command_channel().stats();
+  m.feedback_link = impl_->link->feedback_channel().stats();
+  const auto lost = [](const teleop::LinkDirectionStats& s) { return s.lost + s.lost_outage + s.overflow; };
+  m.commands_lost = lost(m.command_link);
+  m.feedback_lost = lost(m.feedback_link);
   m.real_time_factor = m.wall_time_s > 0.0 ? m.simulated_time_s / m.wall_time_s : 0.0;
   return m;
 }
@@ -210,6 +219,6 @@ SessionSummary Session::summary() const noexcept {
 const SessionParams& Session::params() const noexcept { return impl_->params; }
 const MasterSide& Session::master() const noexcept { return *impl_->master; }
 const SlaveSide& Session::slave() const noexcept { return *impl_->slave; }
-const teleop::InProcessLink& Session::link() const noexcept { return *impl_->link; }
+const teleop::EmulatedInProcessLink& Session::link() const noexcept { return *impl_->link; }
 
 }  // namespace nanoteleop::session

@@ -5,14 +5,14 @@
 ///        ▲ f_A_M                                                                     │ measured p_MH, v_MH
 ///        └── passivity observer/controller ◄── bilateral controller ◄── ScalingMap ◄─┘
 ///                                                  │ MasterCommand          ▲ SlaveFeedback
-///                                   ═══════ teleop transport seam (InProcessLink, delay/loss) ═══════
+///                                   ═══ teleop transport seam (EmulatedInProcessLink: delay, loss, …) ═══
 ///                                                  ▼                        │
 ///            slave servo (stage X, Y: ideal | 2nd order; Z: SlaveModel) → cantilever → force sensor
 ///
 /// Two objects, one per side of the seam, each with a `Tick()`: MasterSide (session/master_side.h) and SlaveSide
 /// (session/slave_side.h). They exchange ONLY `MasterCommand` and `SlaveFeedback` (sequence number + timestamp)
 /// through `MasterSideTransport` / `SlaveSideTransport`, so a DDS transport between two processes can replace the
-/// InProcessLink without touching controllers or the plant. The master side drives its device only through
+/// emulated in-process link (teleop/link_emulator.h) without touching controllers or the plant. The master side drives its device only through
 /// `teleop::MasterDevice` (teleop/master_device.h): the simulated device of `params.master.device`, or one the
 /// caller gives (the second constructor).
 /// `Session` owns both sides and the link and steps them at the loop rate: master tick n, then slave tick n.
@@ -43,7 +43,7 @@
 #include "session/session_sample.h"
 #include "session/slave_side.h"
 #include "teleop/master_device.h"
-#include "teleop/transport.h"
+#include "teleop/link_emulator.h"
 
 namespace nanoteleop::session {
 
@@ -81,7 +81,7 @@ class Session {
   const SessionParams& params() const noexcept;
   const MasterSide& master() const noexcept;
   const SlaveSide& slave() const noexcept;
-  const teleop::InProcessLink& link() const noexcept;
+  const teleop::EmulatedInProcessLink& link() const noexcept;
 
  private:
   struct Impl;

@@ -62,8 +62,7 @@ void SessionParams::ValidateOrThrow() const {
   }
   v.NonNegative("passivity_tolerance_J", passivity_tolerance_J, "J");
   MakeSessionPassivityParams(*this).ValidateOrThrow();
-  link.command.ValidateOrThrow();
-  link.feedback.ValidateOrThrow();
+  link.ValidateOrThrow("link");
   v.Require(slave.substeps >= 1 && slave.substeps <= kMaxSubsteps, "slave.substeps", slave.substeps, "",
             "in [1, 1000]");
   v.Finite("slave.surface_z_S", slave.surface_z_S, "m");

@@ -19,6 +19,7 @@
 #include "teleop/controller.h"
 #include "teleop/human_operator.h"
 #include "teleop/intention.h"
+#include "teleop/link_emulator.h"
 #include "teleop/master_device.h"
 #include "teleop/passivity.h"
 #include "teleop/transport.h"
@@ -95,7 +96,10 @@ struct SessionParams {
   teleop::PassivityParams passivity{};    ///< max_damping, min_velocity (scales/ΔT overridden)
   double passivity_tolerance_J = 1e-6;    ///< ε of "passive = min E_obs ≥ −ε", J (>= 0)
 
-  teleop::InProcessLinkParams link{};     ///< delay ticks and loss per direction (seeds overridden)
+  /// The link emulator per direction (teleop/link_emulator.h, docs/models.md §10.5): delay, jitter, loss, bursts,
+  /// reordering, duplicates, outages, in the session's simulated time. The defaults are a perfect link. The seeds
+  /// are the session's: each direction draws from MakeSessionStream(seed, "transport.command" / "…feedback").
+  teleop::LinkParams link{};
   SlaveSideParams slave{};
 
   void ValidateOrThrow() const;

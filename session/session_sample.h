@@ -7,6 +7,8 @@
 
 #include <Eigen/Core>
 
+#include "teleop/link_emulator.h"
+
 namespace nanoteleop::session {
 
 /// One record per tick, plain and trivially copyable, for a runner to log (CSV blocks, replay).
@@ -67,8 +69,10 @@ struct SessionSummary {
   std::uint64_t controller_saturated_ticks = 0;
   std::uint64_t device_saturated_ticks = 0;
   std::uint64_t slave_failures = 0;     ///< slave ticks that returned a failure status
-  std::uint64_t commands_lost = 0;
+  std::uint64_t commands_lost = 0;      ///< lost by the link (loss chain, outages, full store)
   std::uint64_t feedback_lost = 0;
+  teleop::LinkDirectionStats command_link{};   ///< what the command direction did (teleop/link_emulator.h)
+  teleop::LinkDirectionStats feedback_link{};
   double wall_time_s = 0.0;             ///< wall-clock time inside Step, s
   double real_time_factor = 0.0;        ///< simulated / wall time
 };

@@ -64,8 +64,8 @@ void BM_SessionTickQuasiStaticNoisyDelayedPassivity(benchmark::State& state) {
   SessionParams params = MakeTouchSessionParams();
   params.slave.sensor_noise = true;
   params.slave.sensor.optical_lever.normal_noise_rms = 1e-3;
-  params.link.command.delay_ticks = 5;
-  params.link.feedback.delay_ticks = 5;
+  params.link.command.delay_s = 5e-3;  // 5 ticks at 1 kHz
+  params.link.feedback.delay_s = 5e-3;
   params.passivity_controller = true;
   RunTicks(state, params);
 }

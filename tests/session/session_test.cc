@@ -26,6 +26,7 @@ namespace {
 using nanoteleop::testing::g_allocation_count;
 
 constexpr double kAlphaF = 1e8;
+constexpr double kPeriod_s = 1e-3;  // the touch scenario's 1 kHz loop
 
 SessionSummary RunToEnd(const SessionParams& params, SampleRingBuffer* ring = nullptr) {
   Session session(params, ring);
@@ -114,8 +115,8 @@ TEST(SessionTouchTest, SeamCarriesOneMessagePerTickEachWay) {
   session.Run();
   const std::uint64_t n = session.num_ticks_total();
   EXPECT_EQ(n, 16000u);
-  EXPECT_EQ(session.link().command_channel().sent(), n);
-  EXPECT_EQ(session.link().feedback_channel().sent(), n);
+  EXPECT_EQ(session.link().command_channel().stats().sent, n);
+  EXPECT_EQ(session.link().feedback_channel().stats().sent, n);
   ASSERT_EQ(ring.size(), n);
   for (std::size_t i = 0; i < ring.size(); ++i) ASSERT_EQ(ring[i].sequence, i);
   // The last master tick (n − 1) received the feedback of slave tick n − 2: sequence n − 1, stamped at the end of
@@ -157,8 +158,8 @@ SessionParams NoisyLossyParams(std::uint64_t seed) {
   p.slave.sensor.optical_lever.lateral_noise_rms = 1e-3;
   p.link.command.loss_probability = 0.05;
   p.link.feedback.loss_probability = 0.05;
-  p.link.command.delay_ticks = 3;
-  p.link.feedback.delay_ticks = 3;
+  p.link.command.delay_s = 3 * kPeriod_s;
+  p.link.feedback.delay_s = 3 * kPeriod_s;
   p.passivity_controller = true;
   return p;
 }
@@ -206,8 +207,8 @@ TEST(SessionDelayTest, DelayDegradesPositionTracking) {
   double previous = 0.0;
   for (const int d : {0, 5, 20, 50}) {
     SessionParams params = MakeTouchSessionParams();
-    params.link.command.delay_ticks = d;
-    params.link.feedback.delay_ticks = d;
+    params.link.command.delay_s = d * kPeriod_s;
+    params.link.feedback.delay_s = d * kPeriod_s;
     const SessionSummary m = RunToEnd(params);
     EXPECT_GT(m.position_tracking_rms_m, previous) << "delay " << d;
     previous = m.position_tracking_rms_m;
@@ -232,8 +233,8 @@ SessionParams StiffDelayedPress(bool passivity_controller) {
   options.press_force_N = 0.5;
   options.press_hold_s = 3.0;
   SessionParams p = MakeTouchSessionParams(options);
-  p.link.command.delay_ticks = 10;
-  p.link.feedback.delay_ticks = 10;
+  p.link.command.delay_s = 10 * kPeriod_s;
+  p.link.feedback.delay_s = 10 * kPeriod_s;
   p.controller.force_reflecting.virtual_damping.setZero();
   p.passivity_controller = passivity_controller;
   p.passivity_tolerance_J = 1e-3;
