@@ -1,5 +1,9 @@
 #include "session/touch_scenario.h"
 
+#include <utility>
+
+#include "common/validation.h"
+
 namespace nanoteleop::session {
 
 contact::TipSampleContactParams MakeReferenceTipSample(bool capillary) {
@@ -12,6 +16,44 @@ contact::TipSampleContactParams MakeReferenceTipSample(bool capillary) {
   p.contact.reduced_modulus = 52e9;
   p.contact.effective_radius = 20e-9;
   return p;
+}
+
+void TouchScriptParams::ValidateOrThrow() const {
+  const common::Validator v("touch_script");
+  v.Positive("initial_stage_height", initial_stage_height, "m");
+  v.Positive("position_scale_z", position_scale_z, "");
+  v.Positive("felt_stiffness", felt_stiffness, "N/m");
+  v.Positive("press_force", press_force, "N");
+  v.Positive("press_hold", press_hold, "s");
+  v.Finite("lateral_offset", lateral_offset, "m");
+  v.Require(retract_strokes >= 0, "retract_strokes", retract_strokes, "", ">= 0");
+  v.Positive("stroke_duration", stroke_duration, "s");
+}
+
+TouchScript MakeTouchScript(const TouchScriptParams& params) {
+  params.ValidateOrThrow();
+  constexpr double kStart_m = 0.030;            // handle z of the anchor and of every stroke's end
+  constexpr double kStrokeBottom_m = -0.030;    // handle z where a stroke starts (clutch open)
+  constexpr double kApproachAbove_m = 2e-3;     // handle height above the surface where the press starts
+  const double z_surface = kStart_m - params.initial_stage_height / params.position_scale_z;
+  const double x = params.lateral_offset;
+  TouchScript touch;
+  teleop::IntentionScript& script = touch.intention;
+  script = teleop::IntentionScript(Eigen::Vector3d(0.0, 0.0, kStart_m));
+  script.Hold(0.2);
+  script.Approach(Eigen::Vector3d(x, 0.0, z_surface + kApproachAbove_m), 0.8);
+  script.Press(Eigen::Vector3d(x, 0.0, z_surface), params.press_force, params.felt_stiffness, 1.5);
+  script.Hold(params.press_hold);
+  script.Retract(Eigen::Vector3d(x, 0.0, kStart_m), 1.0);
+  for (int i = 0; i < params.retract_strokes; ++i) {
+    const double open = script.duration();
+    script.Approach(Eigen::Vector3d(x, 0.0, kStrokeBottom_m), 1.0);
+    script.Hold(0.3);
+    touch.clutch.push_back(ClutchInterval{open, script.duration()});
+    script.Retract(Eigen::Vector3d(x, 0.0, kStart_m), params.stroke_duration);
+    script.Hold(0.2);
+  }
+  return touch;
 }
 
 SessionParams MakeTouchSessionParams(const TouchScenarioOptions& o) {
@@ -29,32 +71,18 @@ SessionParams MakeTouchSessionParams(const TouchScenarioOptions& o) {
   p.slave.slave.cantilever.quality_factor = 50.0;
   p.slave.sensor.normal_spring_constant = o.cantilever_stiffness;
 
-  const double z_start = 0.030;            // handle, m
-  const double z_tip_start = 5e-9;         // stage Z above the surface, m
-  p.initial_p_ST = Eigen::Vector3d(0.0, 0.0, z_tip_start);
-  const double alpha_p_z = p.scaling.scale_factors.slave_meters_per_master_meter.z();
-  const double k_felt = p.scaling.scale_factors.ImpedanceScale().z() * p.slave.slave.cantilever.stiffness;
-  const double z_surface = z_start - z_tip_start / alpha_p_z;  // handle z where the stage reaches the surface
-
-  const double x = o.lateral_offset_m;
-  teleop::IntentionScript script(Eigen::Vector3d(0.0, 0.0, z_start));
-  script.Hold(0.2);
-  script.Approach(Eigen::Vector3d(x, 0.0, z_surface + 2e-3), 0.8);
-  script.Press(Eigen::Vector3d(x, 0.0, z_surface), o.press_force_N, k_felt, 1.5);
-  script.Hold(o.press_hold_s);
-  script.Retract(Eigen::Vector3d(x, 0.0, 0.030), 1.0);
-  double t = script.duration();
-  for (int i = 0; i < o.retract_strokes; ++i) {
-    const double open = t;
-    script.Approach(Eigen::Vector3d(x, 0.0, -0.030), 1.0);
-    script.Hold(0.3);
-    const double close = script.duration();
-    p.master.clutch.push_back(ClutchInterval{open, close});
-    script.Retract(Eigen::Vector3d(x, 0.0, 0.030), o.stroke_duration_s);
-    script.Hold(0.2);
-    t = script.duration();
-  }
-  p.intention = script;
+  TouchScriptParams script;
+  script.initial_stage_height = p.initial_p_ST.z();
+  script.position_scale_z = p.scaling.scale_factors.slave_meters_per_master_meter.z();
+  script.felt_stiffness = p.scaling.scale_factors.ImpedanceScale().z() * p.slave.slave.cantilever.stiffness;
+  script.press_force = o.press_force_N;
+  script.press_hold = o.press_hold_s;
+  script.lateral_offset = o.lateral_offset_m;
+  script.retract_strokes = o.retract_strokes;
+  script.stroke_duration = o.stroke_duration_s;
+  TouchScript touch = MakeTouchScript(script);
+  p.intention = std::move(touch.intention);
+  p.master.clutch = std::move(touch.clutch);
 
   p.controller.kind = teleop::ControllerKind::kForceReflecting;
   p.controller.force_reflecting.virtual_damping = Eigen::Vector3d::Constant(0.5);

@@ -19,10 +19,40 @@
 /// 0.5 N·s/m, 3 N peak by norm), operator (0.1 kg, 2 N·s/m, 300 N/m), α_p = (1e-5, 1e-5, 1e-6), α_f = 1e8,
 /// DMT-M Si/SiO₂ (A = 6.5e-20 J, R = 20 nm, E* = 52 GPa, a0 = 0.165 nm) + capillary at RH 40 %, 1 kHz, quasi-static
 /// slave, 16-bit optical-lever sensor (noise off unless asked).
+///
+/// The script alone is MakeTouchScript (its inputs explicit): the teleoperation experiment builds it from scenario
+/// keys (assembly/teleoperation_setup.h); MakeTouchSessionParams, with its own defaults, serves the tests and
+/// benchmarks of this module.
+
+#include <vector>
 
 #include "session/session.h"
 
 namespace nanoteleop::session {
+
+/// The inputs of the touch script (see the file comment), SI. The layout constants (start at handle z = 30 mm,
+/// strokes between ±30 mm, approach to 2 mm above the surface, the hold and ramp durations) are the script's own.
+struct TouchScriptParams {
+  double initial_stage_height = 0.0;  ///< m, stage Z above the surface at the anchor (SessionParams::initial_p_ST.z)
+  double position_scale_z = 0.0;      ///< α_p along z, slave m per master m
+  double felt_stiffness = 0.0;        ///< α_f·α_p·k_c along z, N/m at the hand (the press target's slope)
+  double press_force = 0.0;           ///< felt press force at the hand, N
+  double press_hold = 0.0;            ///< hold after the press, s
+  double lateral_offset = 0.0;        ///< handle x travel of the approach, m
+  int retract_strokes = 0;            ///< clutch-indexed retraction strokes from −30 mm to +30 mm
+  double stroke_duration = 0.0;       ///< duration of one stroke's retraction, s
+
+  void ValidateOrThrow() const;
+};
+
+/// The operator's intention and the clutch intervals of its strokes.
+struct TouchScript {
+  teleop::IntentionScript intention{Eigen::Vector3d::Zero()};
+  std::vector<ClutchInterval> clutch;
+};
+
+/// The touch script of `params` (validated here; throws common::ValidationError naming the field).
+TouchScript MakeTouchScript(const TouchScriptParams& params);
 
 struct TouchScenarioOptions {
   double loop_rate_hz = 1000.0;
