@@ -95,10 +95,12 @@ InteractionSetup BuildInteractionSetup(const config::Scenario& scenario) {
   interaction.SetContactDistance(a0);
 
   // --- contact law ---
-  const double tip_modulus = ModulusOrFail(scenario, "tip.youngs_modulus", tip);
-  const double sample_modulus = ModulusOrFail(scenario, "sample.youngs_modulus", sample);
-  const double tip_poisson = scenario.GetQuantityOrAuto("tip.poisson_ratio").value_or(tip.poisson_ratio);
-  const double sample_poisson = scenario.GetQuantityOrAuto("sample.poisson_ratio").value_or(sample.poisson_ratio);
+  const double tip_modulus = setup.tip_youngs_modulus = ModulusOrFail(scenario, "tip.youngs_modulus", tip);
+  const double sample_modulus = setup.sample_youngs_modulus = ModulusOrFail(scenario, "sample.youngs_modulus", sample);
+  const double tip_poisson = setup.tip_poisson_ratio =
+      scenario.GetQuantityOrAuto("tip.poisson_ratio").value_or(tip.poisson_ratio);
+  const double sample_poisson = setup.sample_poisson_ratio =
+      scenario.GetQuantityOrAuto("sample.poisson_ratio").value_or(sample.poisson_ratio);
   setup.reduced_modulus = scenario.GetQuantityOrAuto("interaction.contact.reduced_modulus")
                               .value_or(contact::CalcReducedModulus(tip_modulus, tip_poisson, sample_modulus, sample_poisson));
   const auto given_work = scenario.GetQuantityOrAuto("interaction.contact.work_of_adhesion");

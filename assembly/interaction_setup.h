@@ -1,6 +1,7 @@
 #pragma once
 /// Scenario → tip–sample interaction parameters (tip.*, sample.*, environment.*, interaction.* keys), with the
-/// values it derived from `auto` (Hamaker constant from the materials, reduced modulus, work of adhesion).
+/// values it derived from `auto` (the elastic constants and contact angles from the materials, Hamaker constant,
+/// reduced modulus, work of adhesion).
 
 #include <string>
 #include <vector>
@@ -19,6 +20,10 @@ struct InteractionSetup {
   double reduced_modulus = 0.0;    ///< Pa
   double work_of_adhesion = 0.0;   ///< J/m²
   double effective_radius = 0.0;   ///< m
+  double tip_youngs_modulus = 0.0;     ///< Pa, tip.youngs_modulus or (auto) the tip material's
+  double tip_poisson_ratio = 0.0;      ///< tip.poisson_ratio or (auto) the tip material's
+  double sample_youngs_modulus = 0.0;  ///< Pa, sample.youngs_modulus or (auto) the sample material's
+  double sample_poisson_ratio = 0.0;   ///< sample.poisson_ratio or (auto) the sample material's
 };
 
 /// Maps scenario keys to model parameters and validates them. Throws config::ScenarioError naming the key.

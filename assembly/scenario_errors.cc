@@ -1,6 +1,6 @@
-#include "runner/scenario_errors.h"
+#include "assembly/scenario_errors.h"
 
-namespace nanoteleop::runner {
+namespace nanoteleop::assembly {
 
 std::string ScenarioOrigin(const config::Scenario& scenario) {
   for (const auto& spec : scenario.schema()) {
@@ -10,4 +10,4 @@ std::string ScenarioOrigin(const config::Scenario& scenario) {
   return "scenario";
 }
 
-}  // namespace nanoteleop::runner
+}  // namespace nanoteleop::assembly

@@ -263,6 +263,20 @@ std::vector<KeySpec> MakeSchema() {
       Quantity("operator.mass", d::kMass, ValueRule::kPositive, "0.1 kg", "Hand/arm mass m_h in contact with the device."),
       Quantity("operator.damping", d::kDamping, ValueRule::kNonNegative, "2 N*s/m", "Hand damping b_h."),
       Quantity("operator.stiffness", d::kStiffness, ValueRule::kNonNegative, "300 N/m", "Hand stiffness k_h (grasp)."),
+      // --- the operator's touch script (experiment.kind = teleoperation, stability_map; session/touch_scenario.h) ---
+      Quantity("operator.touch.press_force", d::kForce, ValueRule::kPositive, "0.2 N",
+               "Felt force at the hand the operator presses to after the approach (the press target follows the felt "
+               "stiffness α_f·α_p·k_c)."),
+      Quantity("operator.touch.press_hold", d::kTime, ValueRule::kPositive, "0.5 s",
+               "Hold at the press force before the retraction."),
+      Quantity("operator.touch.lateral_offset", d::kLength, ValueRule::kAny, "3 mm",
+               "Handle x travel of the approach (3 mm at α_p lateral 1e-5 is 30 nm at the tip: exercises the XY "
+               "stage)."),
+      Integer("operator.touch.retract_strokes", ValueRule::kNonNegative, "3",
+              "Clutch-indexed retraction strokes after the first retraction (clutch open: the handle goes back down "
+              "to -30 mm; closed: up to +30 mm)."),
+      Quantity("operator.touch.stroke_duration", d::kTime, ValueRule::kPositive, "2.5 s",
+               "Duration of each stroke's retraction from -30 mm to +30 mm at the hand."),
       // --- scaling and controller ---
       Quantity("scaling.position", d::kDimensionless, ValueRule::kPositive, "1e-6",
                "Position scale α_p along z: slave metres per master metre (1e-6: 1 mm at the hand is 1 nm at the tip)."),

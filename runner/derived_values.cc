@@ -7,7 +7,6 @@
 #include "common/physical_constants.h"
 #include "common/validation.h"
 #include "contact/tip_sample_contact.h"
-#include "nanophysics/materials.h"
 #include "runner/experiment_kinds.h"
 
 namespace nanoteleop::runner {
@@ -32,21 +31,24 @@ DerivedValueNotes DescribeDerivedValues(const config::Scenario& scenario) {
 }
 
 void DescribeSlavePlantValues(const config::Scenario& scenario, DerivedValueNotes& notes) {
+  NoteSlavePlantValues(scenario, assembly::BuildSlaveSetup(scenario), notes);
+}
+
+void NoteSlavePlantValues(const config::Scenario& scenario, const assembly::SlaveSetup& setup,
+                          DerivedValueNotes& notes) {
   const auto note = [&](const char* key, std::string text) { NoteIfAuto(scenario, notes, key, std::move(text)); };
   const auto quantity = [&](const char* key, double value, const char* unit) {
     note(key, common::FormatQuantity(value, unit));
   };
-  const assembly::SlaveSetup setup = assembly::BuildSlaveSetup(scenario);
-  const auto& tip = nanophysics::FindMaterial(scenario.GetText("tip.material"));
-  const auto& sample = nanophysics::FindMaterial(scenario.GetText("sample.material"));
-  quantity("tip.youngs_modulus", tip.youngs_modulus, "Pa");
-  quantity("tip.poisson_ratio", tip.poisson_ratio, "");
-  quantity("sample.youngs_modulus", sample.youngs_modulus, "Pa");
-  quantity("sample.poisson_ratio", sample.poisson_ratio, "");
+  const assembly::InteractionSetup& interaction = setup.interaction;
+  quantity("tip.youngs_modulus", interaction.tip_youngs_modulus, "Pa");
+  quantity("tip.poisson_ratio", interaction.tip_poisson_ratio, "");
+  quantity("sample.youngs_modulus", interaction.sample_youngs_modulus, "Pa");
+  quantity("sample.poisson_ratio", interaction.sample_poisson_ratio, "");
   note("sample.radius", "flat sample");
-  quantity("interaction.van_der_waals.hamaker_constant", setup.interaction.hamaker_constant, "J");
-  quantity("interaction.contact.reduced_modulus", setup.interaction.reduced_modulus, "Pa");
-  quantity("interaction.contact.work_of_adhesion", setup.interaction.work_of_adhesion, "J/m^2");
+  quantity("interaction.van_der_waals.hamaker_constant", interaction.hamaker_constant, "J");
+  quantity("interaction.contact.reduced_modulus", interaction.reduced_modulus, "Pa");
+  quantity("interaction.contact.work_of_adhesion", interaction.work_of_adhesion, "J/m^2");
   const auto& capillary = setup.slave.tip_sample.interaction.capillary;
   note("interaction.capillary.contact_angle",
        capillary.tip_contact_angle == capillary.sample_contact_angle

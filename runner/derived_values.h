@@ -11,6 +11,7 @@
 #include <map>
 #include <string>
 
+#include "assembly/slave_setup.h"
 #include "config/scenario.h"
 
 namespace nanoteleop::runner {
@@ -25,8 +26,12 @@ DerivedValueNotes DescribeDerivedValues(const config::Scenario& scenario);
 /// Adds "= `text`" for `key` when the scenario leaves it `auto`.
 void NoteIfAuto(const config::Scenario& scenario, DerivedValueNotes& notes, const std::string& key, std::string text);
 
-/// The slave plant's derived values (materials, Hamaker constant, E*, W, contact angle, neck rupture distance,
-/// cantilever stiffness and resonance), shared by every kind that runs the plant.
+/// The slave plant's derived values as BuildSlaveSetup resolved them (the materials' elastic constants, Hamaker
+/// constant, E*, W, contact angle, neck rupture distance, cantilever stiffness and resonance), shared by every kind
+/// that runs the plant.
+void NoteSlavePlantValues(const config::Scenario& scenario, const assembly::SlaveSetup& setup,
+                          DerivedValueNotes& notes);
+/// NoteSlavePlantValues of assembly::BuildSlaveSetup(scenario).
 void DescribeSlavePlantValues(const config::Scenario& scenario, DerivedValueNotes& notes);
 
 }  // namespace nanoteleop::runner

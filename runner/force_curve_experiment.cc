@@ -10,10 +10,10 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 
+#include "assembly/scenario_errors.h"
 #include "assembly/slave_setup.h"
 #include "common/validation.h"
 #include "runner/log_writer.h"
-#include "runner/scenario_errors.h"
 #include "simulation/force_curve.h"
 
 namespace nanoteleop::runner {
@@ -38,7 +38,7 @@ ForceCurveModels BuildForceCurveModels(const config::Scenario& scenario) {
     scenario.Fail("run.duration", "must be auto for experiment.kind = force_curve (the ramps set the duration)");
   }
   ForceCurveModels models;
-  AsScenarioError(scenario, [&] {
+  assembly::AsScenarioError(scenario, [&] {
     models.setup = assembly::BuildSlaveSetup(scenario);
     models.params = assembly::BuildForceCurveParams(scenario);
     models.params.ValidateOrThrow();

@@ -4,19 +4,12 @@
 /// decided by contact/particle_pushing.h (Sitti & Hashimoto 2000; docs/models.md §4) and the operator guided by a
 /// path-guidance virtual fixture (teleop/virtual_fixture.h) along the tip's planned path.
 ///
-/// The operator script (slave coordinates, mapped to the handle by α_p): for each path segment v_i → v_{i+1}
-/// (direction d_i) the tip goes behind the particle to v_i − d_i·(ρ_c + margin), then pushes to
-/// v_{i+1} − d_i·(ρ_c − F_c/k_lat) (where the particle, trailing the tip by ρ_c − F_c/k_lat, reaches v_{i+1}),
-/// leaning on by the felt push: + d_i·α_p·α_f·F_c/k_hand (k_hand = (k_a + K_p)/(1 + C/λ), the operator's static
-/// stiffness), and missing the line sideways by `pushing.operator_deviation` at mid-stroke (alternating sides), then
-/// holding 0.4 s while the hand settles.
-/// Between strokes the tip backs off by the margin and circles the particle at ≥ ρ_c + margin (waypoints at most
-/// 45° apart) to behind it for the next direction. ρ_c and F_c are the model's values at `pushing.tip_height`.
-/// The fixture polyline is this path without the deviation, at the stage height of the push.
+/// The operator script and the fixture polyline are assembly/pushing_setup.h's.
 ///
 /// Scenario keys: particle.*, pushing.*, plus tip.material/radius, sample.material (the substrate), the
 /// interaction.capillary.* and interaction.contact.intermolecular_distance keys and everything the teleoperation
-/// kind reads (loop, slave, master, operator, scaling, controller, run, logging).
+/// kind reads but its touch script (loop, slave, master, operator, scaling, controller, run); the session and the
+/// plan are assembly::BuildPushingSetup's (assembly/pushing_setup.h).
 ///
 /// log.csv: sequence,time_s,master_x_m,master_y_m,tip_x_m,tip_y_m,particle_x_m,particle_y_m,push_force_N,
 /// master_force_x_N,master_force_y_N,pushing_mode,segment,gap_m,master_z_m,fixture_force_x_N,fixture_force_y_N,
@@ -29,17 +22,11 @@
 /// max_master_force_N, min_energy_observed_J, passive, fixture (docs/run.md).
 
 #include <nlohmann/json_fwd.hpp>
-#include <vector>
-
-#include <Eigen/Core>
 
 #include "config/scenario.h"
 #include "runner/runner.h"
 
 namespace nanoteleop::runner {
-
-/// The vertices of `pushing.path` (m, sample plane). Throws config::ScenarioError naming the key.
-std::vector<Eigen::Vector2d> ParsePushingPath(const config::Scenario& scenario);
 
 void ValidateParticlePushing(const config::Scenario& scenario);
 RunResult RunParticlePushingExperiment(const config::Scenario& scenario, const RunOptions& options,

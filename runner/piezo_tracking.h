@@ -3,10 +3,9 @@
 /// wave between piezo_tracking.offset and offset + amplitude in three modes side by side — open loop (p/d_p),
 /// inverse-compensated (fitted inverse Prandtl–Ishlinskii feed-forward, open loop) and closed loop (sensor + PI).
 ///
-/// The z axis is actuators::MakeDefaultZAxisParams() with the scenario's Bouc–Wen and creep keys
-/// (piezo.z.piezo_coefficient, bouc_wen_a, bouc_wen_b, bouc_wen_gamma, creep_factor, creep_reference_time, SI;
-/// `identify piezo-bouc-wen` and `piezo-creep` print them); a stage validation error is a ScenarioError naming
-/// the key, and so is an open-loop voltage (offset + amplitude)/d_p above the stage's voltage_max.
+/// The command and the stages are assembly::BuildPiezoTrackingSetup's (assembly/piezo_tracking_setup.h): the z axis
+/// is actuators::MakeDefaultZAxisParams() with the scenario's Bouc–Wen and creep keys (`identify piezo-bouc-wen` and
+/// `piezo-creep` print them).
 ///
 /// log.csv: sequence,time_s,command_m,open_loop_m,inverse_compensated_m,closed_loop_m,open_loop_voltage_V
 /// (positions: stage z at the end of the tick, m; open_loop_voltage_V: the open-loop stage's voltage over the tick,
@@ -25,15 +24,11 @@
 #include <functional>
 #include <nlohmann/json_fwd.hpp>
 
-#include "actuators/piezo_stage.h"
 #include "config/scenario.h"
 #include "runner/derived_values.h"
 #include "runner/runner.h"
 
 namespace nanoteleop::runner {
-
-/// The z axis of the piezo_tracking stages (mode and feed-forward are set per stage). Not validated.
-actuators::PiezoAxisParams ReadZAxisParams(const config::Scenario& scenario);
 
 /// Throws config::ScenarioError for inconsistent piezo_tracking.* / run.duration values.
 void ValidatePiezoTracking(const config::Scenario& scenario);

@@ -20,7 +20,6 @@
 #include "runner/derived_values.h"
 #include "runner/experiment_kinds.h"
 #include "runner/log_writer.h"
-#include "runner/scenario_errors.h"
 
 namespace nanoteleop::runner {
 namespace fs = std::filesystem;

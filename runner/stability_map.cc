@@ -8,97 +8,20 @@
 #include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
-#include <sstream>
 
 #include "assembly/architecture_models.h"
 #include "assembly/slave_setup.h"
-#include "common/text.h"
+#include "assembly/stability_map_setup.h"
 #include "runner/log_writer.h"
-#include "runner/teleoperation.h"
 
 #ifdef NANOTELEOP_HAVE_SESSION
 #include "session/session.h"
 #endif
 
 namespace nanoteleop::runner {
-namespace {
-
-constexpr long kMaxAxisCount = 100;
-
-std::vector<std::string> ParseControllers(const config::Scenario& scenario) {
-  const char* key = "stability_map.controllers";
-  const std::vector<std::string>* known = nullptr;
-  for (const auto& spec : scenario.schema()) {
-    if (spec.key == "controller.architecture") known = &spec.choices;
-  }
-  std::vector<std::string> names;
-  std::stringstream stream(scenario.GetText(key));
-  for (std::string item; std::getline(stream, item, ',');) {
-    const std::string name(common::Trim(item));
-    if (name.empty()) scenario.Fail(key, "must be a comma-separated list of controller names without empty entries");
-    if (known && std::find(known->begin(), known->end(), name) == known->end()) {
-      std::string expected;
-      for (std::size_t i = 0; i < known->size(); ++i) expected += (i ? ", " : "") + (*known)[i];
-      scenario.Fail(key, "names an unknown controller '" + name + "' (expected some of " + expected + ")");
-    }
-    if (std::find(names.begin(), names.end(), name) != names.end()) {
-      scenario.Fail(key, "names the controller '" + name + "' twice");
-    }
-    names.push_back(name);
-  }
-  if (names.empty()) scenario.Fail(key, "must name at least one controller");
-  return names;
-}
-
-std::vector<double> LogSpaced(const config::Scenario& scenario, const std::string& prefix) {
-  const double min = scenario.GetQuantity(prefix + "_min");
-  const double max = scenario.GetQuantity(prefix + "_max");
-  const long count = scenario.GetInteger(prefix + "_count");
-  if (!(max >= min)) scenario.Fail(prefix + "_max", "must be >= " + prefix + "_min");
-  if (count > kMaxAxisCount) scenario.Fail(prefix + "_count", "must be <= " + std::to_string(kMaxAxisCount));
-  std::vector<double> values;
-  for (long k = 0; k < count; ++k) {
-    values.push_back(count == 1       ? min
-                     : k == count - 1 ? max
-                                      : min * std::pow(max / min, static_cast<double>(k) / (count - 1)));
-  }
-  return values;
-}
-
-}  // namespace
-
-StabilityMapGrid ParseStabilityMapGrid(const config::Scenario& scenario) {
-  StabilityMapGrid grid;
-  grid.controllers = ParseControllers(scenario);
-  grid.force_scales = LogSpaced(scenario, "stability_map.force_scale");
-  grid.position_scales = LogSpaced(scenario, "stability_map.position_scale");
-  grid.cell_duration_s = scenario.GetQuantity("stability_map.duration");
-  grid.passivity_tolerance_J = scenario.GetQuantity("stability_map.passivity_tolerance");
-  return grid;
-}
 
 #ifdef NANOTELEOP_HAVE_SESSION
 namespace {
-
-std::string Number(double value) {
-  char buffer[40];
-  std::snprintf(buffer, sizeof buffer, "%.17g", value);
-  return buffer;
-}
-
-// The scenario of one cell: every key of the map's scenario, with the cell's controller, scales and duration.
-config::Scenario MakeCellScenario(const config::Scenario& scenario, const std::string& controller, double alpha_f,
-                                  double alpha_p, double duration_s) {
-  const double lateral_ratio =
-      scenario.GetQuantity("scaling.position_lateral") / scenario.GetQuantity("scaling.position");
-  config::Scenario cell = scenario;
-  cell.ApplySet("controller.architecture=" + controller);
-  cell.ApplySet("scaling.force=" + Number(alpha_f));
-  cell.ApplySet("scaling.position=" + Number(alpha_p));
-  cell.ApplySet("scaling.position_lateral=" + Number(alpha_p * lateral_ratio));
-  cell.ApplySet("run.duration=" + Number(duration_s) + " s");
-  return cell;
-}
 
 struct CellPrediction {
   double felt_stiffness = 0.0;  // N/m
@@ -122,13 +45,6 @@ CellPrediction PredictCell(const config::Scenario& cell, double alpha_f, double 
 
 double EnvironmentStiffness(const config::Scenario& scenario) {
   return assembly::CalcContactEnvironment(scenario, assembly::BuildSlaveSetup(scenario)).stiffness;
-}
-
-void CheckRunDuration(const config::Scenario& scenario) {
-  if (scenario.GetQuantityOrAuto("run.duration")) {
-    scenario.Fail("run.duration", "must be auto for experiment.kind = stability_map (stability_map.duration sets "
-                                  "each cell's duration)");
-  }
 }
 
 struct CellResult {
@@ -159,12 +75,6 @@ bool Finite(const session::SessionSample& s) {
     }
   }
   return true;
-}
-
-session::SessionParams BuildCellParams(const config::Scenario& cell, const StabilityMapGrid& grid) {
-  session::SessionParams params = BuildTeleoperationParams(cell);
-  params.passivity_tolerance_J = grid.passivity_tolerance_J;
-  return params;
 }
 
 // Runs one cell; returns false when the stop flag interrupted it (the result is then incomplete).
@@ -253,19 +163,19 @@ std::optional<double> Fraction(long numerator, long denominator) {
 }  // namespace
 
 void ValidateStabilityMap(const config::Scenario& scenario) {
-  CheckRunDuration(scenario);
-  const StabilityMapGrid grid = ParseStabilityMapGrid(scenario);
+  const assembly::StabilityMapGrid grid = assembly::BuildStabilityMapGrid(scenario);
   // Every cell's session is built (controller validated with its scales, slave equilibrium found), none is run.
   for (const std::string& controller : grid.controllers) {
     for (double alpha_p : grid.position_scales) {
       for (double alpha_f : grid.force_scales) {
-        const config::Scenario cell = MakeCellScenario(scenario, controller, alpha_f, alpha_p, grid.cell_duration_s);
-        const session::SessionParams params = BuildCellParams(cell, grid);
+        const config::Scenario cell =
+            assembly::MakeStabilityMapCellScenario(scenario, controller, alpha_f, alpha_p, grid.cell_duration_s);
+        const session::SessionParams params = assembly::BuildStabilityMapCellParams(cell, grid);
         try {
           session::Session probe(params);
         } catch (const common::ValidationError& error) {
-          throw config::ScenarioError("stability_map cell " + controller + ", α_f = " + Number(alpha_f) +
-                                      ", α_p = " + Number(alpha_p) + ": " + error.what());
+          throw config::ScenarioError(assembly::DescribeStabilityMapCell(controller, alpha_f, alpha_p) + ": " +
+                                      error.what());
         }
       }
     }
@@ -281,7 +191,7 @@ void ValidateStabilityMap(const config::Scenario& scenario) {
 
 RunResult RunStabilityMapExperiment(const config::Scenario& scenario, const RunOptions& options,
                                     nlohmann::json& summary) {
-  const StabilityMapGrid grid = ParseStabilityMapGrid(scenario);
+  const assembly::StabilityMapGrid grid = assembly::BuildStabilityMapGrid(scenario);
   const double k_e = EnvironmentStiffness(scenario);
   LogWriter log((std::filesystem::path(options.out_dir) / "log.csv").string(),
                 "sequence,controller,force_scale,position_scale,impedance_scale,felt_stiffness_N_per_m,passive,"
@@ -299,13 +209,15 @@ RunResult RunStabilityMapExperiment(const config::Scenario& scenario, const RunO
     for (double alpha_p : grid.position_scales) {
       for (double alpha_f : grid.force_scales) {
         if (run.interrupted) break;
-        const config::Scenario cell = MakeCellScenario(scenario, controller, alpha_f, alpha_p, grid.cell_duration_s);
+        const config::Scenario cell =
+            assembly::MakeStabilityMapCellScenario(scenario, controller, alpha_f, alpha_p, grid.cell_duration_s);
         CellResult result;
         result.controller = controller;
         result.alpha_f = alpha_f;
         result.alpha_p = alpha_p;
         result.prediction = PredictCell(cell, alpha_f, alpha_p, k_e);
-        if (!RunCell(BuildCellParams(cell, grid), options, static_cast<double>(results.size()), cells, &result)) {
+        if (!RunCell(assembly::BuildStabilityMapCellParams(cell, grid), options, static_cast<double>(results.size()),
+                     cells, &result)) {
           run.interrupted = true;
           break;
         }
@@ -374,8 +286,8 @@ RunResult RunStabilityMapExperiment(const config::Scenario& scenario, const RunO
   for (const std::string& name : grid.controllers) {
     const Counts& counts = per_controller[name];
     // The bounds do not depend on the scales; any cell's scenario gives them.
-    const config::Scenario cell = MakeCellScenario(scenario, name, grid.force_scales.front(),
-                                                   grid.position_scales.front(), grid.cell_duration_s);
+    const config::Scenario cell = assembly::MakeStabilityMapCellScenario(
+        scenario, name, grid.force_scales.front(), grid.position_scales.front(), grid.cell_duration_s);
     const CellPrediction prediction = PredictCell(cell, grid.force_scales.front(), grid.position_scales.front(), k_e);
     controllers[name] = {
         {"cells", counts.cells},

@@ -4,11 +4,9 @@
 /// controller × position scale × force scale, each cell judged by the scaled passivity observer and compared with the
 /// analytic bounds of assembly/architecture_models.h.
 ///
-/// Cell (c, α_p, α_f): the scenario with controller.architecture = c, scaling.force = α_f, scaling.position = α_p,
-/// scaling.position_lateral = α_p·(the scenario's lateral/z ratio) and run.duration = stability_map.duration, built
-/// by BuildTeleoperationParams (the touch script is laid out with the cell's scales) and run to the end.
-/// Grid: stability_map.controllers in the order given; α_p and α_f log-spaced, v_k = min·(max/min)^(k/(n−1))
-/// (n = 1: the min only). Cells run in the order controller, then α_p, then α_f (fastest); `sequence` counts them.
+/// The grid and each cell's session are assembly/stability_map_setup.h's (the cell's scenario built by
+/// assembly::BuildTeleoperationSetup, the touch script laid out with the cell's scales); each cell runs to the end.
+/// Cells run in the order controller, then α_p, then α_f (fastest); `sequence` counts them.
 ///
 /// Verdict of a cell (first that applies is its `reason`):
 ///   non_finite      a logged state or the observed energy became NaN/inf (the cell stops there);
@@ -41,23 +39,11 @@
 /// colgate_schenkel_max_stiffness_N_per_m.
 
 #include <nlohmann/json_fwd.hpp>
-#include <string>
-#include <vector>
 
 #include "config/scenario.h"
 #include "runner/runner.h"
 
 namespace nanoteleop::runner {
-
-/// The grid of the stability_map.* keys. Throws config::ScenarioError naming the key.
-struct StabilityMapGrid {
-  std::vector<std::string> controllers;
-  std::vector<double> force_scales;     ///< α_f, ascending
-  std::vector<double> position_scales;  ///< α_p along z, ascending
-  double cell_duration_s = 0.0;
-  double passivity_tolerance_J = 0.0;
-};
-StabilityMapGrid ParseStabilityMapGrid(const config::Scenario& scenario);
 
 /// Checks the grid and builds every cell's session without running it. Throws config::ScenarioError.
 void ValidateStabilityMap(const config::Scenario& scenario);

@@ -4,113 +4,37 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <variant>
 #include <nlohmann/json.hpp>
 
-#include "assembly/slave_setup.h"
 #include "common/validation.h"
 #include "runner/log_writer.h"
-#include "runner/scenario_errors.h"
 
 #ifdef NANOTELEOP_HAVE_SESSION
+#include "assembly/scenario_errors.h"
+#include "assembly/teleoperation_setup.h"
 #include "runner/session_loop.h"
 #include "session/session.h"
-#include "session/touch_scenario.h"
 #endif
 
 namespace nanoteleop::runner {
 
 #ifdef NANOTELEOP_HAVE_SESSION
-namespace {
-
-teleop::ForceFilterParams FirstOrderFilter(double cutoff_hz, double dt) {
-  teleop::ForceFilterParams filter;
-  filter.kind = teleop::ForceFilterKind::kFirstOrder;
-  filter.low_pass.cutoff_hz = cutoff_hz;
-  filter.low_pass.sample_period_s = dt;
-  return filter;
-}
-
-void ApplyController(const config::Scenario& scenario, double dt, teleop::ControllerConfig& controller) {
-  controller.kind = teleop::ParseControllerKind(scenario.GetChoice("controller.architecture"));
-  const teleop::ForceFilterParams filter = FirstOrderFilter(scenario.GetQuantity("controller.force_filter_cutoff"), dt);
-  const Eigen::Vector3d pd_stiffness = Eigen::Vector3d::Constant(scenario.GetQuantity("controller.master_pd_stiffness"));
-  const Eigen::Vector3d pd_damping = Eigen::Vector3d::Constant(scenario.GetQuantity("controller.master_pd_damping"));
-  controller.force_reflecting.virtual_damping =
-      Eigen::Vector3d::Constant(scenario.GetQuantity("controller.virtual_damping"));
-  controller.force_reflecting.force_filter = filter;
-  controller.position_position.master_stiffness = pd_stiffness;
-  controller.position_position.master_damping = pd_damping;
-  auto& four = controller.four_channel;
-  four.master_mass = Eigen::Vector3d::Constant(scenario.GetQuantity("master.mass"));
-  four.master_damping = Eigen::Vector3d::Constant(scenario.GetQuantity("master.damping"));
-  four.master_pd_stiffness = pd_stiffness;
-  four.master_pd_damping = pd_damping;
-  four.sample_period_s = dt;
-  four.force_filter = filter;
-  controller.virtual_coupling.coupling_stiffness =
-      Eigen::Vector3d::Constant(scenario.GetQuantity("controller.coupling_stiffness"));
-  controller.virtual_coupling.coupling_damping =
-      Eigen::Vector3d::Constant(scenario.GetQuantity("controller.coupling_damping"));
-  controller.virtual_coupling.force_filter = filter;
-}
-
-session::SessionParams BuildParamsOrThrow(const config::Scenario& scenario) {
-  const assembly::SlaveSetup setup = assembly::BuildSlaveSetup(scenario);
-  session::TouchScenarioOptions options;
-  options.loop_rate_hz = scenario.GetQuantity("loop.rate");
-  options.slave_model = setup.kind;
-  options.cantilever_stiffness = setup.slave.cantilever.stiffness;
-  options.capillary = scenario.GetBoolean("interaction.capillary.enabled");
-  options.seed = static_cast<std::uint64_t>(scenario.GetInteger("run.seed"));
-  const double alpha_p = scenario.GetQuantity("scaling.position");
-  const double alpha_p_lateral = scenario.GetQuantity("scaling.position_lateral");
-  options.scale_factors.slave_meters_per_master_meter = Eigen::Vector3d(alpha_p_lateral, alpha_p_lateral, alpha_p);
-  options.scale_factors.master_newtons_per_tip_newton = Eigen::Vector3d::Constant(scenario.GetQuantity("scaling.force"));
-  session::SessionParams params = session::MakeTouchSessionParams(options);
-
-  // The slave is the scenario's: tip, sample, interaction, cantilever, z piezo (the sensor is calibrated with k_c).
-  params.slave.slave.tip_sample = setup.slave.tip_sample;
-  params.slave.slave.cantilever = setup.slave.cantilever;
-  params.slave.slave.piezo = setup.slave.piezo;
-  params.slave.sensor.normal_spring_constant = setup.slave.cantilever.stiffness;
-
-  auto& device = std::get<teleop::HapticDevice3Params>(params.master.device);
-  device.mass = scenario.GetQuantity("master.mass");
-  device.damping = scenario.GetQuantity("master.damping");
-  device.max_force = scenario.GetQuantity("master.max_force");
-  device.coulomb_friction = scenario.GetQuantity("master.coulomb_friction");
-  device.encoder_resolution = scenario.GetQuantity("master.encoder_resolution");
-  auto& human = params.master.human;
-  human.arm_mass = scenario.GetQuantity("operator.mass");
-  human.arm_damping = scenario.GetQuantity("operator.damping");
-  human.arm_stiffness = scenario.GetQuantity("operator.stiffness");
-  ApplyController(scenario, 1.0 / options.loop_rate_hz, params.controller);
-  if (const auto duration = scenario.GetQuantityOrAuto("run.duration")) params.duration_s = *duration;
-  params.ValidateOrThrow();
-  return params;
-}
-
-}  // namespace
 
 bool TeleoperationAvailable() { return true; }
-
-session::SessionParams BuildTeleoperationParams(const config::Scenario& scenario) {
-  return AsScenarioError(scenario, [&] { return BuildParamsOrThrow(scenario); });
-}
 
 void ValidateTeleoperation(const config::Scenario& scenario) {
   // Building the session also validates the controller with the session's scales and periods, and finds the
   // slave's initial equilibrium.
-  AsScenarioError(scenario, [&] {
-    session::Session probe(BuildParamsOrThrow(scenario));
+  const assembly::TeleoperationSetup setup = assembly::BuildTeleoperationSetup(scenario);
+  assembly::AsScenarioError(scenario, [&] {
+    session::Session probe(setup.params);
     return 0;
   });
 }
 
 RunResult RunTeleoperationExperiment(const config::Scenario& scenario, const RunOptions& options,
                                      nlohmann::json& summary) {
-  session::SessionParams params = BuildTeleoperationParams(scenario);
+  session::SessionParams params = assembly::BuildTeleoperationSetup(scenario).params;
   ApplyReplayInput(options, params);
   const long every = scenario.GetInteger("logging.every");
   LogWriter log((std::filesystem::path(options.out_dir) / "log.csv").string(),
@@ -156,10 +80,9 @@ RunResult RunTeleoperationExperiment(const config::Scenario& scenario, const Run
 }
 
 void DescribeTeleoperationValues(const config::Scenario& scenario, DerivedValueNotes& notes) {
-  DescribeSlavePlantValues(scenario, notes);
-  const session::SessionParams params = BuildTeleoperationParams(scenario);
-  NoteIfAuto(scenario, notes, "run.duration",
-             common::FormatQuantity(params.duration_s > 0 ? params.duration_s : params.intention.duration(), "s"));
+  const assembly::TeleoperationSetup setup = assembly::BuildTeleoperationSetup(scenario);
+  NoteSlavePlantValues(scenario, setup.slave, notes);
+  NoteIfAuto(scenario, notes, "run.duration", common::FormatQuantity(setup.duration_s, "s"));
 }
 
 #else

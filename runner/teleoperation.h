@@ -1,14 +1,8 @@
 #pragma once
 /// experiment.kind = teleoperation: the in-process scaled bilateral loop of session/ (operator script, device,
-/// controller, transport seam, slave plant) on the reference teleoperated touch of session/touch_scenario.h —
-/// approach, press, hold, clutch-indexed retraction through the pull-off.
-///
-/// The script is the reference touch (hold, approach, press, hold, clutch-indexed retraction) laid out in handle
-/// coordinates from the scenario's scale factors; everything physical is the scenario's: tip.*, sample.*,
-/// environment.*, interaction.*, cantilever.*, piezo.z.*, slave.model, master.* (mass, damping, max_force,
-/// coulomb_friction, encoder_resolution), operator.* (mass, damping, stiffness), scaling.* (position along z,
-/// position_lateral along x and y, force), controller.* (architecture and its gains; force_filter_cutoff is a
-/// first-order H_f on the reflected force), loop.rate, run.seed, run.duration (auto = the script's 16 s).
+/// controller, transport seam, slave plant) on the teleoperated touch of session/touch_scenario.h — approach, press,
+/// hold, clutch-indexed retraction through the pull-off. The session is assembly::BuildTeleoperationSetup's
+/// (assembly/teleoperation_setup.h says which key sets which field); run.duration auto = the script's 16 s.
 ///
 /// log.csv (z axis, the approach axis): sequence,time_s,master_position_m,master_force_N,operator_force_N,
 /// slave_position_m,slave_reference_m,tip_force_N,tip_force_measured_N,gap_m,deflection_m,contact_state,
@@ -25,20 +19,10 @@
 #include "runner/derived_values.h"
 #include "runner/runner.h"
 
-#ifdef NANOTELEOP_HAVE_SESSION
-#include "session/session.h"
-#endif
-
 namespace nanoteleop::runner {
 
 /// False when the session module is not part of this build (the kind is then refused).
 bool TeleoperationAvailable();
-#ifdef NANOTELEOP_HAVE_SESSION
-/// The session of the scenario: the reference touch script (session/touch_scenario.h) laid out with the
-/// scenario's scale factors, and the scenario's tip, sample, interaction, cantilever, z piezo, master device,
-/// operator, controller, loop rate, seed and duration. Throws config::ScenarioError.
-session::SessionParams BuildTeleoperationParams(const config::Scenario& scenario);
-#endif
 void ValidateTeleoperation(const config::Scenario& scenario);
 /// The slave plant's values and run.duration (auto = the script's length).
 void DescribeTeleoperationValues(const config::Scenario& scenario, DerivedValueNotes& notes);

@@ -1,5 +1,6 @@
-// experiment.kind = piezo_tracking with the z stage's Bouc–Wen and creep keys (runner/piezo_tracking.h): the keys
-// parse with their units into the stage's fields, bad values are refused naming the key, the keys reach the stage
+// experiment.kind = piezo_tracking with the z stage's Bouc–Wen and creep keys (runner/piezo_tracking.h; their parsing
+// into the stage's fields is tests/assembly/piezo_tracking_setup_test.cc's): bad values are refused naming the key,
+// the keys reach the stage
 // (the Bouc–Wen loop width is exactly proportional to A), the defaults reproduce the summary of the build before
 // the keys existed, and the new log column is the open-loop voltage p/d_p.
 #include <gmock/gmock.h>
@@ -17,7 +18,6 @@
 #include <string>
 #include <vector>
 
-#include "actuators/piezo_stage.h"
 #include "config/scenario_schema.h"
 #include "runner/piezo_tracking.h"
 #include "runner/runner.h"
@@ -47,38 +47,6 @@ std::string RefusalOf(const std::string& yaml) {
 
 class PiezoTrackingTest : public test_support::RunDirectoryTest {};
 using test_support::Value;
-
-TEST(PiezoTrackingKeys, DefaultsAreTheStageDefaults) {
-  const actuators::PiezoAxisParams expected = actuators::MakeDefaultZAxisParams();
-  const actuators::PiezoAxisParams z = ReadZAxisParams(Load(kTracking));
-  // The defaults are written in decimal ("0.1 um/V"); parsing them is exact to 1 ulp.
-  EXPECT_DOUBLE_EQ(z.hysteresis.piezo_gain, expected.hysteresis.piezo_gain);
-  EXPECT_DOUBLE_EQ(z.hysteresis.a, expected.hysteresis.a);
-  EXPECT_DOUBLE_EQ(z.hysteresis.b, expected.hysteresis.b);
-  EXPECT_DOUBLE_EQ(z.hysteresis.gamma, expected.hysteresis.gamma);
-  EXPECT_DOUBLE_EQ(z.creep.creep_factor, expected.creep.creep_factor);
-  EXPECT_DOUBLE_EQ(z.creep.reference_time, expected.creep.reference_time);
-  EXPECT_EQ(z.range_max, expected.range_max);
-  EXPECT_EQ(z.dynamics.natural_frequency, expected.dynamics.natural_frequency);
-}
-
-TEST(PiezoTrackingKeys, KeysParseWithTheirUnitsIntoTheStageFields) {
-  const actuators::PiezoAxisParams z = ReadZAxisParams(Load(std::string(kTracking) +
-                                                            "piezo:\n  z:\n"
-                                                            "    piezo_coefficient: 120 nm/V\n"
-                                                            "    bouc_wen_a: 0.25\n"
-                                                            "    bouc_wen_b: 30 1/kV\n"
-                                                            "    bouc_wen_gamma: -0.004 1/V\n"
-                                                            "    creep_factor: 2 %\n"
-                                                            "    creep_reference_time: 50 ms\n"));
-  // Unit conversions by powers of ten: a few ulps.
-  EXPECT_DOUBLE_EQ(z.hysteresis.piezo_gain, 1.2e-7);
-  EXPECT_DOUBLE_EQ(z.hysteresis.a, 0.25);
-  EXPECT_DOUBLE_EQ(z.hysteresis.b, 0.03);
-  EXPECT_DOUBLE_EQ(z.hysteresis.gamma, -0.004);
-  EXPECT_DOUBLE_EQ(z.creep.creep_factor, 0.02);
-  EXPECT_DOUBLE_EQ(z.creep.reference_time, 0.05);
-}
 
 TEST(PiezoTrackingKeys, LoaderRefusesValuesOutsideTheKeyRules) {
   const std::string head = std::string(kTracking) + "piezo:\n  z:\n";

@@ -1,0 +1,112 @@
+#include "assembly/teleoperation_setup.h"
+
+#include <cstdint>
+#include <string>
+#include <utility>
+
+#include "assembly/scenario_errors.h"
+#include "session/touch_scenario.h"
+
+namespace nanoteleop::assembly {
+namespace {
+
+constexpr long kMaxRetractStrokes = 1000;
+
+teleop::ForceFilterParams FirstOrderFilter(double cutoff_hz, double dt) {
+  teleop::ForceFilterParams filter;
+  filter.kind = teleop::ForceFilterKind::kFirstOrder;
+  filter.low_pass.cutoff_hz = cutoff_hz;
+  filter.low_pass.sample_period_s = dt;
+  return filter;
+}
+
+teleop::ControllerConfig BuildController(const config::Scenario& scenario, double dt) {
+  teleop::ControllerConfig controller;
+  controller.kind = teleop::ParseControllerKind(scenario.GetChoice("controller.architecture"));
+  const teleop::ForceFilterParams filter = FirstOrderFilter(scenario.GetQuantity("controller.force_filter_cutoff"), dt);
+  const Eigen::Vector3d pd_stiffness = Eigen::Vector3d::Constant(scenario.GetQuantity("controller.master_pd_stiffness"));
+  const Eigen::Vector3d pd_damping = Eigen::Vector3d::Constant(scenario.GetQuantity("controller.master_pd_damping"));
+  controller.force_reflecting.virtual_damping =
+      Eigen::Vector3d::Constant(scenario.GetQuantity("controller.virtual_damping"));
+  controller.force_reflecting.force_filter = filter;
+  controller.position_position.master_stiffness = pd_stiffness;
+  controller.position_position.master_damping = pd_damping;
+  auto& four = controller.four_channel;
+  four.master_mass = Eigen::Vector3d::Constant(scenario.GetQuantity("master.mass"));
+  four.master_damping = Eigen::Vector3d::Constant(scenario.GetQuantity("master.damping"));
+  four.master_pd_stiffness = pd_stiffness;
+  four.master_pd_damping = pd_damping;
+  four.sample_period_s = dt;
+  four.force_filter = filter;
+  controller.virtual_coupling.coupling_stiffness =
+      Eigen::Vector3d::Constant(scenario.GetQuantity("controller.coupling_stiffness"));
+  controller.virtual_coupling.coupling_damping =
+      Eigen::Vector3d::Constant(scenario.GetQuantity("controller.coupling_damping"));
+  controller.virtual_coupling.force_filter = filter;
+  return controller;
+}
+
+}  // namespace
+
+session::SessionParams BuildClosedLoopParams(const config::Scenario& scenario, const SlaveSetup& slave) {
+  session::SessionParams params;
+  params.loop_rate_hz = scenario.GetQuantity("loop.rate");
+  params.seed = static_cast<std::uint64_t>(scenario.GetInteger("run.seed"));
+  const double alpha_p = scenario.GetQuantity("scaling.position");
+  const double alpha_p_lateral = scenario.GetQuantity("scaling.position_lateral");
+  scaling::ScaleFactors& scales = params.scaling.scale_factors;
+  scales.slave_meters_per_master_meter = Eigen::Vector3d(alpha_p_lateral, alpha_p_lateral, alpha_p);
+  scales.master_newtons_per_tip_newton = Eigen::Vector3d::Constant(scenario.GetQuantity("scaling.force"));
+
+  // The slave is the scenario's: tip, sample, interaction, cantilever, z piezo (the sensor is calibrated with k_c).
+  params.slave.model = slave.kind;
+  params.slave.slave = slave.slave;
+  params.slave.sensor.normal_spring_constant = slave.slave.cantilever.stiffness;
+
+  teleop::HapticDevice3Params device;
+  device.mass = scenario.GetQuantity("master.mass");
+  device.damping = scenario.GetQuantity("master.damping");
+  device.max_force = scenario.GetQuantity("master.max_force");
+  device.coulomb_friction = scenario.GetQuantity("master.coulomb_friction");
+  device.encoder_resolution = scenario.GetQuantity("master.encoder_resolution");
+  params.master.device = device;
+  teleop::HumanOperatorParams& human = params.master.human;
+  human.arm_mass = scenario.GetQuantity("operator.mass");
+  human.arm_damping = scenario.GetQuantity("operator.damping");
+  human.arm_stiffness = scenario.GetQuantity("operator.stiffness");
+  params.controller = BuildController(scenario, 1.0 / params.loop_rate_hz);
+  return params;
+}
+
+TeleoperationSetup BuildTeleoperationSetup(const config::Scenario& scenario) {
+  return AsScenarioError(scenario, [&] {
+    TeleoperationSetup setup;
+    setup.slave = BuildSlaveSetup(scenario);
+    session::SessionParams& params = setup.params;
+    params = BuildClosedLoopParams(scenario, setup.slave);
+
+    session::TouchScriptParams script;
+    script.initial_stage_height = params.initial_p_ST.z();
+    script.position_scale_z = params.scaling.scale_factors.slave_meters_per_master_meter.z();
+    script.felt_stiffness = params.scaling.scale_factors.ImpedanceScale().z() * params.slave.slave.cantilever.stiffness;
+    script.press_force = scenario.GetQuantity("operator.touch.press_force");
+    script.press_hold = scenario.GetQuantity("operator.touch.press_hold");
+    script.lateral_offset = scenario.GetQuantity("operator.touch.lateral_offset");
+    const long strokes = scenario.GetInteger("operator.touch.retract_strokes");
+    if (strokes > kMaxRetractStrokes) {
+      scenario.Fail("operator.touch.retract_strokes", "must be <= " + std::to_string(kMaxRetractStrokes));
+    }
+    script.retract_strokes = static_cast<int>(strokes);
+    script.stroke_duration = scenario.GetQuantity("operator.touch.stroke_duration");
+    session::TouchScript touch = session::MakeTouchScript(script);
+    params.intention = std::move(touch.intention);
+    params.master.clutch = std::move(touch.clutch);
+
+    params.duration_s = scenario.GetQuantityOrAuto("run.duration").value_or(0.0);
+    setup.duration_s = params.duration_s > 0.0 ? params.duration_s : params.intention.duration();
+    params.ValidateOrThrow();
+    return setup;
+  });
+}
+
+}  // namespace nanoteleop::assembly

@@ -1,0 +1,38 @@
+#pragma once
+/// Scenario → the closed loop of session/ (session::SessionParams) for the teleoperation kind: the teleoperated touch
+/// of session/touch_scenario.h (approach, press, hold, clutch-indexed retraction) laid out from scenario keys.
+///
+/// Every field is the struct's own default (session/session_params.h) unless a key sets it:
+///   loop_rate_hz ← loop.rate; seed ← run.seed; scaling.scale_factors ← scaling.position (z),
+///   scaling.position_lateral (x, y), scaling.force; slave.model, slave.slave.{tip_sample, cantilever, piezo} ←
+///   BuildSlaveSetup (tip.*, sample.*, environment.*, interaction.*, cantilever.*, piezo.z.*, slave.model), and the
+///   sensor calibrated with its k_c; master.device = HapticDevice3Params ← master.mass, damping, max_force,
+///   coulomb_friction, encoder_resolution; master.human ← operator.mass, damping, stiffness; controller ←
+///   controller.* (force_filter_cutoff is a first-order H_f sampled at the loop period) with master.mass/damping in
+///   the four-channel master model; intention and master.clutch ← session::MakeTouchScript from operator.touch.*,
+///   α_p along z, the felt stiffness α_f·α_p·k_c and the struct's initial stage height; duration_s ← run.duration
+///   (auto: 0, the script's length).
+
+#include "assembly/slave_setup.h"
+#include "config/scenario.h"
+#include "session/session_params.h"
+
+namespace nanoteleop::assembly {
+
+/// The teleoperation session of a scenario and the values it resolved.
+struct TeleoperationSetup {
+  SlaveSetup slave;                ///< the slave plant with its derived values
+  session::SessionParams params;  ///< validated
+  double duration_s = 0.0;         ///< the run's duration, s: run.duration, or auto = the touch script's length
+};
+
+/// The session of `scenario` without an operator script (no intention, clutch or duration; initial_p_ST the
+/// struct's): loop, seed, scaling, the slave of `slave`, master device, operator and controller. Not validated:
+/// the caller adds its script and validates (BuildTeleoperationSetup, BuildPushingSetup).
+session::SessionParams BuildClosedLoopParams(const config::Scenario& scenario, const SlaveSetup& slave);
+
+/// Throws config::ScenarioError naming the key (a schema rule or an inconsistent combination) or the scenario file
+/// and the parameter's own rule (a model validation).
+TeleoperationSetup BuildTeleoperationSetup(const config::Scenario& scenario);
+
+}  // namespace nanoteleop::assembly

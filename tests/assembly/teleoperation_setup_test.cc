@@ -1,0 +1,162 @@
+// assembly/teleoperation_setup.h: the operator.touch.* keys reach the touch script, their refusals name the key,
+// and the session built from the struct defaults plus every key equals, tick for tick, the session the runner built
+// before (the reference touch of session/touch_scenario.h with the scenario's values written over it).
+#include "assembly/teleoperation_setup.h"
+
+#include <gtest/gtest.h>
+
+#include <cstdint>
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "session/session.h"
+#include "session/touch_scenario.h"
+#include "tests/assembly/scenario_of_kind.h"
+
+namespace nanoteleop::assembly {
+namespace {
+
+config::Scenario Teleoperation(const std::vector<std::string>& sets = {}) {
+  return test_support::ScenarioOfKind("teleoperation", sets);
+}
+
+std::string RefusalOf(const config::Scenario& scenario) {
+  try {
+    BuildTeleoperationSetup(scenario);
+  } catch (const config::ScenarioError& error) {
+    return error.what();
+  }
+  return "";
+}
+
+// The runner's path before this builder existed: the reference touch of session/touch_scenario.h from the
+// scenario's options, then the scenario's slave, device, operator and controller written over it.
+session::SessionParams TouchPathOfBefore(const config::Scenario& scenario) {
+  const SlaveSetup setup = BuildSlaveSetup(scenario);
+  session::TouchScenarioOptions options;
+  options.loop_rate_hz = scenario.GetQuantity("loop.rate");
+  options.slave_model = setup.kind;
+  options.cantilever_stiffness = setup.slave.cantilever.stiffness;
+  options.capillary = scenario.GetBoolean("interaction.capillary.enabled");
+  options.seed = static_cast<std::uint64_t>(scenario.GetInteger("run.seed"));
+  const double alpha_p_lateral = scenario.GetQuantity("scaling.position_lateral");
+  options.scale_factors.slave_meters_per_master_meter =
+      Eigen::Vector3d(alpha_p_lateral, alpha_p_lateral, scenario.GetQuantity("scaling.position"));
+  options.scale_factors.master_newtons_per_tip_newton = Eigen::Vector3d::Constant(scenario.GetQuantity("scaling.force"));
+  session::SessionParams params = session::MakeTouchSessionParams(options);
+  params.slave.slave.tip_sample = setup.slave.tip_sample;
+  params.slave.slave.cantilever = setup.slave.cantilever;
+  params.slave.slave.piezo = setup.slave.piezo;
+  params.slave.sensor.normal_spring_constant = setup.slave.cantilever.stiffness;
+  auto& device = std::get<teleop::HapticDevice3Params>(params.master.device);
+  device.mass = scenario.GetQuantity("master.mass");
+  device.damping = scenario.GetQuantity("master.damping");
+  device.max_force = scenario.GetQuantity("master.max_force");
+  device.coulomb_friction = scenario.GetQuantity("master.coulomb_friction");
+  device.encoder_resolution = scenario.GetQuantity("master.encoder_resolution");
+  params.master.human.arm_mass = scenario.GetQuantity("operator.mass");
+  params.master.human.arm_damping = scenario.GetQuantity("operator.damping");
+  params.master.human.arm_stiffness = scenario.GetQuantity("operator.stiffness");
+  // The controller was built by the same code, now BuildClosedLoopParams's.
+  params.controller = BuildClosedLoopParams(scenario, setup).controller;
+  return params;
+}
+
+void ExpectSameSamples(const session::SessionSample& a, const session::SessionSample& b) {
+  ASSERT_EQ(a.sequence, b.sequence);
+  EXPECT_EQ(a.p_MH, b.p_MH) << "tick " << a.sequence;
+  EXPECT_EQ(a.f_H_M, b.f_H_M) << "tick " << a.sequence;
+  EXPECT_EQ(a.f_human, b.f_human) << "tick " << a.sequence;
+  EXPECT_EQ(a.f_operator_drive, b.f_operator_drive) << "tick " << a.sequence;
+  EXPECT_EQ(a.p_ST, b.p_ST) << "tick " << a.sequence;
+  EXPECT_EQ(a.p_ST_reference, b.p_ST_reference) << "tick " << a.sequence;
+  EXPECT_EQ(a.f_T_S, b.f_T_S) << "tick " << a.sequence;
+  EXPECT_EQ(a.f_T_S_measured, b.f_T_S_measured) << "tick " << a.sequence;
+  EXPECT_EQ(a.gap_m, b.gap_m) << "tick " << a.sequence;
+  EXPECT_EQ(a.clutch_engaged, b.clutch_engaged) << "tick " << a.sequence;
+  EXPECT_EQ(a.energy_observed_J, b.energy_observed_J) << "tick " << a.sequence;
+}
+
+TEST(TeleoperationSetup, DefaultScenarioGivesTheSessionOfTheTouchPathBitForBit) {
+  const config::Scenario scenario = Teleoperation();
+  const TeleoperationSetup setup = BuildTeleoperationSetup(scenario);
+  const session::SessionParams before = TouchPathOfBefore(scenario);
+  const session::SessionParams& now = setup.params;
+
+  // The fields the touch path set itself, compared exactly.
+  EXPECT_EQ(now.loop_rate_hz, before.loop_rate_hz);
+  EXPECT_EQ(now.seed, before.seed);
+  EXPECT_EQ(now.duration_s, before.duration_s);
+  EXPECT_EQ(now.initial_p_ST, before.initial_p_ST);
+  EXPECT_EQ(now.scaling.scale_factors.slave_meters_per_master_meter,
+            before.scaling.scale_factors.slave_meters_per_master_meter);
+  EXPECT_EQ(now.scaling.scale_factors.master_newtons_per_tip_newton,
+            before.scaling.scale_factors.master_newtons_per_tip_newton);
+  ASSERT_EQ(now.master.clutch.size(), before.master.clutch.size());
+  for (std::size_t i = 0; i < now.master.clutch.size(); ++i) {
+    EXPECT_EQ(now.master.clutch[i].open_s, before.master.clutch[i].open_s) << i;
+    EXPECT_EQ(now.master.clutch[i].close_s, before.master.clutch[i].close_s) << i;
+  }
+  ASSERT_EQ(now.intention.segment_count(), before.intention.segment_count());
+  EXPECT_EQ(now.intention.duration(), before.intention.duration());
+  for (double t = 0.0; t <= before.intention.duration(); t += 0.01) {
+    const teleop::IntentionSample a = now.intention.Sample(t);
+    const teleop::IntentionSample b = before.intention.Sample(t);
+    EXPECT_EQ(a.position, b.position) << "t = " << t;
+    EXPECT_EQ(a.intended_force, b.intended_force) << "t = " << t;
+  }
+  EXPECT_EQ(now.controller.kind, before.controller.kind);
+  EXPECT_EQ(now.controller.force_reflecting.virtual_damping, before.controller.force_reflecting.virtual_damping);
+  EXPECT_EQ(now.slave.sensor.normal_spring_constant, before.slave.sensor.normal_spring_constant);
+  EXPECT_EQ(setup.duration_s, before.intention.duration());
+
+  // Everything else (struct defaults on both paths) shows in the closed loop: every tick equal.
+  session::Session a(now);
+  session::Session b(before);
+  ASSERT_EQ(a.num_ticks_total(), b.num_ticks_total());
+  while (!a.finished()) {
+    ASSERT_FALSE(b.finished());
+    const session::SessionSample sa = a.Step();
+    const session::SessionSample sb = b.Step();
+    ExpectSameSamples(sa, sb);
+    if (::testing::Test::HasFailure()) return;
+  }
+  EXPECT_TRUE(b.finished());
+}
+
+TEST(TeleoperationSetup, TouchKeysReachTheScript) {
+  const TeleoperationSetup reference = BuildTeleoperationSetup(Teleoperation());
+  const TeleoperationSetup changed = BuildTeleoperationSetup(
+      Teleoperation({"operator.touch.press_force=0.3 N", "operator.touch.press_hold=1 s",
+                     "operator.touch.lateral_offset=-2 mm", "operator.touch.retract_strokes=2",
+                     "operator.touch.stroke_duration=3 s"}));
+  EXPECT_EQ(changed.params.master.clutch.size(), 2u);
+  // Hold, approach, press, press hold, retraction, then each stroke down, hold, up, hold:
+  // 0.2 + 0.8 + 1.5 + 1 + 1 + 2·(1 + 0.3 + 3 + 0.2) = 13.5 s (the defaults: 4 + 3·(1 + 0.3 + 2.5 + 0.2) = 16 s).
+  EXPECT_DOUBLE_EQ(changed.duration_s, 13.5);
+  EXPECT_DOUBLE_EQ(reference.duration_s, 16.0);
+  EXPECT_EQ(changed.params.intention.end_position().x(), -2e-3);
+  // The press ends at the felt force; the hold keeps it.
+  const double press_end_s = 0.2 + 0.8 + 1.5;
+  EXPECT_DOUBLE_EQ(changed.params.intention.Sample(press_end_s + 0.5).intended_force, 0.3);
+  EXPECT_DOUBLE_EQ(reference.params.intention.Sample(press_end_s + 0.25).intended_force, 0.2);
+}
+
+TEST(TeleoperationSetup, RunDurationIsResolvedOrGiven) {
+  EXPECT_EQ(BuildTeleoperationSetup(Teleoperation()).params.duration_s, 0.0);  // the session runs the script
+  const TeleoperationSetup given = BuildTeleoperationSetup(Teleoperation({"run.duration=2 s"}));
+  EXPECT_EQ(given.params.duration_s, 2.0);
+  EXPECT_EQ(given.duration_s, 2.0);
+}
+
+TEST(TeleoperationSetup, RefusalsNameTheKeyTheValueAndTheRule) {
+  EXPECT_EQ(RefusalOf(Teleoperation({"operator.touch.retract_strokes=5000"})),
+            "--set: operator.touch.retract_strokes: 5000: must be <= 1000");
+  // A model rule found while building names the origin and the field with its value.
+  EXPECT_EQ(RefusalOf(Teleoperation({"loop.rate=20 kHz"})),
+            "scenario: session.loop_rate_hz (20 kHz) must be in (0, 10 kHz]");
+}
+
+}  // namespace
+}  // namespace nanoteleop::assembly
