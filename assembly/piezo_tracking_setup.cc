@@ -11,12 +11,12 @@
 namespace nanoteleop::assembly {
 namespace {
 
-constexpr const char* kPiezoCoefficientKey = "piezo.z.piezo_coefficient";
-constexpr const char* kBoucWenAKey = "piezo.z.bouc_wen_a";
-constexpr const char* kBoucWenBKey = "piezo.z.bouc_wen_b";
-constexpr const char* kBoucWenGammaKey = "piezo.z.bouc_wen_gamma";
-constexpr const char* kCreepFactorKey = "piezo.z.creep_factor";
-constexpr const char* kCreepReferenceTimeKey = "piezo.z.creep_reference_time";
+constexpr std::string_view kPiezoCoefficientKey = "piezo.z.piezo_coefficient";
+constexpr std::string_view kBoucWenAKey = "piezo.z.bouc_wen_a";
+constexpr std::string_view kBoucWenBKey = "piezo.z.bouc_wen_b";
+constexpr std::string_view kBoucWenGammaKey = "piezo.z.bouc_wen_gamma";
+constexpr std::string_view kCreepFactorKey = "piezo.z.creep_factor";
+constexpr std::string_view kCreepReferenceTimeKey = "piezo.z.creep_reference_time";
 
 PiezoTrackingSetup ReadSetup(const config::Scenario& scenario) {
   PiezoTrackingSetup setup;
@@ -60,33 +60,16 @@ actuators::PiezoStageParams StageParams(const actuators::PiezoAxisParams& z_axis
   return params;
 }
 
-// Which scenario key a stage validation message is about, by the "<struct>.<field> (" it starts with.
-struct MessageKey {
-  const char* field;
-  const char* key;
-};
-constexpr MessageKey kMessageKeys[] = {
+// The piezo.z.* key a stage validation message is about, by the "<struct>.<field> (" it starts with.
+constexpr FieldKey kStageFieldKeys[] = {
     {"bouc_wen.piezo_gain", kPiezoCoefficientKey},
     {"bouc_wen.a", kBoucWenAKey},
-    {"bouc_wen.b", kBoucWenBKey},
+    {"bouc_wen.b", kBoucWenBKey, kBoucWenGammaKey},  // B >= |Γ| ties two keys: name Γ when only Γ was given
     {"bouc_wen.gamma", kBoucWenGammaKey},
     {"log_creep.creep_factor", kCreepFactorKey},
     {"log_creep.reference_time", kCreepReferenceTimeKey},
     {"kelvin_voigt_fit.fit_end", kCreepReferenceTimeKey},  // t0 beyond the stage's creep-chain fit window
 };
-
-// A stage validation message names a struct field ("bouc_wen.b (…) must be …"): fail on the piezo.z.* key it is
-// about (source, key, value as written, then the stage's own message). Returns when no key matches.
-void FailOnTheKeyOf(const config::Scenario& scenario, std::string_view message) {
-  for (const MessageKey& entry : kMessageKeys) {
-    const std::string prefix = std::string(entry.field) + " (";
-    if (message.substr(0, prefix.size()) != prefix) continue;
-    // B >= |Γ| ties two keys: name Γ when only Γ was given.
-    const bool gamma_instead = std::string_view(entry.key) == kBoucWenBKey && scenario.IsDefault(kBoucWenBKey) &&
-                               !scenario.IsDefault(kBoucWenGammaKey);
-    scenario.Fail(gamma_instead ? kBoucWenGammaKey : entry.key, message);
-  }
-}
 
 // The open, inverse-compensated and closed-loop stages of the scenario's z axis.
 std::vector<actuators::PiezoStage> BuildStages(const config::Scenario& scenario, const PiezoTrackingSetup& setup) {
@@ -99,16 +82,14 @@ std::vector<actuators::PiezoStage> BuildStages(const config::Scenario& scenario,
                       ") must stay within the stage's voltage limit (" +
                       common::FormatQuantity(z.voltage_max, "V") + ")");
   }
-  return AsScenarioError(scenario, [&] {
-    try {
-      std::vector<actuators::PiezoStage> stages;
-      for (int mode = 0; mode < 3; ++mode) stages.emplace_back(StageParams(z, mode), setup.time_step);
-      return stages;
-    } catch (const common::ValidationError& error) {
-      FailOnTheKeyOf(scenario, error.what());
-      throw;
-    }
-  });
+  return AsScenarioError(
+      scenario,
+      [&] {
+        std::vector<actuators::PiezoStage> stages;
+        for (int mode = 0; mode < 3; ++mode) stages.emplace_back(StageParams(z, mode), setup.time_step);
+        return stages;
+      },
+      kStageFieldKeys);
 }
 
 }  // namespace

@@ -244,7 +244,12 @@ std::vector<Eigen::Vector2d> ParsePushingPath(const config::Scenario& scenario) 
 }
 
 PushingSetup BuildPushingSetup(const config::Scenario& scenario) {
-  return AsScenarioError(scenario, [&] { return BuildPushingOrThrow(scenario); });
+  // The keys of the fields whose validation rules the schema's rules do not already imply.
+  static constexpr FieldKey kFieldKeys[] = {
+      {"session.loop_rate_hz", "loop.rate"},
+      {"particle_pushing.tip_vertical_load", "pushing.tip_vertical_load"},
+  };
+  return AsScenarioError(scenario, [&] { return BuildPushingOrThrow(scenario); }, kFieldKeys);
 }
 
 }  // namespace nanoteleop::assembly

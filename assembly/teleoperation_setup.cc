@@ -12,6 +12,11 @@ namespace {
 
 constexpr long kMaxRetractStrokes = 1000;
 
+// The keys of the session fields whose validation rules the schema's rules do not already imply.
+constexpr FieldKey kSessionFieldKeys[] = {
+    {"session.loop_rate_hz", "loop.rate"},
+};
+
 teleop::ForceFilterParams FirstOrderFilter(double cutoff_hz, double dt) {
   teleop::ForceFilterParams filter;
   filter.kind = teleop::ForceFilterKind::kFirstOrder;
@@ -44,6 +49,36 @@ teleop::ControllerConfig BuildController(const config::Scenario& scenario, doubl
       Eigen::Vector3d::Constant(scenario.GetQuantity("controller.coupling_damping"));
   controller.virtual_coupling.force_filter = filter;
   return controller;
+}
+
+TeleoperationSetup BuildTeleoperationOrThrow(const config::Scenario& scenario) {
+  TeleoperationSetup setup;
+  setup.slave = BuildSlaveSetup(scenario);
+  session::SessionParams& params = setup.params;
+  params = BuildClosedLoopParams(scenario, setup.slave);
+
+  session::TouchScriptParams script;
+  script.initial_stage_height = params.initial_p_ST.z();
+  script.position_scale_z = params.scaling.scale_factors.slave_meters_per_master_meter.z();
+  script.felt_stiffness =
+      params.scaling.scale_factors.ImpedanceScale().z() * params.slave.slave.cantilever.stiffness;
+  script.press_force = scenario.GetQuantity("operator.touch.press_force");
+  script.press_hold = scenario.GetQuantity("operator.touch.press_hold");
+  script.lateral_offset = scenario.GetQuantity("operator.touch.lateral_offset");
+  const long strokes = scenario.GetInteger("operator.touch.retract_strokes");
+  if (strokes > kMaxRetractStrokes) {
+    scenario.Fail("operator.touch.retract_strokes", "must be <= " + std::to_string(kMaxRetractStrokes));
+  }
+  script.retract_strokes = static_cast<int>(strokes);
+  script.stroke_duration = scenario.GetQuantity("operator.touch.stroke_duration");
+  session::TouchScript touch = session::MakeTouchScript(script);
+  params.intention = std::move(touch.intention);
+  params.master.clutch = std::move(touch.clutch);
+
+  params.duration_s = scenario.GetQuantityOrAuto("run.duration").value_or(0.0);
+  setup.duration_s = params.duration_s > 0.0 ? params.duration_s : params.intention.duration();
+  params.ValidateOrThrow();
+  return setup;
 }
 
 }  // namespace
@@ -79,34 +114,7 @@ session::SessionParams BuildClosedLoopParams(const config::Scenario& scenario, c
 }
 
 TeleoperationSetup BuildTeleoperationSetup(const config::Scenario& scenario) {
-  return AsScenarioError(scenario, [&] {
-    TeleoperationSetup setup;
-    setup.slave = BuildSlaveSetup(scenario);
-    session::SessionParams& params = setup.params;
-    params = BuildClosedLoopParams(scenario, setup.slave);
-
-    session::TouchScriptParams script;
-    script.initial_stage_height = params.initial_p_ST.z();
-    script.position_scale_z = params.scaling.scale_factors.slave_meters_per_master_meter.z();
-    script.felt_stiffness = params.scaling.scale_factors.ImpedanceScale().z() * params.slave.slave.cantilever.stiffness;
-    script.press_force = scenario.GetQuantity("operator.touch.press_force");
-    script.press_hold = scenario.GetQuantity("operator.touch.press_hold");
-    script.lateral_offset = scenario.GetQuantity("operator.touch.lateral_offset");
-    const long strokes = scenario.GetInteger("operator.touch.retract_strokes");
-    if (strokes > kMaxRetractStrokes) {
-      scenario.Fail("operator.touch.retract_strokes", "must be <= " + std::to_string(kMaxRetractStrokes));
-    }
-    script.retract_strokes = static_cast<int>(strokes);
-    script.stroke_duration = scenario.GetQuantity("operator.touch.stroke_duration");
-    session::TouchScript touch = session::MakeTouchScript(script);
-    params.intention = std::move(touch.intention);
-    params.master.clutch = std::move(touch.clutch);
-
-    params.duration_s = scenario.GetQuantityOrAuto("run.duration").value_or(0.0);
-    setup.duration_s = params.duration_s > 0.0 ? params.duration_s : params.intention.duration();
-    params.ValidateOrThrow();
-    return setup;
-  });
+  return AsScenarioError(scenario, [&] { return BuildTeleoperationOrThrow(scenario); }, kSessionFieldKeys);
 }
 
 }  // namespace nanoteleop::assembly

@@ -59,6 +59,16 @@ TEST(PushingSetup, RefusalsNameTheKeyTheValueAndTheRule) {
     EXPECT_STREQ(error.what(), "default: pushing.tip_height: 3 nm: must be < 2·particle.radius (2 nm): the tip would "
                                "pass above the particle");
   }
+  // A rule of the particle plant the schema does not imply is refused on the key that sets the field.
+  try {
+    BuildPushingSetup(Pushing({"pushing.tip_vertical_load=1 uN"}));
+    ADD_FAILURE() << "a load that pushes the tip off the particle's side must be refused";
+  } catch (const config::ScenarioError& error) {
+    const std::string expected =
+        "--set: pushing.tip_vertical_load: 1 uN: particle_pushing.tip_vertical_load (1 µN) must be <= the "
+        "tip–particle friction";
+    EXPECT_EQ(std::string(error.what()).substr(0, expected.size()), expected);
+  }
 }
 
 }  // namespace

@@ -153,9 +153,9 @@ TEST(TeleoperationSetup, RunDurationIsResolvedOrGiven) {
 TEST(TeleoperationSetup, RefusalsNameTheKeyTheValueAndTheRule) {
   EXPECT_EQ(RefusalOf(Teleoperation({"operator.touch.retract_strokes=5000"})),
             "--set: operator.touch.retract_strokes: 5000: must be <= 1000");
-  // A model rule found while building names the origin and the field with its value.
+  // A session rule the schema does not imply is refused on the key that sets the field.
   EXPECT_EQ(RefusalOf(Teleoperation({"loop.rate=20 kHz"})),
-            "scenario: session.loop_rate_hz (20 kHz) must be in (0, 10 kHz]");
+            "--set: loop.rate: 20 kHz: session.loop_rate_hz (20 kHz) must be in (0, 10 kHz]");
 }
 
 }  // namespace
