@@ -72,6 +72,7 @@ int RunRunCommand(const RunCommandOptions& options) {
       options.out_dir.empty() ? "runs/" + scenario.GetText("experiment.name") : options.out_dir;
   if (options.seed >= 0) run_options.seed = options.seed;
   run_options.force = options.force;
+  run_options.keep_log_rows = false;  // nothing here reads the rows back: log.csv has them
   run_options.scenario_file = options.scenario_path;
   run_options.stop = StopOnSigint();
   ProgressBar progress("run", !options.quiet && ::isatty(STDERR_FILENO));

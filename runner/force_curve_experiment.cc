@@ -3,8 +3,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstdio>
-#include <filesystem>
 #include <limits>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -17,7 +15,6 @@
 #include "simulation/force_curve.h"
 
 namespace nanoteleop::runner {
-namespace fs = std::filesystem;
 namespace {
 
 // Thrown from the per-sample callback to unwind out of the force-curve driver when the stop flag is set.
@@ -48,12 +45,23 @@ ForceCurveModels BuildForceCurveModels(const config::Scenario& scenario) {
   return models;
 }
 
-void FormatRow(std::string& line, long sequence, const simulation::ForceCurveSample& s) {
-  char buffer[320];
-  const int n = std::snprintf(buffer, sizeof buffer, "%ld,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g,%s\n", sequence,
-                              s.time_s, s.piezo_position_m, s.deflection_m, s.gap_m, s.force_N, s.tip_sample_force_N,
-                              s.segment == simulation::ForceCurveSegment::kApproach ? "approach" : "retract");
-  line.assign(buffer, static_cast<std::size_t>(std::max(n, 0)));
+constexpr LogColumn kForceCurveColumns[] = {
+    {"sequence", "", LogColumnKind::kInteger},        {"time_s", "s", LogColumnKind::kReal},
+    {"piezo_position_m", "m", LogColumnKind::kReal},  {"deflection_m", "m", LogColumnKind::kReal},
+    {"gap_m", "m", LogColumnKind::kReal},             {"force_N", "N", LogColumnKind::kReal},
+    {"tip_sample_force_N", "N", LogColumnKind::kReal}, {"segment", "", LogColumnKind::kText},
+};
+
+void AppendRow(RunLog& log, long sequence, const simulation::ForceCurveSample& s) {
+  log.AppendRow()
+      .Integer(sequence)
+      .Real(s.time_s)
+      .Real(s.piezo_position_m)
+      .Real(s.deflection_m)
+      .Real(s.gap_m)
+      .Real(s.force_N)
+      .Real(s.tip_sample_force_N)
+      .Text(s.segment == simulation::ForceCurveSegment::kApproach ? "approach" : "retract");
 }
 
 }  // namespace
@@ -63,13 +71,14 @@ RunResult RunForceCurveExperiment(const config::Scenario& scenario, const RunOpt
   ForceCurveModels models = BuildForceCurveModels(scenario);
   const simulation::ForceCurveParams& params = models.params;
   const long every = scenario.GetInteger("logging.every");
-  LogWriter log((fs::path(options.out_dir) / "log.csv").string(),
-                "sequence,time_s,piezo_position_m,deflection_m,gap_m,force_N,tip_sample_force_N,segment",
-                scenario.GetInteger("logging.block_rows"));
-
   const double k = models.slave->cantilever_stiffness();
   const double a0 = models.slave->tip_sample().contact_gap();
   const double travel = (params.start - params.end) + (params.retract_end - params.end);
+  RunResult run;
+  run.log = RunLog(kForceCurveColumns);
+  const double expected_samples = travel / (params.speed * params.output_interval) + 3.0;
+  LogWriter log(run.log, options, scenario.GetInteger("logging.block_rows"),
+                static_cast<std::size_t>(expected_samples / static_cast<double>(every)) + 1);
   // Running results from the samples, so an interrupted run still reports what it saw.
   double adhesion_energy = 0.0;
   double sample_pull_off = 0.0;
@@ -77,14 +86,13 @@ RunResult RunForceCurveExperiment(const config::Scenario& scenario, const RunOpt
   double last_time = 0.0;
   std::optional<simulation::ForceCurveSample> previous_retract;
   long sequence = 0;
-  std::string line;
   double max_gap = -std::numeric_limits<double>::infinity();
   const auto on_sample = [&](const simulation::ForceCurveSample& sample) {
     if (options.stop && options.stop->load(std::memory_order_relaxed)) throw StopRequested{};
     max_gap = std::max(max_gap, sample.gap_m);
     if (sequence % every == 0) {
-      FormatRow(line, sequence, sample);
-      log.Append(line);
+      AppendRow(run.log, sequence, sample);
+      log.RowAppended();
     }
     ++sequence;
     last_time = sample.time_s;
@@ -107,7 +115,6 @@ RunResult RunForceCurveExperiment(const config::Scenario& scenario, const RunOpt
     }
   };
 
-  RunResult run;
   const auto wall_start = std::chrono::steady_clock::now();
   simulation::ForceCurveResult result;
   try {

@@ -54,14 +54,35 @@ RunResult RunParticlePushingExperiment(const config::Scenario& scenario, const R
                                        nlohmann::json& summary) {
   assembly::PushingSetup r = assembly::BuildPushingSetup(scenario);
   const long every = scenario.GetInteger("logging.every");
-  LogWriter log((fs::path(options.out_dir) / "log.csv").string(),
-                "sequence,time_s,master_x_m,master_y_m,tip_x_m,tip_y_m,particle_x_m,particle_y_m,push_force_N,"
-                "master_force_x_N,master_force_y_N,pushing_mode,segment,gap_m,master_z_m,fixture_force_x_N,"
-                "fixture_force_y_N,tip_path_deviation_m,energy_observed_x_J,energy_observed_y_J,"
-                "operator_drive_force_x_N,operator_drive_force_y_N,operator_drive_force_z_N",
-                scenario.GetInteger("logging.block_rows"));
   ApplyReplayInput(options, r.params);
   session::Session session(r.params);
+  // log.csv of a pushing run (docs/run.md): the plane channels, the mode and segment, and the per-tick operator
+  // drive force (exact: `replay` feeds it back).
+  static constexpr LogColumn kPushingColumns[] = {
+      {"sequence", "", LogColumnKind::kInteger},
+      {"time_s", "s", LogColumnKind::kReal},
+      {"master_x_m", "m", LogColumnKind::kReal},
+      {"master_y_m", "m", LogColumnKind::kReal},
+      {"tip_x_m", "m", LogColumnKind::kReal},
+      {"tip_y_m", "m", LogColumnKind::kReal},
+      {"particle_x_m", "m", LogColumnKind::kReal},
+      {"particle_y_m", "m", LogColumnKind::kReal},
+      {"push_force_N", "N", LogColumnKind::kReal},
+      {"master_force_x_N", "N", LogColumnKind::kReal},
+      {"master_force_y_N", "N", LogColumnKind::kReal},
+      {"pushing_mode", "", LogColumnKind::kText},
+      {"segment", "", LogColumnKind::kInteger},
+      {"gap_m", "m", LogColumnKind::kReal},
+      {"master_z_m", "m", LogColumnKind::kReal},
+      {"fixture_force_x_N", "N", LogColumnKind::kReal},
+      {"fixture_force_y_N", "N", LogColumnKind::kReal},
+      {"tip_path_deviation_m", "m", LogColumnKind::kReal},
+      {"energy_observed_x_J", "J", LogColumnKind::kReal},
+      {"energy_observed_y_J", "J", LogColumnKind::kReal},
+      {"operator_drive_force_x_N", "N", LogColumnKind::kExactReal},
+      {"operator_drive_force_y_N", "N", LogColumnKind::kExactReal},
+      {"operator_drive_force_z_N", "N", LogColumnKind::kExactReal},
+  };
   const std::size_t segments = r.plan.particle_path.size() - 1;
   // Ticks per (segment, mode) while a threshold was reached.
   std::vector<std::array<long, 4>> mode_ticks(segments, std::array<long, 4>{});
@@ -95,19 +116,33 @@ RunResult RunParticlePushingExperiment(const config::Scenario& scenario, const R
       ++stroke_ticks;
     }
   };
-  char line[640];
-  const auto format = [&](const session::SessionSample& s) {
-    const int n = std::snprintf(
-        line, sizeof line,
-        "%llu,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g,%s,%d,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g,"
-        "%.12g,%.17g,%.17g,%.17g\n",
-        static_cast<unsigned long long>(s.sequence), s.time_s, s.p_MH[0], s.p_MH[1], s.p_ST[0], s.p_ST[1],
-        s.p_PS[0], s.p_PS[1], s.push_force_N, s.f_H_M[0], s.f_H_M[1], contact::ToString(mode).data(), segment,
-        s.gap_m, s.p_MH[2], s.f_fixture_M[0], s.f_fixture_M[1], tip_deviation, s.energy_observed_J[0],
-        s.energy_observed_J[1], s.f_operator_drive[0], s.f_operator_drive[1], s.f_operator_drive[2]);
-    return std::string_view(line, static_cast<std::size_t>(std::max(n, 0)));
+  const auto append = [&](const session::SessionSample& s, RunLog::RowAppender row) {
+    row.Integer(static_cast<long long>(s.sequence))
+        .Real(s.time_s)
+        .Real(s.p_MH[0])
+        .Real(s.p_MH[1])
+        .Real(s.p_ST[0])
+        .Real(s.p_ST[1])
+        .Real(s.p_PS[0])
+        .Real(s.p_PS[1])
+        .Real(s.push_force_N)
+        .Real(s.f_H_M[0])
+        .Real(s.f_H_M[1])
+        .Text(contact::ToString(mode))
+        .Integer(segment)
+        .Real(s.gap_m)
+        .Real(s.p_MH[2])
+        .Real(s.f_fixture_M[0])
+        .Real(s.f_fixture_M[1])
+        .Real(tip_deviation)
+        .Real(s.energy_observed_J[0])
+        .Real(s.energy_observed_J[1])
+        .Real(s.f_operator_drive[0])
+        .Real(s.f_operator_drive[1])
+        .Real(s.f_operator_drive[2]);
   };
-  RunResult run = RunSessionLoop(session, options, every, log, observe, format);
+  const long block_rows = scenario.GetInteger("logging.block_rows");
+  RunResult run = RunSessionLoop(session, options, every, block_rows, kPushingColumns, observe, append);
   const session::SessionSummary s = session.summary();
 
   const contact::ParticlePushState& particle = session.slave().particle_state();

@@ -33,9 +33,16 @@ RunResult RunPiezoTrackingExperiment(const config::Scenario& scenario, const Run
   const std::vector<actuators::PiezoStage>& stages = setup.stages;
   std::array<actuators::PiezoStageState, 3> states{};
   const long every = scenario.GetInteger("logging.every");
-  LogWriter log((std::filesystem::path(options.out_dir) / "log.csv").string(),
-                "sequence,time_s,command_m,open_loop_m,inverse_compensated_m,closed_loop_m,open_loop_voltage_V",
-                scenario.GetInteger("logging.block_rows"));
+  static constexpr LogColumn kTrackingColumns[] = {
+      {"sequence", "", LogColumnKind::kInteger},      {"time_s", "s", LogColumnKind::kReal},
+      {"command_m", "m", LogColumnKind::kReal},       {"open_loop_m", "m", LogColumnKind::kReal},
+      {"inverse_compensated_m", "m", LogColumnKind::kReal}, {"closed_loop_m", "m", LogColumnKind::kReal},
+      {"open_loop_voltage_V", "V", LogColumnKind::kReal},
+  };
+  RunResult run;
+  run.log = RunLog(kTrackingColumns);
+  LogWriter log(run.log, options, scenario.GetInteger("logging.block_rows"),
+                static_cast<std::size_t>(setup.ticks / every) + 1);
 
   const double period = 1.0 / setup.frequency;
   const long period_ticks = std::lround(period / setup.time_step);
@@ -49,10 +56,8 @@ RunResult RunPiezoTrackingExperiment(const config::Scenario& scenario, const Run
   highest_output.fill(-std::numeric_limits<double>::infinity());
   long error_samples = 0;
 
-  RunResult run;
   const auto wall_start = std::chrono::steady_clock::now();
   long tick = 0;
-  char line[256];
   for (; tick < setup.ticks; ++tick) {
     if (options.stop && options.stop->load(std::memory_order_relaxed)) {
       run.interrupted = true;
@@ -72,9 +77,9 @@ RunResult RunPiezoTrackingExperiment(const config::Scenario& scenario, const Run
       if (mode == 0) open_loop_voltage = output.voltage.z();
     }
     if (tick % every == 0) {
-      const int n = std::snprintf(line, sizeof line, "%ld,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g\n", tick, t,
-                                  command.position.z(), x[0], x[1], x[2], open_loop_voltage);
-      log.Append(std::string_view(line, static_cast<std::size_t>(std::max(n, 0))));
+      run.log.AppendRow().Integer(tick).Real(t).Real(command.position.z()).Real(x[0]).Real(x[1]).Real(x[2]).Real(
+          open_loop_voltage);
+      log.RowAppended();
     }
     if (tick >= last_period_start && tick < last_period_start + period_ticks) {
       const int branch = phase < 0.5 ? 0 : 1;

@@ -63,13 +63,18 @@ void WriteFileAtomically(const std::string& path, const std::string& contents) {
 
 void ValidateExperiment(const config::Scenario& scenario) { FindExperimentKind(scenario).validate(scenario); }
 
-RunResult RunExperiment(const config::Scenario& given, const RunOptions& options) {
+namespace {
+
+// RunExperiment with files (options.out_dir) or in memory (files = false: options.out_dir is "").
+RunResult Run(const config::Scenario& given, const RunOptions& options, bool files) {
   config::Scenario scenario = given;
   if (options.seed) scenario.ApplySet("run.seed=" + std::to_string(*options.seed));
   ValidateExperiment(scenario);  // before touching the output directory
-  PrepareOutDir(options.out_dir, options.force);
-  WriteFileAtomically((fs::path(options.out_dir) / "scenario.resolved.yaml").string(),
-                      scenario.ToYaml(DescribeDerivedValues(scenario)));
+  if (files) {
+    PrepareOutDir(options.out_dir, options.force);
+    WriteFileAtomically((fs::path(options.out_dir) / "scenario.resolved.yaml").string(),
+                        scenario.ToYaml(DescribeDerivedValues(scenario)));
+  }
 
   nlohmann::json summary;
   summary["experiment_kind"] = scenario.GetChoice("experiment.kind");
@@ -90,8 +95,23 @@ RunResult RunExperiment(const config::Scenario& given, const RunOptions& options
   summary["nanoteleop_version"] = NANOTELEOP_VERSION;
   summary["git_revision"] = NANOTELEOP_GIT_REVISION;
   summary["scenario_file"] = options.scenario_file;
-  WriteFileAtomically((fs::path(options.out_dir) / "summary.json").string(), summary.dump(2) + "\n");
+  run.summary_json = summary.dump(2) + "\n";
+  if (files) WriteFileAtomically((fs::path(options.out_dir) / "summary.json").string(), run.summary_json);
   return run;
+}
+
+}  // namespace
+
+RunResult RunExperiment(const config::Scenario& scenario, const RunOptions& options) {
+  return Run(scenario, options, true);
+}
+
+RunResult RunExperimentInMemory(const config::Scenario& scenario, const RunOptions& options) {
+  RunOptions in_memory = options;
+  in_memory.out_dir.clear();
+  in_memory.force = false;
+  in_memory.keep_log_rows = true;
+  return Run(scenario, in_memory, false);
 }
 
 }  // namespace nanoteleop::runner

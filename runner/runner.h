@@ -1,14 +1,22 @@
 #pragma once
-/// Scripted experiments (docs/run.md): one scenario in, one output directory out.
+/// Scripted experiments (docs/run.md): one scenario in, one run out — its RunLog (runner/run_log.h: the logged
+/// rows as typed columns with units, exact in memory), its numeric results and its summary.json text.
 ///
 /// RunExperiment writes into `out_dir`:
-///   log.csv                 one row per logged tick, columns named with their unit, written in flushed blocks
-///                           of `logging.block_rows` complete lines (a killed run leaves a readable prefix);
+///   log.csv                 the RunLog serialised as the run goes (runner/log_writer.h): one row per logged tick,
+///                           columns named with their unit, written in flushed blocks of `logging.block_rows`
+///                           complete lines (a killed run leaves a readable prefix);
 ///   scenario.resolved.yaml  Scenario::ToYaml() with every default filled in and the seed actually used
 ///                           ("auto" values stay "auto": they resolve to the same numbers again; a comment
 ///                           after each shows the number it resolved to, runner/derived_values.h);
 ///   summary.json            the experiment's results plus run metadata (written via .partial + rename).
+/// RunExperimentInMemory runs the same experiment without any file or directory (calibration/, `replay`).
 /// Plots are drawn by the caller (apps/), which owns the matplotlib scripts.
+///
+/// Memory: a run keeps every logged row in RunResult::log unless RunOptions::keep_log_rows is false; then only
+/// the file has them and the log holds at most one block of `logging.block_rows` rows while running (its
+/// columns and row count remain). `nanoteleop run` and `sweep` keep none (their runs may be long and they read
+/// nothing back); an in-memory run always keeps them.
 ///
 /// Experiment kinds (`experiment.kind`): force_curve — AFM force spectroscopy on the slave plant.
 
@@ -21,11 +29,13 @@
 #include <vector>
 
 #include "config/scenario.h"
+#include "runner/run_log.h"
 
 namespace nanoteleop::runner {
 
 struct RunOptions {
-  std::string out_dir;
+  std::string out_dir;                         ///< the run directory (RunExperiment; "" in memory)
+  bool keep_log_rows = true;                   ///< false: RunResult::log keeps no rows, only log.csv has them
   std::optional<long> seed;                    ///< overrides run.seed
   bool force = false;                          ///< allow a non-empty out_dir (our files in it are replaced)
   const std::atomic<bool>* stop = nullptr;     ///< checked once per tick; true = stop cleanly (SIGINT)
@@ -46,7 +56,9 @@ struct RunResult {
   bool ok = true;            ///< false when the slave model failed (the log keeps every row before)
   bool interrupted = false;  ///< stopped by RunOptions::stop
   std::string message;       ///< failure message
-  long rows = 0;             ///< rows in log.csv
+  long rows = 0;             ///< rows logged (log.csv's rows, log.rows())
+  RunLog log;                ///< the logged rows (none kept with RunOptions::keep_log_rows = false)
+  std::string summary_json;  ///< the text of summary.json (also for an in-memory run, which writes no file)
   std::vector<SummaryValue> summary;  ///< the experiment's numeric results, in summary.json order
   /// Largest tip–sample gap of the run, m (over its ticks or samples); nullopt for an experiment without a
   /// tip–sample interaction (piezo_tracking). RunExperiment turns it into `warnings`.
@@ -62,13 +74,19 @@ struct RunResult {
 /// config::ScenarioError (every model validation error is reported as one, naming the scenario).
 void ValidateExperiment(const config::Scenario& scenario);
 
-/// Runs the scenario's experiment. Throws config::ScenarioError for a bad scenario and common::IoError for an
-/// out_dir that exists and is not empty (unless options.force) or cannot be written.
+/// Runs the scenario's experiment into options.out_dir. Throws config::ScenarioError for a bad scenario and
+/// common::IoError for an out_dir that exists and is not empty (unless options.force) or cannot be written.
 RunResult RunExperiment(const config::Scenario& scenario, const RunOptions& options);
 
-/// Loads DIR/scenario.resolved.yaml, re-runs it in a temporary directory and compares every logged value. A
-/// teleoperation run logged at every tick is re-simulated from its logged operator input (the operator_drive_force
-/// columns drive the handle in place of the operator model); other runs from the scenario.
+/// Runs the scenario's experiment in memory only: no file and no directory is created; options.out_dir, force
+/// and keep_log_rows are ignored (every row is kept in RunResult::log). Throws config::ScenarioError.
+RunResult RunExperimentInMemory(const config::Scenario& scenario, const RunOptions& options);
+
+/// Loads DIR/scenario.resolved.yaml, re-runs it in memory and compares every field of DIR/log.csv with the
+/// re-run's field as its RunLog formats it. A teleoperation run logged at every tick is re-simulated from its
+/// logged operator input (the operator_drive_force columns drive the handle in place of the operator model);
+/// other runs from the scenario. A run whose summary.json is missing or says interrupted is compared over its
+/// logged prefix.
 struct ReplayReport {
   bool match = false;
   long rows_compared = 0;

@@ -5,10 +5,11 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstddef>
 #include <cstdint>
 #include <optional>
+#include <span>
 #include <string>
-#include <string_view>
 
 #include "runner/log_writer.h"
 #include "runner/runner.h"
@@ -23,12 +24,16 @@ inline void ApplyReplayInput(const RunOptions& options, session::SessionParams& 
   }
 }
 
-/// `observe(sample)` sees every tick (for the kind's own statistics); `format(sample)` returns the log line of a
-/// logged tick (a string_view into the caller's buffer, newline included). Returns the RunResult without summary.
-template <typename Observe, typename Format>
-RunResult RunSessionLoop(session::Session& session, const RunOptions& options, long every, LogWriter& log,
-                         Observe&& observe, Format&& format) {
+/// `observe(sample)` sees every tick (for the kind's own statistics); `append(sample, row)` fills the log row of a
+/// logged tick (`row` = the next row of the RunLog of `columns`), which is written to log.csv in blocks of
+/// `block_rows` (runner/log_writer.h). Returns the RunResult with its log, without summary.
+template <typename Observe, typename Append>
+RunResult RunSessionLoop(session::Session& session, const RunOptions& options, long every, long block_rows,
+                         std::span<const LogColumn> columns, Observe&& observe, Append&& append) {
   RunResult run;
+  run.log = RunLog(columns);
+  LogWriter log(run.log, options, block_rows,
+                static_cast<std::size_t>(session.num_ticks_total() / static_cast<std::uint64_t>(every)) + 1);
   const std::uint64_t total = session.num_ticks_total();
   const auto wall_start = std::chrono::steady_clock::now();
   while (!session.finished()) {
@@ -39,7 +44,10 @@ RunResult RunSessionLoop(session::Session& session, const RunOptions& options, l
     const session::SessionSample& sample = session.Step();
     run.max_gap_m = std::max(run.max_gap_m.value_or(sample.gap_m), sample.gap_m);
     observe(sample);
-    if (sample.sequence % static_cast<std::uint64_t>(every) == 0) log.Append(format(sample));
+    if (sample.sequence % static_cast<std::uint64_t>(every) == 0) {
+      append(sample, run.log.AppendRow());
+      log.RowAppended();
+    }
     if (sample.slave_status != 0) {
       run.ok = false;
       run.message = "slave model failed: " + std::string(session.slave().failure_message());

@@ -124,31 +124,52 @@ bool RunCell(const session::SessionParams& params, const RunOptions& options, do
   return true;
 }
 
-void AppendOptional(std::string& line, const std::optional<double>& value) {
-  char buffer[40];
-  if (value) {
-    std::snprintf(buffer, sizeof buffer, "%.12g", *value);
-    line += buffer;
-  }
-}
+// log.csv of a stability map (runner/stability_map.h): one row per cell.
+constexpr LogColumn kCellColumns[] = {
+    {"sequence", "", LogColumnKind::kInteger},
+    {"controller", "", LogColumnKind::kText},
+    {"force_scale", "", LogColumnKind::kReal},
+    {"position_scale", "", LogColumnKind::kReal},
+    {"impedance_scale", "", LogColumnKind::kReal},
+    {"felt_stiffness_N_per_m", "N/m", LogColumnKind::kReal},
+    {"passive", "", LogColumnKind::kInteger},
+    {"min_energy_observed_J", "J", LogColumnKind::kReal},
+    {"first_deficit_time_s", "s", LogColumnKind::kOptionalReal},
+    {"max_master_force_N", "N", LogColumnKind::kReal},
+    {"device_saturated_ticks", "", LogColumnKind::kInteger},
+    {"contact", "", LogColumnKind::kInteger},
+    {"jump_in_time_s", "s", LogColumnKind::kOptionalReal},
+    {"stable", "", LogColumnKind::kInteger},
+    {"reason", "", LogColumnKind::kText},
+    {"predicted_stable", "", LogColumnKind::kInteger},
+    {"coupled_max_felt_stiffness_N_per_m", "N/m", LogColumnKind::kReal},
+    {"colgate_schenkel_passive", "", LogColumnKind::kInteger},
+    {"colgate_schenkel_max_stiffness_N_per_m", "N/m", LogColumnKind::kReal},
+    {"simulated_time_s", "s", LogColumnKind::kReal},
+};
 
-std::string FormatCellRow(long sequence, const CellResult& c) {
-  char buffer[512];
-  std::snprintf(buffer, sizeof buffer, "%ld,%s,%.12g,%.12g,%.12g,%.12g,%d,%.12g,", sequence, c.controller.c_str(),
-                c.alpha_f, c.alpha_p, c.alpha_f * c.alpha_p, c.prediction.felt_stiffness, c.passive ? 1 : 0,
-                c.min_energy_J);
-  std::string line = buffer;
-  AppendOptional(line, c.first_deficit_time_s);
-  std::snprintf(buffer, sizeof buffer, ",%.12g,%llu,%d,", c.max_master_force_N,
-                static_cast<unsigned long long>(c.saturated_ticks), c.contact ? 1 : 0);
-  line += buffer;
-  AppendOptional(line, c.jump_in_time_s);
-  std::snprintf(buffer, sizeof buffer, ",%d,%s,%d,%.12g,%d,%.12g,%.12g\n", c.stable() ? 1 : 0, c.reason.c_str(),
-                c.prediction.stable ? 1 : 0, c.prediction.bounds.coupled.upper,
-                c.prediction.colgate_schenkel_passive ? 1 : 0, c.prediction.bounds.colgate_schenkel_max_stiffness,
-                c.simulated_time_s);
-  line += buffer;
-  return line;
+void AppendCellRow(RunLog& log, long sequence, const CellResult& c) {
+  log.AppendRow()
+      .Integer(sequence)
+      .Text(c.controller)
+      .Real(c.alpha_f)
+      .Real(c.alpha_p)
+      .Real(c.alpha_f * c.alpha_p)
+      .Real(c.prediction.felt_stiffness)
+      .Integer(c.passive ? 1 : 0)
+      .Real(c.min_energy_J)
+      .Optional(c.first_deficit_time_s)
+      .Real(c.max_master_force_N)
+      .Integer(static_cast<long long>(c.saturated_ticks))
+      .Integer(c.contact ? 1 : 0)
+      .Optional(c.jump_in_time_s)
+      .Integer(c.stable() ? 1 : 0)
+      .Text(c.reason)
+      .Integer(c.prediction.stable ? 1 : 0)
+      .Real(c.prediction.bounds.coupled.upper)
+      .Integer(c.prediction.colgate_schenkel_passive ? 1 : 0)
+      .Real(c.prediction.bounds.colgate_schenkel_max_stiffness)
+      .Real(c.simulated_time_s);
 }
 
 nlohmann::json OptionalJson(const std::optional<double>& value) {
@@ -193,15 +214,11 @@ RunResult RunStabilityMapExperiment(const config::Scenario& scenario, const RunO
                                     nlohmann::json& summary) {
   const assembly::StabilityMapGrid grid = assembly::BuildStabilityMapGrid(scenario);
   const double k_e = EnvironmentStiffness(scenario);
-  LogWriter log((std::filesystem::path(options.out_dir) / "log.csv").string(),
-                "sequence,controller,force_scale,position_scale,impedance_scale,felt_stiffness_N_per_m,passive,"
-                "min_energy_observed_J,first_deficit_time_s,max_master_force_N,device_saturated_ticks,contact,"
-                "jump_in_time_s,stable,reason,predicted_stable,coupled_max_felt_stiffness_N_per_m,"
-                "colgate_schenkel_passive,colgate_schenkel_max_stiffness_N_per_m,simulated_time_s",
-                scenario.GetInteger("logging.block_rows"));
   const double cells =
       static_cast<double>(grid.controllers.size() * grid.force_scales.size() * grid.position_scales.size());
   RunResult run;
+  run.log = RunLog(kCellColumns);
+  LogWriter log(run.log, options, scenario.GetInteger("logging.block_rows"), static_cast<std::size_t>(cells));
   std::vector<CellResult> results;
   double simulated = 0.0;
   const auto wall_start = std::chrono::steady_clock::now();
@@ -223,7 +240,8 @@ RunResult RunStabilityMapExperiment(const config::Scenario& scenario, const RunO
         }
         simulated += result.simulated_time_s;
         if (result.max_gap_m) run.max_gap_m = std::max(run.max_gap_m.value_or(*result.max_gap_m), *result.max_gap_m);
-        log.Append(FormatCellRow(static_cast<long>(results.size()), result));
+        AppendCellRow(run.log, static_cast<long>(results.size()), result);
+        log.RowAppended();
         results.push_back(result);
       }
     }

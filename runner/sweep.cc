@@ -155,6 +155,7 @@ SweepResult RunSweep(const config::Scenario& scenario, const std::vector<SweepAx
       std::snprintf(name, sizeof name, "run_%04zu", index);
       RunOptions run_options;
       run_options.out_dir = (fs::path(options.out_dir) / name).string();
+      run_options.keep_log_rows = false;  // the results table reads the summaries; the rows stay in the files
       run_options.force = options.force;
       run_options.stop = options.stop;
       run_options.scenario_file = options.scenario_file;

@@ -2,8 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <filesystem>
 #include <nlohmann/json.hpp>
 
 #include "common/validation.h"
@@ -37,25 +35,52 @@ RunResult RunTeleoperationExperiment(const config::Scenario& scenario, const Run
   session::SessionParams params = assembly::BuildTeleoperationSetup(scenario).params;
   ApplyReplayInput(options, params);
   const long every = scenario.GetInteger("logging.every");
-  LogWriter log((std::filesystem::path(options.out_dir) / "log.csv").string(),
-                "sequence,time_s,master_position_m,master_force_N,operator_force_N,slave_position_m,"
-                "slave_reference_m,tip_force_N,tip_force_measured_N,gap_m,deflection_m,contact_state,neck_formed,"
-                "clutch_engaged,energy_observed_J,operator_drive_force_x_N,operator_drive_force_y_N,"
-                "operator_drive_force_z_N",
-                scenario.GetInteger("logging.block_rows"));
   session::Session session(params);
-  char line[512];
-  const auto format = [&line](const session::SessionSample& s) {
-    const int n = std::snprintf(
-        line, sizeof line,
-        "%llu,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g,%d,%d,%d,%.12g,%.17g,%.17g,%.17g\n",
-        static_cast<unsigned long long>(s.sequence), s.time_s, s.p_MH[2], s.f_H_M[2], s.f_human[2], s.p_ST[2],
-        s.p_ST_reference[2], s.f_T_S[2], s.f_T_S_measured[2], s.gap_m, s.deflection_m, s.in_contact ? 1 : 0,
-        s.neck_formed ? 1 : 0, s.clutch_engaged ? 1 : 0, s.energy_observed_J[2], s.f_operator_drive[0],
-        s.f_operator_drive[1], s.f_operator_drive[2]);
-    return std::string_view(line, static_cast<std::size_t>(std::max(n, 0)));
+  // log.csv of a teleoperation run (docs/run.md): the z channels, the contact flags and the per-tick operator
+  // drive force (exact: `replay` feeds it back).
+  static constexpr LogColumn kTeleoperationColumns[] = {
+      {"sequence", "", LogColumnKind::kInteger},
+      {"time_s", "s", LogColumnKind::kReal},
+      {"master_position_m", "m", LogColumnKind::kReal},
+      {"master_force_N", "N", LogColumnKind::kReal},
+      {"operator_force_N", "N", LogColumnKind::kReal},
+      {"slave_position_m", "m", LogColumnKind::kReal},
+      {"slave_reference_m", "m", LogColumnKind::kReal},
+      {"tip_force_N", "N", LogColumnKind::kReal},
+      {"tip_force_measured_N", "N", LogColumnKind::kReal},
+      {"gap_m", "m", LogColumnKind::kReal},
+      {"deflection_m", "m", LogColumnKind::kReal},
+      {"contact_state", "", LogColumnKind::kInteger},
+      {"neck_formed", "", LogColumnKind::kInteger},
+      {"clutch_engaged", "", LogColumnKind::kInteger},
+      {"energy_observed_J", "J", LogColumnKind::kReal},
+      {"operator_drive_force_x_N", "N", LogColumnKind::kExactReal},
+      {"operator_drive_force_y_N", "N", LogColumnKind::kExactReal},
+      {"operator_drive_force_z_N", "N", LogColumnKind::kExactReal},
   };
-  RunResult run = RunSessionLoop(session, options, every, log, [](const session::SessionSample&) {}, format);
+  const auto append = [](const session::SessionSample& s, RunLog::RowAppender row) {
+    row.Integer(static_cast<long long>(s.sequence))
+        .Real(s.time_s)
+        .Real(s.p_MH[2])
+        .Real(s.f_H_M[2])
+        .Real(s.f_human[2])
+        .Real(s.p_ST[2])
+        .Real(s.p_ST_reference[2])
+        .Real(s.f_T_S[2])
+        .Real(s.f_T_S_measured[2])
+        .Real(s.gap_m)
+        .Real(s.deflection_m)
+        .Integer(s.in_contact ? 1 : 0)
+        .Integer(s.neck_formed ? 1 : 0)
+        .Integer(s.clutch_engaged ? 1 : 0)
+        .Real(s.energy_observed_J[2])
+        .Real(s.f_operator_drive[0])
+        .Real(s.f_operator_drive[1])
+        .Real(s.f_operator_drive[2]);
+  };
+  const long block_rows = scenario.GetInteger("logging.block_rows");
+  const auto observe = [](const session::SessionSample&) {};
+  RunResult run = RunSessionLoop(session, options, every, block_rows, kTeleoperationColumns, observe, append);
   const session::SessionSummary s = session.summary();
   run.summary = {
       {"felt_pull_off_force_N", s.felt_pull_off_force_N},

@@ -8,3 +8,4 @@ nanoteleop_add_test(runner_particle_pushing_test SOURCES particle_pushing_test.c
                     LIBS nanoteleop::runner nanoteleop::contact LABELS runner)
 nanoteleop_add_test(runner_stability_map_test SOURCES stability_map_test.cc LIBS nanoteleop::runner LABELS runner)
 nanoteleop_add_test(runner_piezo_tracking_test SOURCES piezo_tracking_test.cc LIBS nanoteleop::runner LABELS runner)
+nanoteleop_add_test(runner_run_log_test SOURCES run_log_test.cc LIBS nanoteleop::runner LABELS runner)

@@ -1,7 +1,7 @@
 #pragma once
 // A fresh run directory per test case (under the gtest temporary directory, named by suite, case and process, so
 // ctest's parallel processes never share one) and a helper that runs a scenario into it and reads its
-// summary.json: the fixture of the runner/ experiment-kind tests.
+// summary.json: the fixture of the runner/ experiment-kind tests; and a short force curve they share.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -12,6 +12,7 @@
 #include <string>
 
 #include "config/scenario.h"
+#include "config/scenario_schema.h"
 #include "runner/runner.h"
 
 namespace nanoteleop::runner::test_support {
@@ -39,6 +40,18 @@ class RunDirectoryTest : public ::testing::Test {
 
   std::filesystem::path root_;
 };
+
+/// A short force curve (~3600 quasi-static ticks) with the capillary neck, so it has jump-in and pull-off (at the
+/// kink d = a0, F_po ≈ 25 nN), logged in blocks of 100 rows.
+inline config::Scenario ShortForceCurve() {
+  config::Scenario scenario(config::ScenarioSchema());
+  scenario.ApplySet("experiment.name=short");
+  scenario.ApplySet("force_curve.start=30 nm");
+  scenario.ApplySet("force_curve.end=-5 nm");
+  scenario.ApplySet("force_curve.retract_end=140 nm");  // past the pull-off (≈ F_po/k_c ≈ 125 nm)
+  scenario.ApplySet("logging.block_rows=100");
+  return scenario;
+}
 
 /// A numeric summary entry (NaN, and a failed expectation, when absent or not a number).
 inline double Value(const nlohmann::json& summary, const char* key) {

@@ -22,6 +22,7 @@
 #include "runner/runner.h"
 #include "runner/sweep.h"
 #include "runner/teleoperation.h"
+#include "tests/runner/run_directory_test.h"
 
 namespace nanoteleop::runner {
 namespace {
@@ -42,16 +43,7 @@ long CountLines(const std::string& text) {
   return lines;
 }
 
-// A short force curve (~3600 quasi-static ticks) with the capillary neck, so it has jump-in and pull-off.
-config::Scenario ShortScenario() {
-  config::Scenario scenario(config::ScenarioSchema());
-  scenario.ApplySet("experiment.name=short");
-  scenario.ApplySet("force_curve.start=30 nm");
-  scenario.ApplySet("force_curve.end=-5 nm");
-  scenario.ApplySet("force_curve.retract_end=140 nm");  // past the pull-off (≈ F_po/k_c ≈ 125 nm)
-  scenario.ApplySet("logging.block_rows=100");
-  return scenario;
-}
+config::Scenario ShortScenario() { return test_support::ShortForceCurve(); }
 
 class RunnerTest : public ::testing::Test {
  protected:
@@ -225,32 +217,49 @@ TEST_F(RunnerTest, ReplayMatchesAnUntouchedRun) {
   EXPECT_EQ(report.first_mismatch_row, -1);
 }
 
-TEST_F(RunnerTest, ReplayFindsTheFirstEditedValue) {
-  RunOptions options;
-  options.out_dir = Dir("a");
-  RunExperiment(ShortScenario(), options);
-  const fs::path log_path = fs::path(options.out_dir) / "log.csv";
+// Replaces field `column` (0-based) of data row `row` of the log and returns the field it replaced.
+std::string EditLogField(const fs::path& log_path, int row, std::size_t column, const std::string& text) {
   std::stringstream in(ReadFile(log_path));
-  std::string edited;
-  int row = 0;
-  for (std::string line; std::getline(in, line); ++row) {
-    if (row == 500) {  // change the gap_m field (column 5)
+  std::string edited, replaced;
+  int line_number = 0;
+  for (std::string line; std::getline(in, line); ++line_number) {
+    if (line_number == row) {
       std::vector<std::string> fields;
       std::stringstream stream(line);
       for (std::string field; std::getline(stream, field, ',');) fields.push_back(field);
-      fields[4] = "1.23456789e-09";
+      replaced = fields.at(column);
+      fields[column] = text;
       line.clear();
       for (std::size_t i = 0; i < fields.size(); ++i) line += (i ? "," : "") + fields[i];
     }
     edited += line + "\n";
   }
   std::ofstream(log_path, std::ios::binary | std::ios::trunc) << edited;
-  const ReplayReport report = ReplayExperiment(options.out_dir);
+  return replaced;
+}
+
+// An edited number (gap_m of row 500) and an edited text (segment of row 300: approach → retract) are named with
+// their row, column and both texts, the replayed one as the run log formats it.
+TEST_F(RunnerTest, ReplayFindsTheFirstEditedValue) {
+  RunOptions options;
+  options.out_dir = Dir("a");
+  RunExperiment(ShortScenario(), options);
+  const fs::path log_path = fs::path(options.out_dir) / "log.csv";
+  const std::string gap = EditLogField(log_path, 500, 4, "1.23456789e-09");
+  ReplayReport report = ReplayExperiment(options.out_dir);
   EXPECT_FALSE(report.match);
   EXPECT_EQ(report.first_mismatch_row, 500);
   EXPECT_EQ(report.column, "gap_m");
   EXPECT_EQ(report.logged, "1.23456789e-09");
+  EXPECT_EQ(report.replayed, gap);
   EXPECT_THAT(report.message, HasSubstr("row 500, column gap_m"));
+
+  EditLogField(log_path, 500, 4, gap);
+  EXPECT_EQ(EditLogField(log_path, 300, 7, "retract"), "approach");
+  report = ReplayExperiment(options.out_dir);
+  EXPECT_EQ(report.first_mismatch_row, 300);
+  EXPECT_EQ(report.column, "segment");
+  EXPECT_THAT(report.message, HasSubstr("row 300, column segment: logged retract, replayed approach"));
 }
 
 TEST_F(RunnerTest, ReplayDetectsATruncatedCompleteLog) {
@@ -295,8 +304,14 @@ TEST_F(RunnerTest, StopFlagEndsTheRunCleanlyWithAReadableLogAndAnInterruptedSumm
 
 TEST_F(RunnerTest, AKilledWritersLogEndsAtItsLastFlushedBlock) {
   const fs::path path = root_ / "log.csv";
-  auto* writer = new LogWriter(path.string(), "sequence,x_m", 100);
-  for (int i = 0; i < 250; ++i) writer->Append(std::to_string(i) + "," + std::to_string(i * 2) + "\n");
+  static constexpr LogColumn kColumns[] = {{"sequence", "", LogColumnKind::kInteger},
+                                           {"x_m", "m", LogColumnKind::kReal}};
+  RunLog log(kColumns);
+  auto* writer = new LogWriter(log, path.string(), 100, /*keep_rows=*/true, 250);
+  for (int i = 0; i < 250; ++i) {
+    log.AppendRow().Integer(i).Real(2.0 * i);
+    writer->RowAppended();
+  }
   // The process "dies" here: what is on disk is what a reader of a killed run sees.
   const std::string on_disk = ReadFile(path);
   EXPECT_EQ(CountLines(on_disk), 1 + 200);
