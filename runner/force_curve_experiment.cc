@@ -64,6 +64,40 @@ void AppendRow(RunLog& log, long sequence, const simulation::ForceCurveSample& s
       .Text(s.segment == simulation::ForceCurveSegment::kApproach ? "approach" : "retract");
 }
 
+// ∫ max(−F, 0) dZ over the retraction (F = k_c·δ, Z the stage position), by the trapezoid over the samples from
+// the turning point on — every tick is a sample here (assembly sets tick = output_interval) — with the slave's
+// events inserted where they happened: a jump-off contributes its branch end (Z, k_c·δ_before) and its landing
+// (Z, k_c·δ_after) at the same Z, so no trapezoid bridges the jump. Bridging it cost ½·F_po·ΔZ per curve (the
+// grid-dependent ~4e-4 of the sample-only sum); what remains is the trapezoid's O(ΔZ²) on the smooth branches.
+double CalcAdhesionEnergy(const simulation::ForceCurveResult& result, double k) {
+  const auto& samples = result.samples;
+  const auto first_retract =
+      std::find_if(samples.begin(), samples.end(), [](const simulation::ForceCurveSample& s) {
+        return s.segment == simulation::ForceCurveSegment::kRetract;
+      });
+  if (first_retract == samples.end()) return 0.0;
+  const auto turn = first_retract == samples.begin() ? first_retract : first_retract - 1;
+  double energy = 0.0;
+  double z = turn->piezo_position_m;
+  double adhesive = std::max(-turn->force_N, 0.0);
+  const auto add = [&](double next_z, double force) {
+    const double next = std::max(-force, 0.0);
+    energy += 0.5 * (adhesive + next) * (next_z - z);
+    z = next_z;
+    adhesive = next;
+  };
+  auto event = std::find_if(result.events.begin(), result.events.end(),
+                            [&](const simulation::SlaveEvent& e) { return e.time > turn->time_s; });
+  for (auto sample = turn + 1; sample != samples.end(); ++sample) {
+    for (; event != result.events.end() && event->time <= sample->time_s; ++event) {
+      add(event->piezo_position, k * event->deflection_before);
+      add(event->piezo_position, k * event->deflection_after);
+    }
+    add(sample->piezo_position_m, sample->force_N);
+  }
+  return energy;
+}
+
 }  // namespace
 
 RunResult RunForceCurveExperiment(const config::Scenario& scenario, const RunOptions& options,
@@ -79,7 +113,8 @@ RunResult RunForceCurveExperiment(const config::Scenario& scenario, const RunOpt
   const double expected_samples = travel / (params.speed * params.output_interval) + 3.0;
   LogWriter log(run.log, options, scenario.GetInteger("logging.block_rows"),
                 static_cast<std::size_t>(expected_samples / static_cast<double>(every)) + 1);
-  // Running results from the samples, so an interrupted run still reports what it saw.
+  // Running results from the samples, so an interrupted run still reports what it saw (its adhesion energy is
+  // the trapezoid over its retract samples; a complete run's is CalcAdhesionEnergy's).
   double adhesion_energy = 0.0;
   double sample_pull_off = 0.0;
   double max_indentation = 0.0;
@@ -145,6 +180,7 @@ RunResult RunForceCurveExperiment(const config::Scenario& scenario, const RunOpt
     pull_off = s.pull_off_force_N;
     pull_off_piezo = s.pull_off_piezo_position_m;
     max_indentation = s.max_indentation_m;
+    adhesion_energy = CalcAdhesionEnergy(result, k);
   }
   run.summary = {
       {"jump_in_piezo_position_m", jump_piezo},

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -57,6 +58,52 @@ TEST_F(ExperimentsTest, ApproachRetractPullOffWithinTwoPercentOfTheClosedForm) {
   EXPECT_GT(Value(summary, "jump_in_piezo_position_m"), 0.0);
   EXPECT_GT(Value(summary, "max_indentation_m"), 0.0);
   EXPECT_LT(Value(summary, "max_indentation_m"), 1e-9);
+}
+
+// adhesion_energy_J is the trapezoid over the ticks with the slave's events inserted (runner/force_curve_experiment.cc),
+// so a jump-off is not bridged by a trapezoid and the value hardly depends on the sample grid. Case: the capillary
+// curve test_support::ShortForceCurve (jump-off at the kink d = a0, F_po ≈ 25 nN), output_interval h0 = 0.05 nm of travel (the
+// default) against 2·h0 and h0/2: within 1e-6 relative (measured 6.4e-8 between 2·h0 and h0, 3.3e-8 between h0 and
+// h0/2; the sample-only sum moved by ~½·F_po·ΔZ/E ≈ 4e-4 per 0.05 nm). Brute force: the test's own trapezoid over
+// every logged row of the retraction (from the turning point) of an h0/8 run; it bridges the jump-off, which costs
+// at most ½·F_po·ΔZ_fine (the exact area of that interval and its trapezoid both lie in [a_after, a_before]·ΔZ);
+// the tolerance is that plus the grid difference measured above (measured |E − brute| = 1.9e-6·E, bound 5e-5·E).
+TEST_F(ExperimentsTest, AdhesionEnergyDoesNotDependOnTheOutputInterval) {
+  const double h0 = 0.05e-9 / 1e-6;  // s: 0.05 nm at 1 um/s
+  const auto scenario = [](double interval_s) {
+    config::Scenario s = test_support::ShortForceCurve();
+    char text[64];
+    std::snprintf(text, sizeof text, "force_curve.output_interval=%.17g s", interval_s);
+    s.ApplySet(text);
+    return s;
+  };
+  const double e = Value(Run(scenario(h0), "h0"), "adhesion_energy_J");
+  const double e_coarse = Value(Run(scenario(2 * h0), "h2"), "adhesion_energy_J");
+  const double e_fine = Value(Run(scenario(h0 / 2), "h_half"), "adhesion_energy_J");
+  EXPECT_NEAR(e_coarse, e, 1e-6 * e);
+  EXPECT_NEAR(e_fine, e, 1e-6 * e);
+
+  const nlohmann::json fine = Run(scenario(h0 / 8), "h_eighth");
+  std::ifstream in(root_ / "h_eighth" / "log.csv");
+  std::string line;
+  std::getline(in, line);  // header: sequence,time_s,piezo_position_m,deflection_m,gap_m,force_N,...,segment
+  double brute = 0.0, z_previous = 0.0, a_previous = 0.0;
+  bool started = false;
+  while (std::getline(in, line)) {
+    std::vector<std::string> fields;
+    std::stringstream stream(line);
+    for (std::string field; std::getline(stream, field, ',');) fields.push_back(field);
+    ASSERT_EQ(fields.size(), 8u);
+    const double z = std::stod(fields[2]);
+    const double a = std::max(-std::stod(fields[5]), 0.0);
+    if (fields[7] == "retract" && started) brute += 0.5 * (a + a_previous) * (z - z_previous);
+    started = true;
+    z_previous = z;
+    a_previous = a;
+  }
+  const double pull_off = Value(fine, "pull_off_force_N");
+  const double bridged = 0.5 * pull_off * (0.05e-9 / 8);
+  EXPECT_NEAR(e, brute, bridged + std::abs(e_coarse - e));
 }
 
 // Without the meniscus the jump-to-contact of a sphere–plane van der Waals law is at d = (AR/(3k))^{1/3},
