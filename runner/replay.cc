@@ -1,6 +1,5 @@
-// nanoteleop replay: re-run DIR/scenario.resolved.yaml and compare the new log with DIR/log.csv field by field.
-#include <unistd.h>
-
+// nanoteleop replay: re-run DIR/scenario.resolved.yaml in memory and compare its run log with DIR/log.csv field by
+// field, each replayed field as the RunLog formats it.
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -8,10 +7,10 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
-#include <sstream>
 #include <stdexcept>
 #include <vector>
 
+#include "common/csv_table.h"
 #include "common/error.h"
 #include "common/validation.h"
 #include "config/scenario_schema.h"
@@ -22,20 +21,13 @@ namespace nanoteleop::runner {
 namespace fs = std::filesystem;
 namespace {
 
-std::vector<std::string> ReadLines(const fs::path& path) {
+// The logged log.csv as lines of fields (common::SplitCsvRow), the header first.
+std::vector<std::vector<std::string>> ReadLoggedRows(const fs::path& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw common::IoError(path.string() + ": cannot open");
-  std::vector<std::string> lines;
-  for (std::string line; std::getline(in, line);) lines.push_back(line);
-  return lines;
-}
-
-std::vector<std::string> Split(const std::string& line) {
-  std::vector<std::string> fields;
-  std::stringstream stream(line);
-  for (std::string field; std::getline(stream, field, ',');) fields.push_back(field);
-  if (!line.empty() && line.back() == ',') fields.emplace_back();
-  return fields;
+  std::vector<std::vector<std::string>> rows;
+  for (std::string line; std::getline(in, line);) rows.push_back(common::SplitCsvRow(line, ','));
+  return rows;
 }
 
 // A run is complete when its summary.json exists and does not say interrupted.
@@ -50,26 +42,13 @@ bool LoggedRunComplete(const fs::path& dir) {
   }
 }
 
-struct TempDir {
-  fs::path path;
-  TempDir() {
-    std::string pattern = (fs::temp_directory_path() / "nanoteleop-replay-XXXXXX").string();
-    if (!::mkdtemp(pattern.data())) throw common::IoError("cannot create a temporary directory for the replay");
-    path = pattern;
-  }
-  ~TempDir() {
-    std::error_code error;
-    fs::remove_all(path, error);
-  }
-};
-
 // The teleoperation replay input: the logged operator drive force of every tick, when the log has it for every
 // tick (logging.every = 1). Empty otherwise (the operator model is re-simulated from the script). A field that is
 // not a finite number throws common::ValidationError naming the row and the column.
-std::vector<std::array<double, 3>> ReadOperatorInput(const std::vector<std::string>& lines) {
+std::vector<std::array<double, 3>> ReadOperatorInput(const std::vector<std::vector<std::string>>& lines) {
   std::vector<std::array<double, 3>> drive;
   if (lines.empty()) return drive;
-  const std::vector<std::string> header = Split(lines[0]);
+  const std::vector<std::string>& header = lines[0];
   const auto column = [&](const std::string& name) {
     const auto it = std::find(header.begin(), header.end(), name);
     return it == header.end() ? -1 : static_cast<int>(it - header.begin());
@@ -79,7 +58,7 @@ std::vector<std::array<double, 3>> ReadOperatorInput(const std::vector<std::stri
                           column("operator_drive_force_z_N")};
   if (sequence < 0 || columns[0] < 0 || columns[1] < 0 || columns[2] < 0) return drive;
   for (std::size_t i = 1; i < lines.size(); ++i) {
-    const std::vector<std::string> fields = Split(lines[i]);
+    const std::vector<std::string>& fields = lines[i];
     const int needed = std::max({sequence, columns[0], columns[1], columns[2]});
     if (static_cast<int>(fields.size()) <= needed) break;
     if (fields[static_cast<std::size_t>(sequence)] != std::to_string(i - 1)) return {};  // not every tick
@@ -105,12 +84,10 @@ ReplayReport ReplayExperiment(const std::string& dir, const std::function<void(d
   const fs::path base(dir);
   config::Scenario scenario(config::ScenarioSchema());
   scenario.LoadYamlFile((base / "scenario.resolved.yaml").string());
-  const std::vector<std::string> logged = ReadLines(base / "log.csv");
+  const std::vector<std::vector<std::string>> logged = ReadLoggedRows(base / "log.csv");
   const bool complete = LoggedRunComplete(base);
 
-  TempDir temp;
   RunOptions options;
-  options.out_dir = (temp.path / "run").string();
   options.progress = progress;
   // The kinds whose operator drives a session/ loop (their logs carry the per-tick operator input).
   const bool teleoperation = FindExperimentKind(scenario).replays_operator_input;
@@ -120,8 +97,8 @@ ReplayReport ReplayExperiment(const std::string& dir, const std::function<void(d
                                 ? "re-simulated from the scenario's operator script (the log has no per-tick "
                                   "operator input)"
                                 : "re-simulated from the logged operator input";
-  RunExperiment(scenario, options);
-  const std::vector<std::string> replayed = ReadLines(temp.path / "run" / "log.csv");
+  const RunResult run = RunExperimentInMemory(scenario, options);
+  const RunLog& replayed = run.log;
 
   ReplayReport report;
   const auto mismatch = [&](long row, std::string column, std::string was, std::string now) {
@@ -135,32 +112,39 @@ ReplayReport ReplayExperiment(const std::string& dir, const std::function<void(d
                      report.logged + ", replayed " + report.replayed + " (" + input + ")";
     return report;
   };
-  if (logged.empty() || replayed.empty() || logged[0] != replayed[0]) {
-    return mismatch(0, "header", logged.empty() ? "<missing>" : logged[0], replayed.empty() ? "<missing>" : replayed[0]);
+  const std::size_t columns = replayed.columns().size();
+  std::string field;
+  const auto replayed_field = [&](std::size_t row, std::size_t column) -> const std::string& {
+    field.clear();
+    replayed.AppendField(field, column, row);
+    return field;
+  };
+  if (logged.empty() || logged[0] != common::SplitCsvRow(replayed.Header(), ',')) {
+    std::string header;
+    for (std::size_t c = 0; !logged.empty() && c < logged[0].size(); ++c) header += (c ? "," : "") + logged[0][c];
+    return mismatch(0, "header", logged.empty() ? "<missing>" : header, replayed.Header());
   }
-  const std::vector<std::string> columns = Split(logged[0]);
-  const std::size_t rows = std::min(logged.size(), replayed.size());
-  for (std::size_t i = 1; i < rows; ++i) {
-    if (logged[i] == replayed[i]) continue;
-    const auto a = Split(logged[i]);
-    const auto b = Split(replayed[i]);
-    for (std::size_t c = 0; c < std::max(a.size(), b.size()); ++c) {
-      const std::string was = c < a.size() ? a[c] : "<missing>";
-      const std::string now = c < b.size() ? b[c] : "<missing>";
-      if (was != now) return mismatch(static_cast<long>(i), c < columns.size() ? columns[c] : std::to_string(c), was, now);
+  const std::size_t rows = std::min(logged.size() - 1, replayed.rows());
+  for (std::size_t i = 0; i < rows; ++i) {
+    const std::vector<std::string>& was = logged[i + 1];
+    for (std::size_t c = 0; c < std::max(was.size(), columns); ++c) {
+      if (c < was.size() && c < columns && was[c] == replayed_field(i, c)) continue;
+      return mismatch(static_cast<long>(i + 1),
+                      c < columns ? std::string(replayed.columns()[c].name) : std::to_string(c),
+                      c < was.size() ? was[c] : "<missing>", c < columns ? replayed_field(i, c) : "<missing>");
     }
   }
-  report.rows_compared = static_cast<long>(rows) - 1;
-  if (logged.size() > replayed.size()) {
-    return mismatch(static_cast<long>(rows), "sequence", Split(logged[rows])[0], "<missing>");
+  report.rows_compared = static_cast<long>(rows);
+  if (logged.size() - 1 > replayed.rows()) {
+    return mismatch(static_cast<long>(rows + 1), "sequence", logged[rows + 1][0], "<missing>");
   }
-  if (complete && replayed.size() > logged.size()) {
-    return mismatch(static_cast<long>(rows), "sequence", "<missing>", Split(replayed[rows])[0]);
+  if (complete && replayed.rows() > logged.size() - 1) {
+    return mismatch(static_cast<long>(rows + 1), "sequence", "<missing>", replayed_field(rows, 0));
   }
   report.match = true;
   report.input = input;
   report.message = "replay matches: " + std::to_string(report.rows_compared) + " rows × " +
-                   std::to_string(columns.size()) + " columns identical, " + input +
+                   std::to_string(columns) + " columns identical, " + input +
                    (complete ? "" : " (the logged run was interrupted: its prefix was compared)");
   return report;
 }
