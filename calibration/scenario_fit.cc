@@ -1,13 +1,10 @@
 #include "calibration/scenario_fit.h"
 
-#include <stdlib.h>
-
 #include <algorithm>
 #include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
 #include <limits>
 #include <map>
 #include <memory>
@@ -21,10 +18,10 @@
 #include "common/robust_statistics.h"
 #include "common/validation.h"
 #include "identification/covariance.h"
+#include "runner/run_log.h"
 #include "runner/runner.h"
 
 namespace nanoteleop::calibration {
-namespace fs = std::filesystem;
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
@@ -53,25 +50,23 @@ std::string FormatExact(double value, const std::string& unit) {
 // This module's spacing, jump and noise scales take the upper middle of an even count.
 double Median(std::vector<double> values) { return common::Median(std::move(values), common::EvenMedian::kUpperMiddle); }
 
-// Private run directory, removed on every exit path.
-class TempDir {
- public:
-  TempDir() {
-    std::string pattern = (fs::temp_directory_path() / "nanoteleop-fit-XXXXXX").string();
-    if (!::mkdtemp(pattern.data())) throw common::IoError("cannot create a temporary directory for the fit");
-    path_ = pattern;
+// The simulated run log as a table of its exact doubles (no text, no rounding): a text column is NaN in `numeric`;
+// the `segment` column's fields, as the log writes them, are the table's text (as ReadCsvTable(…, "segment") reads
+// log.csv).
+LogTable TableOf(const runner::RunLog& log) {
+  LogTable table;
+  table.source = "the simulated log";
+  for (const runner::LogColumn& column : log.columns()) {
+    table.columns.emplace_back(column.name);
+    const auto numbers = log.Numbers(column.name);
+    table.numeric.push_back(numbers ? std::vector<double>(numbers->begin(), numbers->end())
+                                    : std::vector<double>(log.rows(), kNaN));
   }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-  ~TempDir() {
-    std::error_code error;
-    fs::remove_all(path_, error);
+  if (const auto segment = log.Find("segment")) {
+    for (std::size_t row = 0; row < log.rows(); ++row) log.AppendField(table.text.emplace_back(), *segment, row);
   }
-  const fs::path& path() const { return path_; }
-
- private:
-  fs::path path_;
-};
+  return table;
+}
 
 // One matched data point (fixed over the fit).
 struct DataPoint {
@@ -167,16 +162,12 @@ class Matcher {
     ++simulations_;
     try {
       const config::Scenario scenario = ApplyFreeValues(scenario_, options_.free, values);
-      runner::RunOptions run;
-      run.out_dir = (temp_.path() / "run").string();
-      run.force = true;
-      const runner::RunResult result = runner::RunExperiment(scenario, run);
+      const runner::RunResult result = runner::RunExperimentInMemory(scenario, {});
       if (!result.ok) {
         if (message) *message = result.message;
         return false;
       }
-      *table = ReadCsvTable((temp_.path() / "run" / "log.csv").string(), "segment");
-      table->source = "the simulated log";
+      *table = TableOf(result.log);
       return true;
     } catch (const std::exception& error) {
       if (message) *message = error.what();
@@ -393,7 +384,6 @@ class Matcher {
   bool per_segment_;
   std::map<int, std::vector<std::size_t>> sorted_data_;
   std::vector<DataJump> data_jumps_;
-  TempDir temp_;
   int simulations_ = 0;
 };
 

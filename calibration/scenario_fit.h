@@ -18,8 +18,8 @@
 /// span, or 1). Bounds are passed to Ceres in θ space (SetParameterLowerBound/UpperBound).
 ///
 /// Derivatives: own central finite differences in θ with the step h = 1e-4 per parameter (a relative step of
-/// 1e-4 for log-scaled keys): the truncation error O(h²) ≈ 1e-8 and the rounding of the logged values (%.12g,
-/// relative 5e-13) divided by h ≈ 5e-9 are both far below the noise. 2p + 1 simulations per Jacobian.
+/// 1e-4 for log-scaled keys): the truncation error O(h²) ≈ 1e-8 is far below the noise, and the simulated values
+/// are the run's exact doubles (no text rounding enters the difference). 2p + 1 simulations per Jacobian.
 ///
 /// Jumps: a quasi-static force curve is piecewise smooth; the jump-in and the pull-off make y_sim(x_j; θ)
 /// discontinuous in θ where a jump position crosses a data point. Three rules keep the problem workable for
@@ -57,12 +57,12 @@
 /// loop, and so every logged channel, step where a key change moves the handle out of sticking or across an
 /// encoder quantum; a central difference of 1e-4 in θ then sees those steps. A noiseless fit of the shortened
 /// reference touch stalls with them (scaling.force alone 0.2 % off; with the Hamaker constant too, 50 % off and
-/// not converged) and recovers both to ~1e-10 with an ideal device (measured, tests/calibration); in lab data
+/// not converged) and recovers both to < 1e-8 with an ideal device (measured, tests/calibration); in lab data
 /// they are real.
 ///
-/// Simulations: runner::RunExperiment into a private temporary directory (created by mkdtemp, removed on every
-/// exit path), the scenario's run.seed fixed, so every evaluation is deterministic. A failing simulation makes
-/// the evaluation infeasible (Ceres shortens the step).
+/// Simulations: runner::RunExperimentInMemory (no file, no directory), the series built from its RunLog's exact
+/// doubles and the `segment` column's labels; the scenario's run.seed fixed, so every evaluation is deterministic.
+/// A failing simulation makes the evaluation infeasible (Ceres shortens the step).
 ///
 /// Options arrive parsed (the command line's `--free`/`--match`/`--match-by` are parsed by
 /// apps/scenario_fit_arguments.h). Errors: bad options throw config::ScenarioError with one line naming the option

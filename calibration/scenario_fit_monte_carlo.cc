@@ -9,9 +9,9 @@
 #include <limits>
 #include <stdexcept>
 
-#include "calibration/log_table.h"
 #include "common/error.h"
 #include "common/random.h"
+#include "runner/run_log.h"
 #include "runner/runner.h"
 
 namespace nanoteleop::calibration {
@@ -35,15 +35,13 @@ std::string WriteTrialData(const MonteCarloOptions& options, double phase, commo
   // The approach's grid is anchored at `start`, the retract's at `end` (the turning point is clamped to it).
   scenario.ApplySet("force_curve.start=" + FormatMeters(scenario.GetQuantity("force_curve.start") + phase * sample_travel));
   scenario.ApplySet("force_curve.end=" + FormatMeters(scenario.GetQuantity("force_curve.end") + phase * sample_travel));
-  runner::RunOptions run;
-  run.out_dir = (dir / "truth").string();
-  run.force = true;
-  const runner::RunResult result = runner::RunExperiment(scenario, run);
+  const runner::RunResult result = runner::RunExperimentInMemory(scenario, {});
   if (!result.ok) throw common::Error("Monte-Carlo truth run failed: " + result.message);
-  const LogTable log = ReadCsvTable((dir / "truth" / "log.csv").string(), "segment");
-  const auto z = log.Find("piezo_position_m");
-  const auto f = log.Find("force_N");
-  if (!z || !f || log.text.empty()) {
+  const runner::RunLog& log = result.log;
+  const auto z = log.Numbers("piezo_position_m");
+  const auto f = log.Numbers("force_N");
+  const auto segment = log.Find("segment");
+  if (!z || !f || !segment) {
     throw config::ScenarioError("Monte-Carlo truth: the log needs piezo_position_m, force_N and segment (a force_curve run)");
   }
   const std::string path = (dir / "data.csv").string();
@@ -51,8 +49,8 @@ std::string WriteTrialData(const MonteCarloOptions& options, double phase, commo
   out << "Z,F,seg\n";
   char line[128];
   for (std::size_t r = 0; r < log.rows(); ++r) {
-    std::snprintf(line, sizeof line, "%.12g,%.12g,%d\n", log.numeric[*z][r],
-                  log.numeric[*f][r] + random.Normal(0.0, options.noise_sigma_N), log.text[r] == "retract" ? 1 : 0);
+    std::snprintf(line, sizeof line, "%.12g,%.12g,%d\n", (*z)[r], (*f)[r] + random.Normal(0.0, options.noise_sigma_N),
+                  log.Text(*segment, r) == "retract" ? 1 : 0);
     out << line;
   }
   if (!out) throw common::IoError(path + ": write failed");

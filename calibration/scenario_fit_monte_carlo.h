@@ -11,8 +11,8 @@
 ///      fair study draws that position (`random_grid_phase`; off = every trial on the same grid). The lower
 ///      turning point moves by < 1 sample: the elastic DMT contact without capillary neck retracts on the same
 ///      branch whatever the maximum load;
-///   2. the data scenario is run (runner::RunExperiment), and N(0, σ) is added to its force_N — the lab CSV
-///      `Z` (m), `F` (N), `seg` (0 approach / 1 retract);
+///   2. the data scenario is run in memory (runner::RunExperimentInMemory), and N(0, σ) is added to its exact
+///      force_N — the lab CSV `Z` (m), `F` (N), `seg` (0 approach / 1 retract);
 ///   3. FitScenario(fit scenario, free keys from their initial values, --match-by piezo_position_m=Z,
 ///      --match force_N=F with the true σ given).
 /// Per key over the trials without a fit warning (the flagged wrong-basin trials, scenario_fit.h rule 3):

@@ -15,6 +15,7 @@
 #include "config/scenario_schema.h"
 #include "runner/runner.h"
 #include "runner/teleoperation.h"
+#include "tests/calibration/exact_log.h"
 
 namespace nanoteleop::calibration {
 namespace {
@@ -34,7 +35,7 @@ config::Scenario ShortTouch() {
   // those steps, not the slope, and a noiseless fit stalls (measured: scaling.force alone 0.2 % off; with the
   // Hamaker constant too, 50 % off and not converged). An ideal device keeps the log
   // smooth in the keys. The 16-bit ADC of the force sensor stays: its steps do not stall the fit (both keys are
-  // recovered to ~1e-10 relative, measured).
+  // recovered to < 1e-8 relative, measured).
   scenario.ApplySet("master.coulomb_friction=0 N");
   scenario.ApplySet("master.encoder_resolution=1 nm");
   return scenario;
@@ -50,12 +51,9 @@ class ScenarioFitTeleoperationTest : public ::testing::Test {
   }
   void TearDown() override { fs::remove_all(root_); }
 
+  // The run's log, written exactly (tests/calibration/exact_log.h).
   std::string TruthLog(const config::Scenario& scenario) {
-    runner::RunOptions options;
-    options.out_dir = (root_ / "truth").string();
-    const runner::RunResult run = runner::RunExperiment(scenario, options);
-    EXPECT_TRUE(run.ok) << run.message;
-    return (root_ / "truth" / "log.csv").string();
+    return test_support::WriteExactLog(scenario, (root_ / "log.csv").string());
   }
 
   fs::path root_;
@@ -74,10 +72,12 @@ TEST_F(ScenarioFitTeleoperationTest, RecoversForceScalingAndHamakerFromTipForceB
   options.matches.push_back(MatchSpec{"tip_force_N", "tip_force_N", "", 1.0, std::nullopt});  // by time_s (the default)
   const ScenarioFitResult result = FitScenario(scenario, options);
   EXPECT_TRUE(result.fit.converged) << result.fit.termination;
-  // Noiseless: the data are the run's own log (%.12g), so at the true keys every residual is 0; the fit ends
-  // where LM's parameter tolerance (1e-8 in θ) and the 12 printed digits allow. 1e-6 relative leaves margin.
-  EXPECT_NEAR(result.fit.Value("scaling.force") / 1e8, 1.0, 1e-6);
-  EXPECT_NEAR(result.fit.Value("interaction.van_der_waals.hamaker_constant") / 6.5e-20, 1.0, 1e-6);
+  // Noiseless: the data are the run's own values written exactly and the fit reads its simulations' exact doubles,
+  // so at the true keys every residual is exactly 0; the fit ends where LM's parameter tolerance (1e-8 in θ,
+  // relative for these log-scaled keys) stops it: measured 1.2e-10 (α_f) and 9.0e-9 (A); 5e-8 is that tolerance
+  // with a factor 5 of margin. (The 12 printed digits of a log.csv on both sides were budgeted as 1e-6.)
+  EXPECT_NEAR(result.fit.Value("scaling.force") / 1e8, 1.0, 5e-8);
+  EXPECT_NEAR(result.fit.Value("interaction.van_der_waals.hamaker_constant") / 6.5e-20, 1.0, 5e-8);
   EXPECT_LT(result.rms_residual[0], 1e-15);  // N; ≪ the 1.9 nN held force
   EXPECT_TRUE(result.warnings.empty());
   // Every logged tick is a matched point (3 000 of them, none outside the simulated time range).

@@ -21,6 +21,7 @@
 #include "common/validation.h"
 #include "config/scenario_schema.h"
 #include "runner/runner.h"
+#include "tests/calibration/exact_log.h"
 
 namespace nanoteleop::calibration {
 namespace {
@@ -60,14 +61,8 @@ class ScenarioFitTest : public ::testing::Test {
   }
   void TearDown() override { fs::remove_all(root_); }
 
-  // Runs the truth scenario and returns the path of its log.csv.
-  std::string SimulatedLog() {
-    runner::RunOptions options;
-    options.out_dir = (root_ / "truth").string();
-    const runner::RunResult run = runner::RunExperiment(TruthScenario(), options);
-    EXPECT_TRUE(run.ok) << run.message;
-    return (root_ / "truth" / "log.csv").string();
-  }
+  // Runs the truth scenario and returns the path of its log, written exactly (tests/calibration/exact_log.h).
+  std::string SimulatedLog() { return test_support::WriteExactLog(TruthScenario(), (root_ / "log.csv").string()); }
 
   // The truth log with N(0, σ) added to force_N, written as a lab CSV: Z (nm), F (nN), seg (0/1).
   std::string NoisyLabCsv(double sigma_N, std::uint64_t seed) {
@@ -103,12 +98,14 @@ TEST_F(ScenarioFitTest, NoiselessRoundTripRecoversTheKeys) {
   ScenarioFitOptions options = TwoKeyOptions(SimulatedLog());
   options.matches.push_back(MatchSpec{"force_N", "force_N", "", 1.0, std::nullopt});
   const ScenarioFitResult result = FitScenario(scenario, options);
-  // The data are the simulation's own log (same %.12g text): at the true keys every residual is exactly 0, so
-  // the fit ends where LM's parameter tolerance (1e-10 in θ) and the 12 printed digits allow; 1e-6 relative is
-  // the bar with margin.
+  // The data are the simulation's own values, written exactly, and the fit reads its simulations' exact doubles
+  // (no %.12g text on either side): at the true keys every residual is exactly 0, so the fit ends where LM's
+  // parameter tolerance (1e-10 in θ, relative for these log-scaled keys) stops it — measured 1e-14 (A) and 1e-16
+  // (k_c); 1e-11 is that tolerance with a factor 10 of margin. (With the data and the simulations read from
+  // %.12g text the end was 3e-12, and the bar 1e-6.)
   EXPECT_TRUE(result.fit.converged) << result.fit.termination;
-  EXPECT_NEAR(result.fit.Value("interaction.van_der_waals.hamaker_constant") / kTrueHamaker, 1.0, 1e-6);
-  EXPECT_NEAR(result.fit.Value("cantilever.stiffness") / kTrueStiffness, 1.0, 1e-6);
+  EXPECT_NEAR(result.fit.Value("interaction.van_der_waals.hamaker_constant") / kTrueHamaker, 1.0, 1e-11);
+  EXPECT_NEAR(result.fit.Value("cantilever.stiffness") / kTrueStiffness, 1.0, 1e-11);
   EXPECT_EQ(result.fit.Get("cantilever.stiffness").unit, "N/m");
   EXPECT_EQ(result.fit.Get("interaction.van_der_waals.hamaker_constant").unit, "J");
   EXPECT_GT(result.evaluations, 3);
