@@ -62,6 +62,7 @@ struct AnalyzeOptions {
   std::string scenario_path;
   std::vector<std::string> sets;
   std::string plot_path;
+  std::string frequency_response_path;  ///< --frequency-response FILE.csv
   bool json = false;
 };
 CLI::App* AddAnalyzeCommand(CLI::App& app, AnalyzeOptions& options);

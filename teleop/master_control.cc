@@ -1,5 +1,8 @@
 #include "teleop/master_control.h"
 
+#include <string>
+
+#include "common/error.h"
 #include "common/validation.h"
 
 namespace nanoteleop::teleop {
@@ -56,6 +59,25 @@ MasterControlOutput MasterControlLaw::Update(const MasterControlInput& in, Maste
     }
   }
   return out;
+}
+
+std::string_view MasterControlModeName(MasterControlMode mode) noexcept {
+  switch (mode) {
+    case MasterControlMode::kOpenLoopImpedance: return "open_loop_impedance";
+    case MasterControlMode::kClosedLoopImpedance: return "closed_loop_impedance";
+    case MasterControlMode::kClosedLoopAdmittance: return "closed_loop_admittance";
+  }
+  return "unknown";
+}
+
+MasterControlMode ParseMasterControlMode(std::string_view name) {
+  for (const MasterControlMode mode : {MasterControlMode::kOpenLoopImpedance, MasterControlMode::kClosedLoopImpedance,
+                                       MasterControlMode::kClosedLoopAdmittance}) {
+    if (name == MasterControlModeName(mode)) return mode;
+  }
+  throw common::ValidationError("master_control.mode (\"" + std::string(name) +
+                                "\") must be one of open_loop_impedance, closed_loop_impedance, "
+                                "closed_loop_admittance");
 }
 
 }  // namespace nanoteleop::teleop

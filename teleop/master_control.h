@@ -20,10 +20,16 @@
 /// Units: N, m, m/s, kg, N·s/m, N/m; T in s.
 
 #include <Eigen/Core>
+#include <string_view>
 
 namespace nanoteleop::teleop {
 
 enum class MasterControlMode { kOpenLoopImpedance, kClosedLoopImpedance, kClosedLoopAdmittance };
+
+/// "open_loop_impedance", "closed_loop_impedance", "closed_loop_admittance" (the master.control_mode values).
+std::string_view MasterControlModeName(MasterControlMode mode) noexcept;
+/// The mode of a name of MasterControlModeName; throws common::ValidationError for any other.
+MasterControlMode ParseMasterControlMode(std::string_view name);
 
 struct MasterControlParams {
   MasterControlMode mode = MasterControlMode::kOpenLoopImpedance;

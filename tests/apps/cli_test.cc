@@ -289,6 +289,39 @@ TEST(CliTest, AnalyzeFourChannelIsMoreTransparentThanForceReflection) {
   EXPECT_LT(JsonNumber(fc.out, "transparency_error_max"), 0.1 * JsonNumber(fr.out, "transparency_error_max"));
 }
 
+// --frequency-response: the header names every quantity with its unit; 300 rows from analysis.band_min to the
+// Nyquist frequency; at the band's lower edge the lever's spring dominates, so |Z_t| ≈ the ideal α_f·α_p·k_e/ω
+// within the servo's own impedance (checked loosely here; the closed form is in teleop/controller_analysis_test).
+TEST(CliTest, AnalyzeWritesTheFrequencyResponseWithUnits) {
+  const std::string path = ::testing::TempDir() + "/analyze_response.csv";
+  std::remove(path.c_str());
+  const Result r = RunCli("analyze --frequency-response " + path +
+                          " --set loop.rate=\"2 kHz\" --set analysis.band_min=\"0.05 Hz\"");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::istringstream table(ReadFile(path));
+  std::string header;
+  std::getline(table, header);
+  EXPECT_EQ(header,
+            "frequency_Hz,transmitted_impedance_magnitude_N_s_per_m,transmitted_impedance_phase_deg,"
+            "scaled_environment_impedance_magnitude_N_s_per_m,scaled_environment_impedance_phase_deg,"
+            "h11_magnitude_N_s_per_m,h11_phase_deg,h12_magnitude,h12_phase_deg,h21_magnitude,h21_phase_deg,"
+            "h22_magnitude_m_per_N_s,h22_phase_deg");
+  std::vector<std::vector<double>> rows;
+  for (std::string line; std::getline(table, line);) {
+    std::vector<double> row;
+    std::stringstream fields(line);
+    for (std::string field; std::getline(fields, field, ',');) row.push_back(std::stod(field));
+    ASSERT_EQ(row.size(), 13u) << line;
+    rows.push_back(row);
+  }
+  ASSERT_EQ(rows.size(), 300u);
+  EXPECT_DOUBLE_EQ(rows.front()[0], 0.05);
+  EXPECT_NEAR(rows.back()[0], 1000.0, 1e-6);
+  EXPECT_NEAR(rows.front()[4], -90.0, 1e-9);  // a spring: −90°
+  EXPECT_NEAR(rows.front()[1] / rows.front()[3], 1.0, 0.1);
+  EXPECT_NEAR(rows.front()[9], 1e-6, 1e-8);  // |h21| → α_p at low frequency
+}
+
 TEST(CliTest, HelpAndVersion) {
   Result r = RunCli("--help");
   EXPECT_EQ(r.exit_code, 0);
