@@ -1,4 +1,5 @@
-# identification/: AFM data readers, preprocessing and Ceres fits. The only module linking Ceres (and libzip).
+# identification/: AFM data readers, preprocessing and Ceres fits. The only module linking Ceres (and libzip);
+# nlohmann-json (header-only) reads the JSON metadata of afmformats .tab files.
 file(GLOB identification_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
 find_package(PkgConfig QUIET)
 if(PkgConfig_FOUND)
@@ -12,7 +13,7 @@ nanoteleop_add_library(identification
   SOURCES ${identification_sources}
   PUBLIC_LIBS nanoteleop::simulation nanoteleop::contact nanoteleop::nanophysics nanoteleop::actuators
               nanoteleop::common Ceres::ceres
-  PRIVATE_LIBS PkgConfig::LIBZIP)
+  PRIVATE_LIBS PkgConfig::LIBZIP nlohmann_json::nlohmann_json)
 
 # Benchmarks (not ctest): the Hertz fit and the read → preprocess → contact point → fit pipeline.
 if(NANOTELEOP_BUILD_TESTS AND TARGET nanoteleop_identification)

@@ -14,6 +14,8 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <nlohmann/json.hpp>
+
 namespace nanoteleop::identification::reader_detail {
 
 FileBytes ReadFileBytes(const std::string& path) {
@@ -179,132 +181,24 @@ const std::string* FindProperty(const Properties& properties, std::string_view k
   return it == properties.end() ? nullptr : &it->second;
 }
 
-namespace {
-
-class JsonScanner {
- public:
-  explicit JsonScanner(std::string_view text) : text_(text) {}
-
-  void SkipSpace() {
-    while (pos_ < text_.size() && (text_[pos_] == ' ' || text_[pos_] == '\t' || text_[pos_] == '\n' ||
-                                   text_[pos_] == '\r')) {
-      ++pos_;
-    }
-  }
-  char Peek() {
-    SkipSpace();
-    if (pos_ >= text_.size()) throw common::ValidationError("unexpected end of JSON");
-    return text_[pos_];
-  }
-  void Expect(char c) {
-    if (Peek() != c) {
-      throw common::ValidationError(std::string("expected '") + c + "' at offset " + std::to_string(pos_));
-    }
-    ++pos_;
-  }
-  std::string String() {
-    Expect('"');
-    std::string out;
-    while (true) {
-      if (pos_ >= text_.size()) throw common::ValidationError("unterminated JSON string");
-      const char c = text_[pos_++];
-      if (c == '"') break;
-      if (c != '\\') {
-        out.push_back(c);
-        continue;
-      }
-      if (pos_ >= text_.size()) throw common::ValidationError("unterminated JSON escape");
-      const char e = text_[pos_++];
-      switch (e) {
-        case 'n': out.push_back('\n'); break;
-        case 't': out.push_back('\t'); break;
-        case 'r': out.push_back('\r'); break;
-        case 'b': out.push_back('\b'); break;
-        case 'f': out.push_back('\f'); break;
-        case 'u': {
-          unsigned code = 0;
-          if (pos_ + 4 > text_.size()) throw common::ValidationError("bad \\u escape in JSON");
-          const auto [ptr, error] = std::from_chars(text_.data() + pos_, text_.data() + pos_ + 4, code, 16);
-          if (error != std::errc() || ptr != text_.data() + pos_ + 4) {
-            throw common::ValidationError("bad \\u escape in JSON");
-          }
-          AppendUtf8(out, code);
-          pos_ += 4;
-          break;
-        }
-        default: out.push_back(e); break;
-      }
-    }
-    return out;
-  }
-  // Any value, returned as text (strings unescaped; others verbatim).
-  std::string Value() {
-    const char c = Peek();
-    if (c == '"') return String();
-    const std::size_t start = pos_;
-    if (c == '{' || c == '[') {
-      int depth = 0;
-      bool in_string = false;
-      for (; pos_ < text_.size(); ++pos_) {
-        const char d = text_[pos_];
-        if (in_string) {
-          if (d == '\\') {
-            ++pos_;
-          } else if (d == '"') {
-            in_string = false;
-          }
-          continue;
-        }
-        if (d == '"') in_string = true;
-        if (d == '{' || d == '[') ++depth;
-        if (d == '}' || d == ']') {
-          if (--depth == 0) {
-            ++pos_;
-            return std::string(text_.substr(start, pos_ - start));
-          }
-        }
-      }
-      throw common::ValidationError("unterminated JSON value");
-    }
-    while (pos_ < text_.size() && text_[pos_] != ',' && text_[pos_] != '}' && text_[pos_] != ']' &&
-           text_[pos_] != ' ' && text_[pos_] != '\n' && text_[pos_] != '\r' && text_[pos_] != '\t') {
-      ++pos_;
-    }
-    if (pos_ == start) throw common::ValidationError("empty JSON value at offset " + std::to_string(start));
-    return std::string(text_.substr(start, pos_ - start));
-  }
-  bool AtEnd() {
-    SkipSpace();
-    return pos_ >= text_.size();
-  }
-
- private:
-  std::string_view text_;
-  std::size_t pos_ = 0;
-};
-
-}  // namespace
-
 std::map<std::string, std::string, std::less<>> ParseFlatJsonObject(std::string_view json) {
+  nlohmann::json object;
+  try {
+    object = nlohmann::json::parse(json);
+  } catch (const nlohmann::json::parse_error& error) {
+    // what() is "[json.exception.parse_error.101] parse error at line 2, column 5: syntax error ..."; the tag is
+    // the library's, not the user's.
+    const std::string_view what = error.what();
+    const std::size_t tag_end = what.find("] ");
+    throw common::ValidationError(std::string(tag_end == std::string_view::npos ? what : what.substr(tag_end + 2)));
+  }
+  if (!object.is_object()) {
+    throw common::ValidationError(std::string("expected a JSON object, not ") + object.type_name());
+  }
   std::map<std::string, std::string, std::less<>> result;
-  JsonScanner scanner(json);
-  scanner.Expect('{');
-  if (scanner.Peek() == '}') {
-    scanner.Expect('}');
-    return result;
+  for (const auto& [key, value] : object.items()) {
+    result.emplace(key, value.is_string() ? value.get<std::string>() : value.dump());
   }
-  while (true) {
-    std::string key = scanner.String();
-    scanner.Expect(':');
-    result.insert_or_assign(std::move(key), scanner.Value());
-    if (scanner.Peek() == ',') {
-      scanner.Expect(',');
-      continue;
-    }
-    scanner.Expect('}');
-    break;
-  }
-  if (!scanner.AtEnd()) throw common::ValidationError("text after the JSON object");
   return result;
 }
 

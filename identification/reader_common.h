@@ -1,6 +1,6 @@
 #pragma once
 /// Internal helpers shared by the AFM readers (reader_*.cc): text scanning, number parsing, Java .properties,
-/// flat JSON objects, file loading. Not part of the public API of nanoteleop::identification.
+/// JSON objects, file loading. Not part of the public API of nanoteleop::identification.
 
 #include <cstddef>
 #include <map>
@@ -47,8 +47,10 @@ Properties ParseProperties(std::string_view text);
 /// The value of `key`, or nullptr.
 const std::string* FindProperty(const Properties& properties, std::string_view key);
 
-/// A flat JSON object: key → value text (strings unescaped, numbers/true/false/null verbatim; nested values
-/// kept as their raw text). Throws common::ValidationError on malformed JSON.
+/// A JSON object (nlohmann::json): key → value text, strings unescaped, any other value (number, true, false,
+/// null, a nested array or object) as compact JSON (a number keeps its value exactly). Throws
+/// common::ValidationError for malformed JSON (`parse error at line 2, column 5: ...`) or a value that is not an
+/// object.
 std::map<std::string, std::string, std::less<>> ParseFlatJsonObject(std::string_view json);
 
 /// Checks and applies ReaderOptions overrides common to all readers, records `format` and `source_path`, runs

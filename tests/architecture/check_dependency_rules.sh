@@ -33,7 +33,7 @@ sundials='(cvode|cvodes|arkode|ida|idas|kinsol|sundials|nvector|sunmatrix|sunlin
 # module -> the heavy third-party headers it may include (extended regex alternatives inside <...>).
 declare -A third_party=(
   [simulation]="${sundials}"
-  [identification]="ceres/|zip\.h"
+  [identification]="ceres/|zip\.h|nlohmann/"
   [config]="yaml-cpp/"
   [runner]="nlohmann/|yaml-cpp/"
   [calibration]="ceres/|nlohmann/"

@@ -190,6 +190,28 @@ TEST(TabReader, SourcesFacts) {
   EXPECT_EQ(curve.segments[1].size(), 882u);
 }
 
+// The metadata block of an afmformats .tab file is JSON (nlohmann::json): a malformed one is refused naming the
+// file, where the parser stopped and why.
+TEST(TabReader, RefusesMalformedMetadata) {
+  const auto message = [](const std::string& metadata) {
+    const std::string text = "# afmformats 0.13.3\n# BEGIN METADATA\n" + metadata +
+                             "# END METADATA\n# force\theight (piezo)\tsegment\n1\t2\tFalse\n";
+    try {
+      ParseAfmformatsTab(text, "/data/bad.tab", {});
+    } catch (const AfmDataError& error) {
+      return std::string(error.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_EQ(message("# {\n#   \"spring constant\": 0.1,\n#   \"point count\" 3\n# }\n"),
+            "bad.tab: metadata JSON is malformed (parse error at line 3, column 0: syntax error while parsing object "
+            "separator - unexpected number literal; expected ':')");
+  EXPECT_EQ(message("# {\"a\": 1} x\n"),
+            "bad.tab: metadata JSON is malformed (parse error at line 1, column 10: syntax error while parsing value - "
+            "invalid literal; last read: '1} x'; expected end of input)");
+  EXPECT_EQ(message("# [1, 2]\n"), "bad.tab: metadata JSON is malformed (expected a JSON object, not array)");
+}
+
 TEST(Readers, DetectsFormatByContentThenExtension) {
   EXPECT_EQ(DetectAfmFileFormat("a.bin", std::string_view("PK\x03\x04", 4)), AfmFileFormat::kJpkForce);
   EXPECT_EQ(DetectAfmFileFormat("a.bin", std::string_view("\x05\x00\x12\x34", 4)), AfmFileFormat::kIgorIbw);
