@@ -1,14 +1,12 @@
 #include "contact/contact_model.h"
 
-#include <array>
-#include <utility>
-
+#include "common/enum_names.h"
 #include "common/validation.h"
 
 namespace nanoteleop::contact {
 namespace {
 
-constexpr std::array<std::pair<ContactModel, std::string_view>, 4> kModelNames = {{
+constexpr common::NameTable<ContactModel, 4> kModelNames = {{
     {ContactModel::kHertz, "hertz"},
     {ContactModel::kDmt, "dmt"},
     {ContactModel::kJkr, "jkr"},
@@ -20,19 +18,9 @@ constexpr double kMaxMaugisParameter = 1e3;
 
 }  // namespace
 
-std::string_view ContactModelName(ContactModel model) noexcept {
-  for (const auto& [m, name] : kModelNames) {
-    if (m == model) return name;
-  }
-  return "unknown";
-}
+std::string_view ContactModelName(ContactModel model) noexcept { return common::NameOf(kModelNames, model); }
 
-std::optional<ContactModel> ParseContactModel(std::string_view name) {
-  for (const auto& [m, model_name] : kModelNames) {
-    if (model_name == name) return m;
-  }
-  return std::nullopt;
-}
+std::optional<ContactModel> ParseContactModel(std::string_view name) { return common::TryParseName(kModelNames, name); }
 
 void ContactParams::ValidateOrThrow() const {
   const common::Validator v("contact");

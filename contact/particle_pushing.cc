@@ -5,6 +5,7 @@
 #include <limits>
 #include <string>
 
+#include "common/enum_names.h"
 #include "common/validation.h"
 #include "contact/effective_properties.h"
 #include "nanophysics/capillary.h"
@@ -15,6 +16,11 @@ namespace nanoteleop::contact {
 namespace {
 
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
+
+constexpr common::NameTable<PushingContactLaw, 2> kContactLawNames = {{
+    {PushingContactLaw::kJkr, "jkr"},
+    {PushingContactLaw::kDmt, "dmt"},
+}};
 
 double CalcRadius(const ParticlePushingParams& p, const PushingInterface& i, double load) {
   return CalcPushingContactRadius(p.contact_law, i.reduced_modulus, i.effective_radius, i.work_of_adhesion,
@@ -56,12 +62,10 @@ void ValidateInterface(const common::Validator& v, const std::string& name, cons
 
 }  // namespace
 
-std::string_view ToString(PushingContactLaw law) { return law == PushingContactLaw::kJkr ? "jkr" : "dmt"; }
+std::string_view ToString(PushingContactLaw law) { return common::NameOf(kContactLawNames, law); }
 
 PushingContactLaw ParsePushingContactLaw(std::string_view name) {
-  if (name == "jkr") return PushingContactLaw::kJkr;
-  if (name == "dmt") return PushingContactLaw::kDmt;
-  throw common::ValidationError("unknown pushing contact law \"" + std::string(name) + "\"; known: jkr, dmt");
+  return common::ParseName(kContactLawNames, "particle_pushing.contact_law", name);
 }
 
 std::string_view ToString(PushingMode mode) {

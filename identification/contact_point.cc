@@ -6,11 +6,19 @@
 #include <string>
 #include <vector>
 
+#include "common/enum_names.h"
 #include "common/robust_statistics.h"
 #include "common/validation.h"
 
 namespace nanoteleop::identification {
 namespace {
+
+constexpr common::NameTable<ContactMethod, 4> kContactMethodNames = {{
+    {ContactMethod::kBaselineDeviation, "baseline-deviation"},
+    {ContactMethod::kThreshold, "threshold"},
+    {ContactMethod::kPiecewiseFit, "piecewise-fit"},
+    {ContactMethod::kGradient, "gradient"},
+}};
 
 std::string SourceOr(std::string_view source) { return source.empty() ? std::string("<curve>") : std::string(source); }
 
@@ -147,22 +155,11 @@ std::size_t LastAtOrBelow(const std::vector<double>& value, double level) {
 }  // namespace
 
 std::string_view ContactMethodName(ContactMethod method) noexcept {
-  switch (method) {
-    case ContactMethod::kBaselineDeviation: return "baseline-deviation";
-    case ContactMethod::kThreshold: return "threshold";
-    case ContactMethod::kPiecewiseFit: return "piecewise-fit";
-    case ContactMethod::kGradient: break;
-  }
-  return "gradient";
+  return common::NameOf(kContactMethodNames, method);
 }
 
 ContactMethod ParseContactMethod(std::string_view name) {
-  for (const ContactMethod m : {ContactMethod::kBaselineDeviation, ContactMethod::kThreshold,
-                                ContactMethod::kPiecewiseFit, ContactMethod::kGradient}) {
-    if (ContactMethodName(m) == name) return m;
-  }
-  throw common::ValidationError("contact method \"" + std::string(name) +
-                                "\" must be one of baseline-deviation, threshold, piecewise-fit, gradient");
+  return common::ParseName(kContactMethodNames, "contact_point.method", name);
 }
 
 void ContactPointOptions::ValidateOrThrow() const {

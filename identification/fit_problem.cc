@@ -4,31 +4,26 @@
 #include <cmath>
 #include <utility>
 
+#include "common/enum_names.h"
 #include "common/validation.h"
 #include "identification/covariance.h"
 
 namespace nanoteleop::identification {
 
-std::string_view ToString(RobustLoss loss) {
-  switch (loss) {
-    case RobustLoss::kNone:
-      return "none";
-    case RobustLoss::kHuber:
-      return "huber";
-    case RobustLoss::kCauchy:
-      return "cauchy";
-    case RobustLoss::kSoftL1:
-      return "soft_l1";
-  }
-  return "none";
-}
+namespace {
 
-RobustLoss ParseRobustLoss(std::string_view name) {
-  for (RobustLoss loss : {RobustLoss::kNone, RobustLoss::kHuber, RobustLoss::kCauchy, RobustLoss::kSoftL1}) {
-    if (ToString(loss) == name) return loss;
-  }
-  throw common::ValidationError("fit.loss ('" + std::string(name) + "') must be one of none, huber, cauchy, soft_l1");
-}
+constexpr common::NameTable<RobustLoss, 4> kRobustLossNames = {{
+    {RobustLoss::kNone, "none"},
+    {RobustLoss::kHuber, "huber"},
+    {RobustLoss::kCauchy, "cauchy"},
+    {RobustLoss::kSoftL1, "soft_l1"},
+}};
+
+}  // namespace
+
+std::string_view ToString(RobustLoss loss) { return common::NameOf(kRobustLossNames, loss); }
+
+RobustLoss ParseRobustLoss(std::string_view name) { return common::ParseName(kRobustLossNames, "fit.loss", name); }
 
 void LossOptions::ValidateOrThrow() const {
   if (kind != RobustLoss::kNone) common::Validator("fit.loss").Positive("scale", scale, "");

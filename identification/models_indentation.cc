@@ -4,48 +4,31 @@
 #include <cmath>
 #include <string>
 
+#include "common/enum_names.h"
 #include "common/validation.h"
 #include "contact/maugis_dugdale.h"
 
 namespace nanoteleop::identification {
 
 namespace {
-constexpr IndentationModel kAllModels[] = {
-    IndentationModel::kHertzParaboloid, IndentationModel::kHertzCone,     IndentationModel::kHertzPyramid,
-    IndentationModel::kHertzPyramid4,   IndentationModel::kSneddonSphere, IndentationModel::kDmt,
-    IndentationModel::kJkr,             IndentationModel::kMaugisDugdale,
-};
+
+constexpr common::NameTable<IndentationModel, 8> kModelNames = {{
+    {IndentationModel::kHertzParaboloid, "hertz-paraboloid"},
+    {IndentationModel::kHertzCone, "hertz-cone"},
+    {IndentationModel::kHertzPyramid, "hertz-pyramid"},
+    {IndentationModel::kHertzPyramid4, "hertz-pyramid4"},
+    {IndentationModel::kSneddonSphere, "sneddon-sphere"},
+    {IndentationModel::kDmt, "dmt"},
+    {IndentationModel::kJkr, "jkr"},
+    {IndentationModel::kMaugisDugdale, "maugis-dugdale"},
+}};
+
 }  // namespace
 
-std::string_view ToString(IndentationModel model) {
-  switch (model) {
-    case IndentationModel::kHertzParaboloid:
-      return "hertz-paraboloid";
-    case IndentationModel::kHertzCone:
-      return "hertz-cone";
-    case IndentationModel::kHertzPyramid:
-      return "hertz-pyramid";
-    case IndentationModel::kHertzPyramid4:
-      return "hertz-pyramid4";
-    case IndentationModel::kSneddonSphere:
-      return "sneddon-sphere";
-    case IndentationModel::kDmt:
-      return "dmt";
-    case IndentationModel::kJkr:
-      return "jkr";
-    case IndentationModel::kMaugisDugdale:
-      return "maugis-dugdale";
-  }
-  return "hertz-paraboloid";
-}
+std::string_view ToString(IndentationModel model) { return common::NameOf(kModelNames, model); }
 
 IndentationModel ParseIndentationModel(std::string_view name) {
-  std::string known;
-  for (IndentationModel model : kAllModels) {
-    if (ToString(model) == name) return model;
-    known += (known.empty() ? "" : ", ") + std::string(ToString(model));
-  }
-  throw common::ValidationError("fit.model ('" + std::string(name) + "') must be one of " + known);
+  return common::ParseName(kModelNames, "fit.model", name);
 }
 
 bool HasWorkOfAdhesion(IndentationModel model) {

@@ -2,13 +2,13 @@
 
 #include <string>
 
+#include "common/enum_names.h"
 #include "common/validation.h"
-#include "nanophysics/internal/named_enum.h"
 
 namespace nanoteleop::nanophysics {
 namespace {
 
-constexpr internal::NameTable<CapillaryDistanceLaw, 2> kLawNames = {{
+constexpr common::NameTable<CapillaryDistanceLaw, 2> kLawNames = {{
     {CapillaryDistanceLaw::kLinear, "linear"},
     {CapillaryDistanceLaw::kCircularMeniscus, "circular_meniscus"},
 }};
@@ -24,10 +24,10 @@ bool CanFormNeck(const CapillaryParams& p) { return p.relative_humidity > 0.0 &&
 
 }  // namespace
 
-std::string_view ToString(CapillaryDistanceLaw law) { return internal::NameOf(kLawNames, law); }
+std::string_view ToString(CapillaryDistanceLaw law) { return common::NameOf(kLawNames, law); }
 
 CapillaryDistanceLaw ParseCapillaryDistanceLaw(std::string_view name) {
-  return internal::ParseNameOrThrow(kLawNames, "capillary distance_law", name);
+  return common::ParseName(kLawNames, "capillary.distance_law", name);
 }
 
 double CalcKelvinRadius(double surface_tension, double molar_volume, double temperature, double relative_humidity) {

@@ -2,13 +2,13 @@
 
 #include <cstdio>
 
+#include "common/enum_names.h"
 #include "common/validation.h"
-#include "nanophysics/internal/named_enum.h"
 
 namespace nanoteleop::nanophysics {
 namespace {
 
-constexpr internal::NameTable<ElectrostaticGeometry, 4> kGeometryNames = {{
+constexpr common::NameTable<ElectrostaticGeometry, 4> kGeometryNames = {{
     {ElectrostaticGeometry::kSpherePlane, "sphere_plane"},
     {ElectrostaticGeometry::kSpherePlaneHudlet, "sphere_plane_hudlet"},
     {ElectrostaticGeometry::kParallelPlates, "parallel_plates"},
@@ -17,10 +17,10 @@ constexpr internal::NameTable<ElectrostaticGeometry, 4> kGeometryNames = {{
 
 }  // namespace
 
-std::string_view ToString(ElectrostaticGeometry geometry) { return internal::NameOf(kGeometryNames, geometry); }
+std::string_view ToString(ElectrostaticGeometry geometry) { return common::NameOf(kGeometryNames, geometry); }
 
 ElectrostaticGeometry ParseElectrostaticGeometry(std::string_view name) {
-  return internal::ParseNameOrThrow(kGeometryNames, "electrostatic geometry", name);
+  return common::ParseName(kGeometryNames, "electrostatic.geometry", name);
 }
 
 void ElectrostaticParams::ValidateOrThrow() const {

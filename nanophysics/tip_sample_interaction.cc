@@ -2,13 +2,13 @@
 
 #include <string>
 
+#include "common/enum_names.h"
 #include "common/validation.h"
-#include "nanophysics/internal/named_enum.h"
 
 namespace nanoteleop::nanophysics {
 namespace {
 
-constexpr internal::NameTable<ShortRangeModel, 3> kShortRangeNames = {{
+constexpr common::NameTable<ShortRangeModel, 3> kShortRangeNames = {{
     {ShortRangeModel::kNone, "none"},
     {ShortRangeModel::kDmtM, "dmt_m"},
     {ShortRangeModel::kLennardJones, "lennard_jones"},
@@ -23,10 +23,10 @@ void RequireSame(const common::Validator& v, std::string_view field, double valu
 
 }  // namespace
 
-std::string_view ToString(ShortRangeModel model) { return internal::NameOf(kShortRangeNames, model); }
+std::string_view ToString(ShortRangeModel model) { return common::NameOf(kShortRangeNames, model); }
 
 ShortRangeModel ParseShortRangeModel(std::string_view name) {
-  return internal::ParseNameOrThrow(kShortRangeNames, "short_range model", name);
+  return common::ParseName(kShortRangeNames, "tip_sample_interaction.short_range", name);
 }
 
 double CalcDmtPullOffForce(double hamaker_constant, double tip_radius, double contact_distance) {

@@ -1,12 +1,12 @@
 #include "nanophysics/van_der_waals.h"
 
+#include "common/enum_names.h"
 #include "common/validation.h"
-#include "nanophysics/internal/named_enum.h"
 
 namespace nanoteleop::nanophysics {
 namespace {
 
-constexpr internal::NameTable<VanDerWaalsGeometry, 5> kGeometryNames = {{
+constexpr common::NameTable<VanDerWaalsGeometry, 5> kGeometryNames = {{
     {VanDerWaalsGeometry::kSpherePlane, "sphere_plane"},
     {VanDerWaalsGeometry::kSpherePlaneExact, "sphere_plane_exact"},
     {VanDerWaalsGeometry::kSphereSphere, "sphere_sphere"},
@@ -16,10 +16,10 @@ constexpr internal::NameTable<VanDerWaalsGeometry, 5> kGeometryNames = {{
 
 }  // namespace
 
-std::string_view ToString(VanDerWaalsGeometry geometry) { return internal::NameOf(kGeometryNames, geometry); }
+std::string_view ToString(VanDerWaalsGeometry geometry) { return common::NameOf(kGeometryNames, geometry); }
 
 VanDerWaalsGeometry ParseVanDerWaalsGeometry(std::string_view name) {
-  return internal::ParseNameOrThrow(kGeometryNames, "van_der_waals geometry", name);
+  return common::ParseName(kGeometryNames, "van_der_waals.geometry", name);
 }
 
 void VanDerWaalsParams::ValidateOrThrow() const {

@@ -1,25 +1,25 @@
 #include "simulation/slave_model.h"
 
+#include "common/enum_names.h"
 #include "common/validation.h"
 #include "simulation/dynamic_slave.h"
 #include "simulation/quasi_static_slave.h"
 
 namespace nanoteleop::simulation {
 
-std::string_view SlaveModelKindName(SlaveModelKind kind) noexcept {
-  switch (kind) {
-    case SlaveModelKind::kQuasiStatic:
-      return "quasi_static";
-    case SlaveModelKind::kDynamic:
-      return "dynamic";
-  }
-  return "unknown";
-}
+namespace {
 
-std::optional<SlaveModelKind> ParseSlaveModelKind(std::string_view name) {
-  if (name == "quasi_static") return SlaveModelKind::kQuasiStatic;
-  if (name == "dynamic") return SlaveModelKind::kDynamic;
-  return std::nullopt;
+constexpr common::NameTable<SlaveModelKind, 2> kSlaveModelKindNames = {{
+    {SlaveModelKind::kQuasiStatic, "quasi_static"},
+    {SlaveModelKind::kDynamic, "dynamic"},
+}};
+
+}  // namespace
+
+std::string_view SlaveModelKindName(SlaveModelKind kind) noexcept { return common::NameOf(kSlaveModelKindNames, kind); }
+
+SlaveModelKind ParseSlaveModelKind(std::string_view name) {
+  return common::ParseName(kSlaveModelKindNames, "slave.model", name);
 }
 
 std::string_view SlaveEventTypeName(SlaveEventType type) noexcept {

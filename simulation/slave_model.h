@@ -14,7 +14,6 @@
 
 #include <array>
 #include <memory>
-#include <optional>
 #include <string_view>
 
 #include "actuators/cantilever_dynamics.h"
@@ -25,8 +24,9 @@ namespace nanoteleop::simulation {
 enum class SlaveModelKind { kQuasiStatic, kDynamic };
 /// "quasi_static", "dynamic".
 std::string_view SlaveModelKindName(SlaveModelKind kind) noexcept;
-/// Inverse of SlaveModelKindName; std::nullopt for an unknown name.
-std::optional<SlaveModelKind> ParseSlaveModelKind(std::string_view name);
+/// Inverse of SlaveModelKindName; throws common::ValidationError (`slave.model ("x") must be one of quasi_static,
+/// dynamic`).
+SlaveModelKind ParseSlaveModelKind(std::string_view name);
 
 /// Second-order piezo stage Z̈ = ω_n²(Z_cmd − Z) − 2ζω_n·Ż (closed loop), or an ideal stage Z = Z_cmd.
 /// Defaults: the Z stage of docs/models.md §12 (2 kHz, ζ = 0.7).

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <string>
 
+#include "common/enum_names.h"
 #include "common/validation.h"
 
 namespace nanoteleop::teleop {
@@ -85,6 +86,13 @@ Params Validated(const Params& params) {
   return params;
 }
 
+constexpr common::NameTable<ControllerKind, 4> kControllerKindNames = {{
+    {ControllerKind::kForceReflecting, "force_reflecting"},
+    {ControllerKind::kPositionPosition, "position_position"},
+    {ControllerKind::kFourChannel, "four_channel"},
+    {ControllerKind::kVirtualCoupling, "virtual_coupling"},
+}};
+
 LowPassParams AccelerationFilterParams(const FourChannelParams& p) {
   p.ValidateOrThrow();
   return LowPassParams{p.acceleration_filter_hz, p.sample_period_s, /*prime_with_first_sample=*/true};
@@ -95,24 +103,10 @@ LowPassParams AccelerationFilterParams(const FourChannelParams& p) {
 // --- names ------------------------------------------------------------------------------------------------------
 
 ControllerKind ParseControllerKind(std::string_view name) {
-  if (name == "force_reflecting") return ControllerKind::kForceReflecting;
-  if (name == "position_position") return ControllerKind::kPositionPosition;
-  if (name == "four_channel") return ControllerKind::kFourChannel;
-  if (name == "virtual_coupling") return ControllerKind::kVirtualCoupling;
-  throw common::ValidationError("controller.kind (\"" + std::string(name) +
-                                "\") must be one of force_reflecting, position_position, four_channel, "
-                                "virtual_coupling");
+  return common::ParseName(kControllerKindNames, "controller.kind", name);
 }
 
-std::string_view ControllerKindName(ControllerKind kind) noexcept {
-  switch (kind) {
-    case ControllerKind::kForceReflecting: return "force_reflecting";
-    case ControllerKind::kPositionPosition: return "position_position";
-    case ControllerKind::kFourChannel: return "four_channel";
-    case ControllerKind::kVirtualCoupling: return "virtual_coupling";
-  }
-  return "unknown";
-}
+std::string_view ControllerKindName(ControllerKind kind) noexcept { return common::NameOf(kControllerKindNames, kind); }
 
 MasterCommand MakeMasterCommand(std::uint64_t sequence, const MasterMeasurement& master,
                                 const ControllerOutput& output) noexcept {

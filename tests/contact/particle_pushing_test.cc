@@ -1,6 +1,7 @@
 #include "contact/particle_pushing.h"
 
 #include <ceres/jet.h>
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -115,7 +116,9 @@ TEST(ParticlePushingTest, DmtLaw) {
   EXPECT_NEAR(t.substrate_adhesion, 2.0 * kPi * ps.work_of_adhesion * 14e-9, 1e-14 * t.substrate_adhesion);
   EXPECT_EQ(ParsePushingContactLaw("dmt"), PushingContactLaw::kDmt);
   EXPECT_EQ(ToString(PushingContactLaw::kJkr), "jkr");
-  EXPECT_THROW(ParsePushingContactLaw("hertz"), common::ValidationError);
+  EXPECT_THAT([] { ParsePushingContactLaw("hertz"); },
+              ::testing::ThrowsMessage<common::ValidationError>(
+                  ::testing::StrEq("particle_pushing.contact_law (\"hertz\") must be one of jkr, dmt")));
 }
 
 // Without a meniscus the modes follow the tip height: sliding low (1.14 nN < 1.17 nN rolling at 1 nm, by hand

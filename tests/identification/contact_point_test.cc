@@ -11,6 +11,7 @@
 //   σ / (dF/dδ) at the operating point.
 // Each estimator is checked on 8 seeds.
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -163,7 +164,10 @@ TEST(ContactPoint, RefusesBadOptions) {
   options.exponent = 5;
   EXPECT_THROW(CalcContactPoint(HertzApproach(1), kSigma, options), common::ValidationError);
   EXPECT_EQ(ParseContactMethod("gradient"), ContactMethod::kGradient);
-  EXPECT_THROW(ParseContactMethod("magic"), common::ValidationError);
+  EXPECT_THAT([] { ParseContactMethod("magic"); },
+              ::testing::ThrowsMessage<common::ValidationError>(::testing::StrEq(
+                  "contact_point.method (\"magic\") must be one of baseline-deviation, threshold, piecewise-fit, "
+                  "gradient")));
 }
 
 TEST(ContactPoint, RealJpkFileHasNoContact) {

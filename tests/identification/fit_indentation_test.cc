@@ -17,6 +17,7 @@
 #include <limits>
 #include <vector>
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include "common/random.h"
@@ -407,7 +408,9 @@ TEST(FitIndentationTest, Refusals) {
     EXPECT_THROW(FitIndentation(c.indentation, c.force, bad), common::ValidationError);
   }
   EXPECT_EQ(ParseRobustLoss("soft_l1"), RobustLoss::kSoftL1);
-  EXPECT_THROW(ParseRobustLoss("l2"), common::ValidationError);
+  EXPECT_THAT([] { ParseRobustLoss("l2"); },
+              ::testing::ThrowsMessage<common::ValidationError>(
+                  ::testing::StrEq("fit.loss (\"l2\") must be one of none, huber, cauchy, soft_l1")));
 }
 
 TEST(FitIndentationTest, UnidentifiableParameterIsReported) {

@@ -10,6 +10,7 @@
 #include <Eigen/Dense>
 
 #include <ceres/jet.h>
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include "common/validation.h"
@@ -25,7 +26,10 @@ TEST(ModelsIndentationTest, NamesRoundTrip) {
                              IndentationModel::kMaugisDugdale}) {
     EXPECT_EQ(ParseIndentationModel(ToString(m)), m);
   }
-  EXPECT_THROW(ParseIndentationModel("hertz"), common::ValidationError);
+  EXPECT_THAT([] { ParseIndentationModel("hertz"); },
+              ::testing::ThrowsMessage<common::ValidationError>(::testing::StrEq(
+                  "fit.model (\"hertz\") must be one of hertz-paraboloid, hertz-cone, hertz-pyramid, "
+                  "hertz-pyramid4, sneddon-sphere, dmt, jkr, maugis-dugdale")));
 }
 
 TEST(ModelsIndentationTest, ClosedForms) {

@@ -1,5 +1,6 @@
 #include "nanophysics/capillary.h"
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -380,7 +381,9 @@ TEST(CapillaryTest, DistanceLawNames) {
   EXPECT_EQ(ParseCapillaryDistanceLaw("linear"), CapillaryDistanceLaw::kLinear);
   EXPECT_EQ(ParseCapillaryDistanceLaw(ToString(CapillaryDistanceLaw::kCircularMeniscus)),
             CapillaryDistanceLaw::kCircularMeniscus);
-  EXPECT_THROW(ParseCapillaryDistanceLaw("cubic"), common::ValidationError);
+  EXPECT_THAT([] { ParseCapillaryDistanceLaw("cubic"); },
+              ::testing::ThrowsMessage<common::ValidationError>(
+                  ::testing::StrEq("capillary.distance_law (\"cubic\") must be one of linear, circular_meniscus")));
 }
 
 }  // namespace

@@ -1,5 +1,6 @@
 #include "nanophysics/electrostatic.h"
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -232,7 +233,10 @@ TEST(ElectrostaticTest, ValidationMessages) {
                                   "the sphere_plane_exact series to converge");
   EXPECT_EQ(ParseElectrostaticGeometry("sphere_plane_hudlet"), ElectrostaticGeometry::kSpherePlaneHudlet);
   EXPECT_EQ(ParseElectrostaticGeometry("sphere_plane_exact"), ElectrostaticGeometry::kSpherePlaneExact);
-  EXPECT_THROW(ParseElectrostaticGeometry("cone"), common::ValidationError);
+  EXPECT_THAT([] { ParseElectrostaticGeometry("cone"); },
+              ::testing::ThrowsMessage<common::ValidationError>(::testing::StrEq(
+                  "electrostatic.geometry (\"cone\") must be one of sphere_plane, sphere_plane_hudlet, "
+                  "parallel_plates, sphere_plane_exact")));
 }
 
 }  // namespace

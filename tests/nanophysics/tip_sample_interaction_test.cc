@@ -1,5 +1,6 @@
 #include "nanophysics/tip_sample_interaction.h"
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -294,7 +295,9 @@ TEST(TipSampleInteractionTest, ValidationAndConsistency) {
   EXPECT_EQ(ValidationMessage(p), "double_layer.debye_length (0 m) must be > 0");
   EXPECT_THROW(TipSampleInteraction{p}, common::ValidationError);
   EXPECT_EQ(ParseShortRangeModel("lennard_jones"), ShortRangeModel::kLennardJones);
-  EXPECT_THROW(ParseShortRangeModel("hertz"), common::ValidationError);
+  EXPECT_THAT([] { ParseShortRangeModel("hertz"); },
+              ::testing::ThrowsMessage<common::ValidationError>(::testing::StrEq(
+                  "tip_sample_interaction.short_range (\"hertz\") must be one of none, dmt_m, lennard_jones")));
 }
 
 }  // namespace

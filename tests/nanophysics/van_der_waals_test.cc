@@ -245,7 +245,7 @@ TEST(VanDerWaalsTest, GeometryNamesRoundTrip) {
     FAIL();
   } catch (const common::ValidationError& error) {
     EXPECT_STREQ(error.what(),
-                 "unknown van_der_waals geometry \"sphere\"; known: sphere_plane, sphere_plane_exact, "
+                 "van_der_waals.geometry (\"sphere\") must be one of sphere_plane, sphere_plane_exact, "
                  "sphere_sphere, cylinder_plane, cone_plane");
   }
 }

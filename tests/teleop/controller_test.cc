@@ -1,5 +1,6 @@
 #include "teleop/controller.h"
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -186,7 +187,10 @@ TEST(Controllers, FactoryByNameAndValidationMessages) {
     const auto controller = MakeBilateralController(name, config);
     EXPECT_EQ(ControllerKindName(controller->kind()), name);
   }
-  EXPECT_THROW(ParseControllerKind("wave_variables"), common::ValidationError);
+  EXPECT_THAT([] { ParseControllerKind("wave_variables"); },
+              ::testing::ThrowsMessage<common::ValidationError>(
+                  ::testing::StrEq("controller.kind (\"wave_variables\") must be one of force_reflecting, "
+                                   "position_position, four_channel, virtual_coupling")));
   config.kind = ControllerKind::kForceReflecting;
   config.force_reflecting.virtual_damping.y() = -1.0;
   try {
