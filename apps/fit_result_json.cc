@@ -4,47 +4,19 @@
 #include <cmath>
 #include <vector>
 
+#include "common/unit_suffix.h"
+
 namespace nanoteleop::apps {
-namespace {
 
 using identification::FitResult;
 using identification::FittedParameter;
-
-// "J/m²" → "_J_per_m2", "m^2/Hz" → "_m2_per_Hz", "1/V" → "_per_V", "1" → "".
-std::string UnitSuffix(const std::string& unit) {
-  if (unit.empty() || unit == "1") return "";
-  std::string out;
-  std::size_t start = 0;
-  if (unit.rfind("1/", 0) == 0) {  // "1/V" → "_per_V"
-    out = "per_";
-    start = 2;
-  }
-  for (std::size_t i = start; i < unit.size(); ++i) {
-    const char c = unit[i];
-    if (c == '/') {
-      out += "_per_";
-    } else if (c == '^' || c == '*' || c == ' ') {
-      continue;
-    } else if (static_cast<unsigned char>(c) == 0xC2 && i + 1 < unit.size()) {  // ² ³ ·
-      const unsigned char next = static_cast<unsigned char>(unit[i + 1]);
-      if (next == 0xB2) out += '2';
-      if (next == 0xB3) out += '3';
-      ++i;
-    } else {
-      out += c;
-    }
-  }
-  return "_" + out;
-}
-
-}  // namespace
 
 nlohmann::json JsonNumber(double value) {
   return std::isfinite(value) ? nlohmann::json(value) : nlohmann::json(nullptr);
 }
 
 std::string ParameterColumnName(const FittedParameter& parameter) {
-  return parameter.name + UnitSuffix(parameter.unit);
+  return parameter.name + common::UnitSuffix(parameter.unit);
 }
 
 void AddFitResult(const FitResult& fit, nlohmann::json* json) {

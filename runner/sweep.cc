@@ -10,6 +10,7 @@
 #include "common/error.h"
 #include "common/quantity.h"
 #include "common/text.h"
+#include "common/unit_suffix.h"
 #include "runner/runner.h"
 
 namespace nanoteleop::runner {
@@ -18,25 +19,6 @@ namespace {
 
 [[noreturn]] void Refuse(std::string_view spec, const std::string& rule) {
   throw config::ScenarioError("--vary: " + std::string(spec) + ": " + rule);
-}
-
-std::string ColumnSuffix(const common::Dimension& dimension) {
-  std::string unit = common::SiUnitSymbol(dimension);
-  if (unit.empty()) return "1";
-  std::string out;
-  for (std::size_t i = 0; i < unit.size(); ++i) {
-    const char c = unit[i];
-    if (c == '/') {
-      out += "_per_";
-    } else if (c == '*' || c == '^') {
-      out += '_';
-    } else if (static_cast<unsigned char>(c) >= 0x80) {
-      if (out.empty() || out.back() != '_') out += '_';  // "·" and other multi-byte symbols
-    } else {
-      out += c;
-    }
-  }
-  return out;
 }
 
 std::string FormatNumber(double value) {
@@ -89,7 +71,10 @@ SweepAxis ParseVary(const std::vector<config::KeySpec>& schema, std::string_view
   if (count < 1 || count > 100000) Refuse(spec, "count \"" + parts[2] + "\" must be an integer in [1, 100000]");
   if (log_spacing && !(start * stop > 0)) Refuse(spec, "log spacing needs start and stop of the same sign, non-zero");
 
-  axis.column = axis.key + "_" + (key.kind == config::ValueKind::kInteger ? "1" : ColumnSuffix(key.dimension));
+  // docs/run.md: a dimensionless or integer key's column ends in `_1`, so no column repeats a key's bare name.
+  const std::string suffix =
+      key.kind == config::ValueKind::kInteger ? "" : common::UnitSuffix(common::SiUnitSymbol(key.dimension));
+  axis.column = axis.key + (suffix.empty() ? "_1" : suffix);
   const std::string unit = key.kind == config::ValueKind::kQuantity ? common::SiUnitSymbol(key.dimension) : "";
   for (long i = 0; i < count; ++i) {
     const double t = count == 1 ? 0.0 : static_cast<double>(i) / static_cast<double>(count - 1);

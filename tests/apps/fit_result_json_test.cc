@@ -22,7 +22,7 @@ TEST(FitResultJsonTest, ColumnNamesSpellTheUnit) {
   EXPECT_EQ(ParameterColumnName(Parameter("work_of_adhesion", "J/m\xC2\xB2")), "work_of_adhesion_J_per_m2");
   EXPECT_EQ(ParameterColumnName(Parameter("psd_level", "m^2/Hz")), "psd_level_m2_per_Hz");
   EXPECT_EQ(ParameterColumnName(Parameter("bouc_wen_b", "1/V")), "bouc_wen_b_per_V");
-  EXPECT_EQ(ParameterColumnName(Parameter("damping_1", "V*s/m")), "damping_1_Vs_per_m");
+  EXPECT_EQ(ParameterColumnName(Parameter("damping_1", "V*s/m")), "damping_1_V_s_per_m");
   EXPECT_EQ(ParameterColumnName(Parameter("bouc_wen_a", "1")), "bouc_wen_a");
   EXPECT_EQ(ParameterColumnName(Parameter("scaling.force", "")), "scaling.force");
 }

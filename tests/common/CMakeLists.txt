@@ -5,4 +5,5 @@ nanoteleop_add_test(common_text_test SOURCES text_test.cc LIBS nanoteleop::commo
 nanoteleop_add_test(common_robust_statistics_test SOURCES robust_statistics_test.cc LIBS nanoteleop::common LABELS common)
 nanoteleop_add_test(common_error_test SOURCES error_test.cc LIBS nanoteleop::common LABELS common)
 nanoteleop_add_test(common_csv_table_test SOURCES csv_table_test.cc LIBS nanoteleop::common LABELS common)
+nanoteleop_add_test(common_unit_suffix_test SOURCES unit_suffix_test.cc LIBS nanoteleop::common LABELS common)
 nanoteleop_add_test(common_enum_names_test SOURCES enum_names_test.cc LIBS nanoteleop::common LABELS common)

@@ -129,6 +129,16 @@ TEST(RunnerVary, ParsesPercentAndLogSpacing) {
   EXPECT_EQ(speed.column, "force_curve.speed_m_per_s");
 }
 
+// Column names follow docs/conventions.md's unit suffixes: a product joins its factors with '_', a power is its
+// digit.
+TEST(RunnerVary, ColumnsSpellProductsAndPowers) {
+  EXPECT_EQ(ParseVary(config::ScenarioSchema(), "master.damping=0.1 N*s/m:1 N*s/m:2").column,
+            "master.damping_N_s_per_m");
+  EXPECT_EQ(
+      ParseVary(config::ScenarioSchema(), "interaction.capillary.molar_volume=1e-5 m^3/mol:2e-5 m^3/mol:2").column,
+      "interaction.capillary.molar_volume_m3_per_mol");
+}
+
 TEST(RunnerVary, RefusesMissingEquals) {
   EXPECT_EQ(VaryRefusal("tip.radius"),
             "--vary: tip.radius: must be key=start:stop:count[:log], e.g. tip.radius=\"10 nm:50 nm:5\"");
