@@ -68,6 +68,9 @@ std::string FlagOf(const std::string& field) {
       {"SeriesIdentifyOptions.sader.length", "--sader-length"},
       {"SeriesIdentifyOptions.sader.fluid_density", "--fluid-density"},
       {"SeriesIdentifyOptions.sader.fluid_viscosity", "--fluid-viscosity"},
+      {std::string(identification::kSpringConstantOption), "--spring-constant"},
+      {std::string(identification::kSensitivityOption), "--sensitivity"},
+      {std::string(identification::kCsvColumnsOption), "--column"},
   };
   const auto flag = flags.find(field);
   return flag != flags.end() ? flag->second : field;
@@ -75,13 +78,16 @@ std::string FlagOf(const std::string& field) {
 
 std::string InFlagTerms(const identification::OptionMessage& message) { return message.Render(FlagOf); }
 
-// Runs one pipeline step; a refusal naming option fields becomes the same refusal naming the flags.
+// Runs one pipeline step; a refusal naming option fields (an option's rule, or AFM data that needs an option)
+// becomes the same refusal naming the flags.
 template <typename Step>
 auto WithFlagErrors(const Step& step) -> decltype(step()) {
   try {
     return step();
   } catch (const identification::OptionError& error) {
     throw common::ValidationError(InFlagTerms(error.message()));
+  } catch (const identification::AfmDataError& error) {
+    throw identification::AfmDataError(InFlagTerms(error.message()));
   }
 }
 

@@ -3,10 +3,21 @@
 #include <cmath>
 #include <limits>
 #include <string>
+#include <utility>
 
 #include "common/validation.h"
 
 namespace nanoteleop::identification {
+
+AfmDataError::AfmDataError(const std::string& what)
+    : common::ValidationError(what), message_(OptionMessage().Text(what)) {}
+
+AfmDataError::AfmDataError(OptionMessage message)
+    : common::ValidationError(message.Plain()), message_(std::move(message)) {}
+
+void ThrowAfmDataError(std::string_view source, const OptionMessage& message) {
+  throw AfmDataError(OptionMessage().Text(source).Text(": ").Append(message));
+}
 
 void ThrowAfmDataError(std::string_view source, std::string_view message) {
   std::string text;

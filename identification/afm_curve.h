@@ -26,20 +26,32 @@
 #include <vector>
 
 #include "common/validation.h"
+#include "identification/option_message.h"
 
 namespace nanoteleop::identification {
 
 /// Thrown by readers and preprocessing for unreadable, inconsistent or unusable data. One user-facing line:
 /// `<source>: <what is wrong>; <how to fix it>`, e.g.
 /// `fmt-jpk-fd_single-modified_2023.jpk-force: spring constant missing from the file; give --spring-constant`.
-/// Derives from common::ValidationError so callers that catch configuration errors catch it too.
+/// Derives from common::ValidationError so callers that catch configuration errors catch it too. A refusal that
+/// names an option to give names it by its library name (`give ReaderOptions.spring_constant_N_per_m`) as a field
+/// of message(), which a front end renders with its own name for it (`give --spring-constant`).
 class AfmDataError : public common::ValidationError {
  public:
-  using common::ValidationError::ValidationError;
+  explicit AfmDataError(const std::string& what);
+  /// what() is message.Plain().
+  explicit AfmDataError(OptionMessage message);
+  /// The message, its option fields kept apart (plain text only when it names no option).
+  const OptionMessage& message() const { return message_; }
+
+ private:
+  OptionMessage message_;
 };
 
 /// [[noreturn]] helper: throws AfmDataError("<source>: <message>").
 [[noreturn]] void ThrowAfmDataError(std::string_view source, std::string_view message);
+/// [[noreturn]] helper: throws AfmDataError("<source>: " + message), the message's option fields kept.
+[[noreturn]] void ThrowAfmDataError(std::string_view source, const OptionMessage& message);
 
 /// What the cantilever base does in a segment.
 enum class SegmentKind {

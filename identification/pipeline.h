@@ -17,43 +17,12 @@
 #include "identification/contact_point.h"
 #include "identification/fit_options.h"
 #include "identification/fit_result.h"
+#include "identification/option_message.h"
 #include "identification/preprocess.h"
 #include "identification/readers.h"
 #include "identification/thermal_fit.h"
 
 namespace nanoteleop::identification {
-
-/// A message that names options of the pipeline: literal text and option fields in reading order. A field is an
-/// IdentifyOptions / SeriesIdentifyOptions member by its qualified name ("SeriesIdentifyOptions.tau_min_s"), so a
-/// front end can put its own name for it (a command-line flag) in its place.
-class OptionMessage {
- public:
-  OptionMessage& Text(std::string_view text);
-  OptionMessage& Field(std::string_view qualified_member);
-  OptionMessage& Append(const OptionMessage& other);
-  /// The message with every field replaced by `name_of(field)`.
-  std::string Render(const std::function<std::string(const std::string& field)>& name_of) const;
-  /// The message with the fields by their qualified member names.
-  std::string Plain() const;
-
- private:
-  struct Piece {
-    std::string text;
-    bool is_field = false;
-  };
-  std::vector<Piece> pieces_;
-};
-
-/// A refusal that names options: an option value breaking its rule, a missing option the model needs, or data
-/// refused under the options given. what() is message().Plain().
-class OptionError : public common::ValidationError {
- public:
-  explicit OptionError(OptionMessage message);
-  const OptionMessage& message() const { return message_; }
-
- private:
-  OptionMessage message_;
-};
 
 /// Force–curve models of `identify`: the IndentationModel names plus "vdw-approach".
 bool IsForceCurveModel(const std::string& model);

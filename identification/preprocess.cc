@@ -7,6 +7,7 @@
 #include "common/quantity.h"
 #include "common/robust_statistics.h"
 #include "common/validation.h"
+#include "identification/readers.h"
 
 namespace nanoteleop::identification {
 namespace {
@@ -201,7 +202,10 @@ PreprocessedCurve Preprocess(AfmCurve curve, const PreprocessOptions& options) {
   if (options.subtract_baseline) {
     const std::optional<double> k = curve.metadata.spring_constant_N_per_m;
     if (!k || !(*k > 0.0)) {
-      ThrowAfmDataError(source, "spring constant unknown; give --spring-constant (needed to correct deflection)");
+      ThrowAfmDataError(source, OptionMessage()
+                                    .Text("spring constant unknown; give ")
+                                    .Field(kSpringConstantOption)
+                                    .Text(" (needed to correct deflection)"));
     }
     const double inv_k = 1.0 / *k;
     for (AfmSegment& segment : curve.segments) {

@@ -202,6 +202,10 @@ std::map<std::string, std::string, std::less<>> ParseFlatJsonObject(std::string_
   return result;
 }
 
+void ThrowGiveOption(std::string_view source, std::string_view what, std::string_view option) {
+  ThrowAfmDataError(source, OptionMessage().Text(what).Text("; give ").Field(option));
+}
+
 AfmCurve FinishCurve(AfmCurve curve) {
   curve.ValidateOrThrow(2);
   return curve;

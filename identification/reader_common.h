@@ -53,6 +53,10 @@ const std::string* FindProperty(const Properties& properties, std::string_view k
 /// object.
 std::map<std::string, std::string, std::less<>> ParseFlatJsonObject(std::string_view json);
 
+/// Throws AfmDataError `<source>: <what>; give <option>`, the option (kSpringConstantOption, …) as an
+/// OptionMessage field.
+[[noreturn]] void ThrowGiveOption(std::string_view source, std::string_view what, std::string_view option);
+
 /// Checks and applies ReaderOptions overrides common to all readers, records `format` and `source_path`, runs
 /// AfmCurve::ValidateOrThrow(2) and returns the curve.
 AfmCurve FinishCurve(AfmCurve curve);

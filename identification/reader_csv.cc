@@ -84,7 +84,8 @@ AfmCurve ParseGenericCsv(std::string_view text, const std::string& source_path, 
   const std::string source = FileNameOf(source_path);
   const auto fail = [&](const std::string& message) { ThrowAfmDataError(source, message); };
   if (options.csv_columns.empty()) {
-    fail("a generic CSV needs a column mapping, e.g. force=F[nN], height=Z[um]; give --column");
+    reader_detail::ThrowGiveOption(source, "a generic CSV needs a column mapping, e.g. force=F[nN], height=Z[um]",
+                                   kCsvColumnsOption);
   }
   const std::vector<std::string_view> lines = reader_detail::SplitLines(text);
   std::size_t header = 0;
@@ -177,9 +178,9 @@ AfmCurve ParseGenericCsv(std::string_view text, const std::string& source_path, 
   if (force == nullptr && deflection == nullptr) fail("the CSV mapping has neither force nor deflection; map one");
   if (piezo == nullptr && measured == nullptr) fail("the CSV mapping has no height; map height or height (measured)");
   const std::optional<double> k = options.spring_constant_N_per_m;
-  if (!k) fail("spring constant missing (a CSV carries none); give --spring-constant");
+  if (!k) reader_detail::ThrowGiveOption(source, "spring constant missing (a CSV carries none)", kSpringConstantOption);
   if (deflection != nullptr && deflection->volts && !options.sensitivity_m_per_V) {
-    fail("deflection is in volts but no sensitivity is known; give --sensitivity");
+    reader_detail::ThrowGiveOption(source, "deflection is in volts but no sensitivity is known", kSensitivityOption);
   }
 
   // Rows.
@@ -353,16 +354,20 @@ AfmCurve ParseAfmWorkshopCsv(std::string_view text, const std::string& source_pa
   std::optional<double> sensitivity = options.sensitivity_m_per_V;
   if (!sensitivity && gain && !defaults && *gain > 0.0) sensitivity = 1e-6 / *gain;
   if (!k) {
-    fail(defaults ? "spring constant missing from the file (its 'Force Constant, nN/nm: 1.000000' is the "
-                    "software's uncalibrated default); give --spring-constant"
-                  : "spring constant missing from the file (no positive 'Force Constant, nN/nm'); "
-                    "give --spring-constant");
+    reader_detail::ThrowGiveOption(source,
+                                   defaults ? "spring constant missing from the file (its 'Force Constant, nN/nm: "
+                                              "1.000000' is the software's uncalibrated default)"
+                                            : "spring constant missing from the file (no positive 'Force Constant, "
+                                              "nN/nm')",
+                                   kSpringConstantOption);
   }
   if (!sensitivity) {
-    fail(defaults ? "deflection sensitivity missing from the file (its 'Light Lever Gain, mV/nm: 1.000000' is the "
-                    "software's uncalibrated default); give --sensitivity"
-                  : "deflection sensitivity missing from the file (no positive 'Light Lever Gain, mV/nm'); "
-                    "give --sensitivity");
+    reader_detail::ThrowGiveOption(source,
+                                   defaults ? "deflection sensitivity missing from the file (its 'Light Lever Gain, "
+                                              "mV/nm: 1.000000' is the software's uncalibrated default)"
+                                            : "deflection sensitivity missing from the file (no positive 'Light "
+                                              "Lever Gain, mV/nm')",
+                                   kSensitivityOption);
   }
   meta.spring_constant_N_per_m = k;
   meta.sensitivity_m_per_V = sensitivity;

@@ -228,17 +228,22 @@ AfmCurve ParseIgorIbw(std::string_view bytes, const std::string& source_path, co
   } else if (file_k && *file_k > 0.0 && std::isfinite(*file_k)) {
     k = *file_k;
   } else {
-    fail(file_k ? "spring constant in the note (SpringConstant: " + FormatNumber(*file_k) +
-                      ") is not positive; give --spring-constant"
-                : "spring constant missing from the file (no SpringConstant in the wave note); "
-                  "give --spring-constant");
+    reader_detail::ThrowGiveOption(source,
+                                   file_k ? "spring constant in the note (SpringConstant: " + FormatNumber(*file_k) +
+                                                ") is not positive"
+                                          : "spring constant missing from the file (no SpringConstant in the wave "
+                                            "note)",
+                                   kSpringConstantOption);
   }
   std::vector<double> deflection;
   if (auto defl = column("Defl")) {
     deflection = std::move(*defl);
     if (options.sensitivity_m_per_V) {
       if (!file_invols || !(*file_invols > 0.0)) {
-        fail("cannot apply --sensitivity: the note has no positive InvOLS to undo in the Defl column");
+        ThrowAfmDataError(source, OptionMessage()
+                                      .Text("cannot apply ")
+                                      .Field(kSensitivityOption)
+                                      .Text(": the note has no positive InvOLS to undo in the Defl column"));
       }
       const double scale = *options.sensitivity_m_per_V / *file_invols;
       for (double& v : deflection) v *= scale;
@@ -246,7 +251,8 @@ AfmCurve ParseIgorIbw(std::string_view bytes, const std::string& source_path, co
   } else if (auto volts = column("DeflV")) {
     const std::optional<double> s = options.sensitivity_m_per_V ? options.sensitivity_m_per_V : file_invols;
     if (!s || !(*s > 0.0)) {
-      fail("deflection sensitivity missing from the file (no InvOLS in the note); give --sensitivity");
+      reader_detail::ThrowGiveOption(source, "deflection sensitivity missing from the file (no InvOLS in the note)",
+                                     kSensitivityOption);
     }
     deflection = std::move(*volts);
     for (double& v : deflection) v *= *s;

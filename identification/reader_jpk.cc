@@ -57,6 +57,10 @@ class JpkReader {
 
  private:
   [[noreturn]] void Fail(const std::string& message) const { ThrowAfmDataError(source_, message); }
+  /// `<what>; give <option>` (a ReaderOptions member, kSpringConstantOption / kSensitivityOption).
+  [[noreturn]] void FailGive(const std::string& what, std::string_view option) const {
+    reader_detail::ThrowGiveOption(source_, what, option);
+  }
 
   Properties ReadProperties(const std::string& member) const {
     return reader_detail::ParseProperties(zip_.Read(member));
@@ -287,8 +291,8 @@ AfmCurve JpkReader::Read() {
           try {
             ConversionChain(lcd, channel, "distance", 0, chain);
           } catch (const MissingSlot&) {
-            Fail("deflection sensitivity missing from the file (vDeflection has no 'distance' conversion); "
-                 "give --sensitivity");
+            FailGive("deflection sensitivity missing from the file (vDeflection has no 'distance' conversion)",
+                     kSensitivityOption);
           }
           sensitivity = Number(lcd, "conversion-set.conversion.distance.scaling.multiplier", "sensitivity");
         }
@@ -304,8 +308,8 @@ AfmCurve JpkReader::Read() {
           k = *options_.spring_constant_N_per_m;
         } else {
           if (defined == nullptr || *defined != "true") {
-            Fail("spring constant missing from the file (vDeflection has no 'force' conversion); "
-                 "give --spring-constant");
+            FailGive("spring constant missing from the file (vDeflection has no 'force' conversion)",
+                     kSpringConstantOption);
           }
           const std::string* base = lcd.Find(force_prefix + "base-calibration-slot");
           if (base != nullptr && *base != "distance") {
@@ -320,11 +324,12 @@ AfmCurve JpkReader::Read() {
           k = step.multiplier;
         }
         if (!(k > 0.0) || !std::isfinite(k)) {
-          Fail("spring constant in the file (" + FormatNumber(k) + " N/m) is not positive; give --spring-constant");
+          FailGive("spring constant in the file (" + FormatNumber(k) + " N/m) is not positive", kSpringConstantOption);
         }
         if (spring_constant && *spring_constant != k) {
-          Fail("segments disagree on the spring constant (" + FormatNumber(*spring_constant) + " vs " +
-               FormatNumber(k) + " N/m); give --spring-constant");
+          FailGive("segments disagree on the spring constant (" + FormatNumber(*spring_constant) + " vs " +
+                       FormatNumber(k) + " N/m)",
+                   kSpringConstantOption);
         }
         spring_constant = k;
         out.force_N.resize(n);

@@ -181,14 +181,17 @@ AfmCurve ParseAfmformatsTab(std::string_view text, const std::string& source_pat
   } else if (options.spring_constant_N_per_m) {
     k_file = *options.spring_constant_N_per_m;
   } else {
-    fail("spring constant missing from the metadata (needed for deflection and tip position); "
-         "give --spring-constant");
+    reader_detail::ThrowGiveOption(source, "spring constant missing from the metadata (needed for deflection and tip "
+                                   "position)", kSpringConstantOption);
   }
   const double k = options.spring_constant_N_per_m.value_or(k_file);
   double deflection_scale = 1.0;
   if (options.sensitivity_m_per_V) {
     if (!file_s || !(*file_s > 0.0)) {
-      fail("cannot apply --sensitivity: the metadata has no positive 'sensitivity' to undo");
+      ThrowAfmDataError(source, OptionMessage()
+                                    .Text("cannot apply ")
+                                    .Field(kSensitivityOption)
+                                    .Text(": the metadata has no positive 'sensitivity' to undo"));
     }
     deflection_scale = *options.sensitivity_m_per_V / *file_s;
   }

@@ -70,6 +70,12 @@ struct ReaderOptions {
   void ValidateOrThrow() const;
 };
 
+/// The ReaderOptions members that reader and preprocessing refusals ask for, as OptionMessage fields
+/// (`curve.ibw: spring constant missing from the file (...); give ReaderOptions.spring_constant_N_per_m`).
+inline constexpr std::string_view kSpringConstantOption = "ReaderOptions.spring_constant_N_per_m";
+inline constexpr std::string_view kSensitivityOption = "ReaderOptions.sensitivity_m_per_V";
+inline constexpr std::string_view kCsvColumnsOption = "ReaderOptions.csv_columns";
+
 /// Makes a CsvColumn from a unit string: `MakeCsvColumn("force", "F", "nN")`.
 inline CsvColumn MakeCsvColumn(std::string quantity, std::string column, std::string unit) {
   return CsvColumn{std::move(quantity), std::move(column), std::move(unit)};

@@ -10,8 +10,10 @@
 namespace nanoteleop::identification {
 namespace {
 
-std::string Describe(const CsvColumn& c) {
-  return "--column " + c.quantity + "=" + c.column + (c.unit.empty() ? "" : ":" + c.unit);
+// "<columns option> voltage=U:V": the mapping as the options hold it.
+OptionMessage Describe(const CsvColumn& c) {
+  return OptionMessage().Field(kSeriesColumnsOption).Text(" " + c.quantity + "=" + c.column +
+                                                          (c.unit.empty() ? "" : ":" + c.unit));
 }
 
 }  // namespace
@@ -26,8 +28,12 @@ SeriesData ReadSeriesCsv(const std::string& path, const std::vector<CsvColumn>& 
       if (c.quantity == requests[r].quantity) mapped[r] = &c;
     }
     if (mapped[r] == nullptr && requests[r].required) {
-      throw common::ValidationError(model + " needs --column " + requests[r].quantity + "=COLUMN:UNIT (e.g. --column " +
-                                    requests[r].example + ")");
+      throw OptionError(OptionMessage()
+                            .Text(model + " needs ")
+                            .Field(kSeriesColumnsOption)
+                            .Text(" " + requests[r].quantity + "=COLUMN:UNIT (e.g. ")
+                            .Field(kSeriesColumnsOption)
+                            .Text(" " + requests[r].example + ")"));
     }
   }
   // Unit factors first: a wrong unit is a mapping error whatever the file holds.
@@ -40,11 +46,13 @@ SeriesData ReadSeriesCsv(const std::string& path, const std::vector<CsvColumn>& 
       factor[r] = q.value;
     } else if (requests[r].dimension == common::dimensions::kLength && q.dimension == common::dimensions::kVoltage) {
       if (!sensitivity_m_per_V) {
-        ThrowAfmDataError(name, requests[r].quantity + " in volts needs a sensitivity; give --sensitivity");
+        ThrowAfmDataError(name, OptionMessage()
+                                    .Text(requests[r].quantity + " in volts needs a sensitivity; give ")
+                                    .Field(kSeriesSensitivityOption));
       }
       factor[r] = q.value * *sensitivity_m_per_V;
     } else {
-      throw common::ValidationError(Describe(*c) + ": " + common::DimensionMismatch(q, requests[r].dimension));
+      throw OptionError(Describe(*c).Text(": " + common::DimensionMismatch(q, requests[r].dimension)));
     }
   }
 
@@ -54,7 +62,13 @@ SeriesData ReadSeriesCsv(const std::string& path, const std::vector<CsvColumn>& 
     const CsvColumn* c = mapped[r];
     if (c == nullptr) continue;
     const std::optional<std::size_t> found = table.Find(c->column);
-    if (!found) ThrowAfmDataError(name, "no column '" + c->column + "' (" + Describe(*c) + "); check --column");
+    if (!found) {
+      ThrowAfmDataError(name, OptionMessage()
+                                  .Text("no column '" + c->column + "' (")
+                                  .Append(Describe(*c))
+                                  .Text("); check ")
+                                  .Field(kSeriesColumnsOption));
+    }
     index[r] = *found;
   }
 

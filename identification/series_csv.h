@@ -9,9 +9,11 @@
 /// empty unit means SI. A length in volts (deflection logged in V) is converted with the given sensitivity (m/V).
 /// Values returned are SI (m, V, s).
 ///
-/// Refusals, one line each (AfmDataError for the data, common::ValidationError for the mapping and the table's
-/// format, common::IoError for a file that cannot be opened):
-///   a required quantity without a --column mapping (`piezo-bouc-wen needs --column voltage=COLUMN:UNIT ...`),
+/// Refusals, one line each (AfmDataError for the data, OptionError for the mapping, common::ValidationError for
+/// the table's format, common::IoError for a file that cannot be opened), naming the options by their library
+/// names (kSeriesColumnsOption, kSeriesSensitivityOption):
+///   a required quantity without a mapping (`piezo-bouc-wen needs SeriesIdentifyOptions.columns
+///   voltage=COLUMN:UNIT ...`, which `nanoteleop identify` prints as `needs --column voltage=COLUMN:UNIT ...`),
 ///   a mapped column missing from the header, a row without a finite number in a used column (NaN, empty,
 ///   text), a unit of the wrong dimension, a time column that does not strictly increase.
 
@@ -21,16 +23,22 @@
 #include <vector>
 
 #include "common/quantity.h"
+#include "identification/option_message.h"
 #include "identification/readers.h"
 
 namespace nanoteleop::identification {
+
+/// The options the series messages name, as OptionMessage fields: SeriesIdentifyOptions (pipeline.h) holds the
+/// mapping and the sensitivity that ReadSeriesCsv is given.
+inline constexpr std::string_view kSeriesColumnsOption = "SeriesIdentifyOptions.columns";
+inline constexpr std::string_view kSeriesSensitivityOption = "SeriesIdentifyOptions.sensitivity_m_per_V";
 
 /// One quantity wanted from the log.
 struct SeriesRequest {
   std::string quantity;          ///< "voltage", "displacement", "deflection", "time", …
   common::Dimension dimension;   ///< SI dimension of the values returned.
   bool required = true;
-  std::string example;           ///< shown in the "needs --column" message, e.g. "voltage=V:V"
+  std::string example;           ///< shown in the "needs a mapping" message, e.g. "voltage=V:V"
 };
 
 struct SeriesData {

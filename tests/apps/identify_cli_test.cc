@@ -142,7 +142,13 @@ TEST(IdentifyCliTest, PiezoCreepRecoversTheCreepCoefficient) {
     EXPECT_TRUE(std::ifstream(plot).good()) << r.err;
   }
   // Refusals: one line each, naming what to fix.
-  ExpectOneLineError("identify piezo-creep " + log + " --column time=t:s", "needs --column displacement=COLUMN:UNIT");
+  ExpectOneLineError("identify piezo-creep " + log + " --column time=t:s",
+                     "piezo-creep needs --column displacement=COLUMN:UNIT (e.g. --column displacement=");
+  // The series reader names its options by their library names; the CLI prints its flags in their place.
+  ExpectOneLineError("identify piezo-creep " + log + " --column time=t:s --column displacement=height:nm",
+                     "no column 'height' (--column displacement=height:nm); check --column");
+  ExpectOneLineError("identify piezo-creep " + log + " --column time=t:s --column displacement=z:V",
+                     "displacement in volts needs a sensitivity; give --sensitivity");
   ExpectOneLineError("identify piezo-creep " + log + " --column time=t:s --column displacement=z:nm --step-time 2",
                      "--step-time: \"2\" has no unit");
   ExpectOneLineError("identify piezo-creep " + log + " --column time=t:s --column displacement=z:nm --tip-radius "

@@ -278,13 +278,17 @@ TEST(IdentifySeriesTest, RefusesBadLogs) {
   SeriesIdentifyOptions bw = LoopOptions("piezo-bouc-wen");
   SeriesIdentifyOptions missing = bw;
   missing.columns.pop_back();
-  expect_refusal([&] { IdentifyPiezo(good, missing); }, "piezo-bouc-wen needs --column displacement=COLUMN:UNIT");
+  expect_refusal([&] { IdentifyPiezo(good, missing); },
+                 "piezo-bouc-wen needs SeriesIdentifyOptions.columns displacement=COLUMN:UNIT (e.g. "
+                 "SeriesIdentifyOptions.columns displacement=");
   SeriesIdentifyOptions wrong_column = bw;
   wrong_column.columns[1].column = "height";
-  expect_refusal([&] { IdentifyPiezo(good, wrong_column); }, "no column 'height'");
+  expect_refusal([&] { IdentifyPiezo(good, wrong_column); },
+                 "no column 'height' (SeriesIdentifyOptions.columns displacement=height:um); check "
+                 "SeriesIdentifyOptions.columns");
   SeriesIdentifyOptions wrong_unit = bw;
   wrong_unit.columns[0].unit = "nm";
-  expect_refusal([&] { IdentifyPiezo(good, wrong_unit); }, "--column voltage=U:nm");
+  expect_refusal([&] { IdentifyPiezo(good, wrong_unit); }, "SeriesIdentifyOptions.columns voltage=U:nm: ");
   const std::string nan = write("U,z_um\n0,0\n1,0.1\n2,nan\n3,0.3\n");
   expect_refusal([&] { IdentifyPiezo(nan, bw); },
                  "bad.csv: data row 3 has no finite number in column 'z_um' (text, empty or NaN); remove or fix the row");

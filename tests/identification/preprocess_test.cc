@@ -56,6 +56,21 @@ std::string ErrorOf(AfmCurve curve) {
   return "";
 }
 
+// The spring constant the correction needs is asked for by its ReaderOptions member, kept as a message field.
+TEST(Preprocess, RefusesWithoutSpringConstant) {
+  AfmCurve curve = TiltedCurve(3);
+  curve.metadata.spring_constant_N_per_m.reset();
+  try {
+    Preprocess(std::move(curve));
+    FAIL() << "no refusal";
+  } catch (const AfmDataError& error) {
+    EXPECT_STREQ(error.what(), "synthetic.csv: spring constant unknown; give ReaderOptions.spring_constant_N_per_m "
+                               "(needed to correct deflection)");
+    EXPECT_EQ(error.message().Render([](const std::string&) { return std::string("--k"); }),
+              "synthetic.csv: spring constant unknown; give --k (needed to correct deflection)");
+  }
+}
+
 TEST(Preprocess, RemovesOffsetAndTilt) {
   const PreprocessedCurve p = Preprocess(TiltedCurve(7));
   const Baseline& b = p.baseline;

@@ -1,6 +1,7 @@
 // Generic CSV/TSV reading with a column mapping and units (ParseGenericCsv / ReadAfmCurve). Values written as
 // short decimals and scaled by a unit factor: compared at 1e-15 relative (one rounding of the factor product).
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <string>
@@ -106,7 +107,8 @@ TEST(CsvReader, Refusals) {
 
   options = Mapping();
   options.spring_constant_N_per_m.reset();
-  EXPECT_NE(ErrorOf(kCsv, options).find("spring constant missing"), std::string::npos);
+  EXPECT_THAT(ErrorOf(kCsv, options),
+              ::testing::EndsWith("spring constant missing (a CSV carries none); give ReaderOptions.spring_constant_N_per_m"));
 
   options = Mapping();
   EXPECT_NE(ErrorOf("t,Z,F,seg\n0,3,0,approach\n1,2\n", options).find("line 3 has 2 fields"), std::string::npos);
@@ -116,7 +118,8 @@ TEST(CsvReader, Refusals) {
   EXPECT_NE(ErrorOf("t,Z,F,seg\n0,3,1,approach\n", options).find("at least 2 are needed"), std::string::npos);
 
   options.csv_columns.clear();
-  EXPECT_NE(ErrorOf(kCsv, options).find("needs a column mapping"), std::string::npos);
+  EXPECT_THAT(ErrorOf(kCsv, options),
+              ::testing::EndsWith("needs a column mapping, e.g. force=F[nN], height=Z[um]; give ReaderOptions.csv_columns"));
 }
 
 }  // namespace

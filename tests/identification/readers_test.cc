@@ -4,6 +4,7 @@
 // of reordered arithmetic; values printed with 7-8 digits are checked at rtol 1e-7 as SOURCES.md states; values
 // written in the files as text (IBW note, AFM Workshop header) are compared exactly.
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -33,12 +34,21 @@ constexpr char kIbw[] = "fmt-igor-fd_U3_3_p10004.ibw";
 constexpr char kAfmWorkshop[] = "fmt-afm-workshop-fd_single_2021-01-15.csv";
 constexpr char kTab[] = "fmt-tab-fd_version_0.13.3.tab";
 
+// The library names the option to give by its ReaderOptions member, kept as a field of the error's message so
+// that a front end can print its own name for it (`nanoteleop identify` prints --spring-constant).
 TEST(JpkReader, RefusesWithoutSpringConstant) {
-  const std::string message = ErrorOf(AfmData(kJpk), {});
-  EXPECT_NE(message.find("spring constant"), std::string::npos) << message;
-  EXPECT_EQ(message.rfind(std::string(kJpk) + ": ", 0), 0u) << message;
-  EXPECT_NE(message.find("--spring-constant"), std::string::npos) << message;
-  EXPECT_EQ(message.find('\n'), std::string::npos);
+  try {
+    ReadAfmCurve(AfmData(kJpk), {});
+    FAIL() << "no refusal";
+  } catch (const AfmDataError& error) {
+    EXPECT_STREQ(error.what(),
+                 (std::string(kJpk) + ": spring constant missing from the file (vDeflection has no 'force' "
+                                      "conversion); give ReaderOptions.spring_constant_N_per_m")
+                     .c_str());
+    const std::string flagged =
+        error.message().Render([](const std::string& field) { return "<" + field + ">"; });
+    EXPECT_THAT(flagged, ::testing::EndsWith("; give <ReaderOptions.spring_constant_N_per_m>"));
+  }
 }
 
 TEST(JpkReader, ForceWithUserSpringConstantAndFileSensitivity) {
@@ -156,7 +166,8 @@ TEST(AfmWorkshopReader, RefusesWithoutCalibration) {
   only_k.spring_constant_N_per_m = 20.0;
   const std::string no_s = ErrorOf(AfmData(kAfmWorkshop), only_k);
   EXPECT_NE(no_s.find("sensitivity missing"), std::string::npos) << no_s;
-  EXPECT_NE(no_s.find("--sensitivity"), std::string::npos) << no_s;
+  EXPECT_THAT(no_s, ::testing::EndsWith("; give ReaderOptions.sensitivity_m_per_V")) << no_s;
+  EXPECT_EQ(no_s.find("--"), std::string::npos) << no_s;
 }
 
 TEST(AfmWorkshopReader, SourcesFacts) {
@@ -210,6 +221,28 @@ TEST(TabReader, RefusesMalformedMetadata) {
             "bad.tab: metadata JSON is malformed (parse error at line 1, column 10: syntax error while parsing value - "
             "invalid literal; last read: '1} x'; expected end of input)");
   EXPECT_EQ(message("# [1, 2]\n"), "bad.tab: metadata JSON is malformed (expected a JSON object, not array)");
+}
+
+// A calibration the .tab metadata lacks is asked for by its ReaderOptions member.
+TEST(TabReader, AsksForMissingCalibrationByOptionName) {
+  const auto message = [](const std::string& metadata, const ReaderOptions& options) {
+    const std::string text = "# afmformats 0.13.3\n# BEGIN METADATA\n# " + metadata +
+                             "\n# END METADATA\n# force\theight (piezo)\tsegment\n1\t2\tFalse\n0\t1\tFalse\n";
+    try {
+      ParseAfmformatsTab(text, "/data/cal.tab", options);
+    } catch (const AfmDataError& error) {
+      return std::string(error.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_EQ(message("{}", {}),
+            "cal.tab: spring constant missing from the metadata (needed for deflection and tip position); give "
+            "ReaderOptions.spring_constant_N_per_m");
+  ReaderOptions sensitivity;
+  sensitivity.sensitivity_m_per_V = 1e-8;
+  EXPECT_EQ(message("{\"spring constant\": 0.1}", sensitivity),
+            "cal.tab: cannot apply ReaderOptions.sensitivity_m_per_V: the metadata has no positive 'sensitivity' to "
+            "undo");
 }
 
 TEST(Readers, DetectsFormatByContentThenExtension) {
