@@ -2,10 +2,20 @@
 
 #include <string>
 
+#include "common/enum_names.h"
 #include "common/error.h"
 #include "common/validation.h"
 
 namespace nanoteleop::teleop {
+namespace {
+
+constexpr common::NameTable<MasterControlMode, 3> kModeNames = {{
+    {MasterControlMode::kOpenLoopImpedance, "open_loop_impedance"},
+    {MasterControlMode::kClosedLoopImpedance, "closed_loop_impedance"},
+    {MasterControlMode::kClosedLoopAdmittance, "closed_loop_admittance"},
+}};
+
+}  // namespace
 
 void MasterControlParams::ValidateOrThrow() const {
   const common::Validator v("master_control");
@@ -62,22 +72,11 @@ MasterControlOutput MasterControlLaw::Update(const MasterControlInput& in, Maste
 }
 
 std::string_view MasterControlModeName(MasterControlMode mode) noexcept {
-  switch (mode) {
-    case MasterControlMode::kOpenLoopImpedance: return "open_loop_impedance";
-    case MasterControlMode::kClosedLoopImpedance: return "closed_loop_impedance";
-    case MasterControlMode::kClosedLoopAdmittance: return "closed_loop_admittance";
-  }
-  return "unknown";
+  return common::NameOf(kModeNames, mode);
 }
 
 MasterControlMode ParseMasterControlMode(std::string_view name) {
-  for (const MasterControlMode mode : {MasterControlMode::kOpenLoopImpedance, MasterControlMode::kClosedLoopImpedance,
-                                       MasterControlMode::kClosedLoopAdmittance}) {
-    if (name == MasterControlModeName(mode)) return mode;
-  }
-  throw common::ValidationError("master_control.mode (\"" + std::string(name) +
-                                "\") must be one of open_loop_impedance, closed_loop_impedance, "
-                                "closed_loop_admittance");
+  return common::ParseName(kModeNames, "master_control.mode", name);
 }
 
 }  // namespace nanoteleop::teleop

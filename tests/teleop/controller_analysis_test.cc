@@ -1,5 +1,6 @@
 #include "teleop/controller_analysis.h"
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -87,7 +88,10 @@ TEST(MasterControlMode, NamesRoundTripAndUnknownNamesAreRefused) {
                                        MasterControlMode::kClosedLoopAdmittance}) {
     EXPECT_EQ(ParseMasterControlMode(MasterControlModeName(mode)), mode);
   }
-  EXPECT_THROW(ParseMasterControlMode("admittance"), common::ValidationError);
+  EXPECT_THAT([] { ParseMasterControlMode("admittance"); },
+              ::testing::ThrowsMessage<common::ValidationError>(
+                  ::testing::StrEq("master_control.mode (\"admittance\") must be one of open_loop_impedance, "
+                                   "closed_loop_impedance, closed_loop_admittance")));
 }
 
 }  // namespace
