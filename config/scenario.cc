@@ -238,7 +238,29 @@ const Scenario::Entry& Scenario::Find(std::string_view key, ValueKind kind) cons
   const auto it = entries_.find(key);
   if (it == entries_.end()) throw std::logic_error("scenario key not in schema: " + std::string(key));
   if (it->second.spec->kind != kind) throw std::logic_error("scenario key read as the wrong kind: " + std::string(key));
+  it->second.read = true;
   return it->second;
+}
+
+void Scenario::ForgetReads() const noexcept {
+  for (const auto& [key, entry] : entries_) entry.read = false;
+}
+
+std::vector<std::string> Scenario::ReadKeys() const {
+  std::vector<std::string> keys;
+  for (const KeySpec& spec : *schema_) {
+    if (entries_.find(spec.key)->second.read) keys.push_back(spec.key);
+  }
+  return keys;
+}
+
+std::vector<std::string> Scenario::GivenKeysNotRead() const {
+  std::vector<std::string> keys;
+  for (const KeySpec& spec : *schema_) {
+    const Entry& entry = entries_.find(spec.key)->second;
+    if (!entry.read && !entry.is_default && entry.text != spec.default_value) keys.push_back(spec.key);
+  }
+  return keys;
 }
 
 double Scenario::GetQuantity(std::string_view key) const {

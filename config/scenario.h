@@ -97,6 +97,17 @@ class Scenario {
 
   const std::vector<KeySpec>& schema() const { return *schema_; }
 
+  /// Use tracking, for refusing keys an experiment ignores (runner/runner.h). Every typed getter marks its key as
+  /// read (GetRawText, IsDefault and Source do not: they describe a value without using it). The marks are
+  /// bookkeeping of a const object, so two threads must not read one Scenario at once (each run copies its own).
+  void ForgetReads() const noexcept;
+  /// The keys given a value other than their schema default's text (in a file or by --set) that no typed getter
+  /// has read since construction or ForgetReads, in schema order. A scenario.resolved.yaml writes every key, the
+  /// untouched ones with their default text, so re-loading it does not make them count as given.
+  std::vector<std::string> GivenKeysNotRead() const;
+  /// The keys a typed getter has read since construction or ForgetReads, in schema order.
+  std::vector<std::string> ReadKeys() const;
+
  private:
   struct Entry {
     const KeySpec* spec = nullptr;
@@ -106,6 +117,7 @@ class Scenario {
     double number = 0.0;  // quantity (SI) or integer
     bool is_auto = false;
     bool boolean = false;
+    mutable bool read = false;  // marked by Find (see ForgetReads)
   };
 
   void Assign(std::string_view key, std::string_view text, const ValueSource& source);

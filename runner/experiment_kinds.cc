@@ -14,15 +14,15 @@ namespace {
 
 const std::array<ExperimentKind, 5> kKinds = {{
     {"force_curve", ValidateForceCurve, RunForceCurveExperiment, DescribeForceCurveValues, false, "plot_run.py",
-     "force_distance.png"},
+     "force_distance.png", {"logging.every", "logging.block_rows"}, {"force_curve."}},
     {"piezo_tracking", ValidatePiezoTracking, RunPiezoTrackingExperiment, DescribePiezoTrackingValues, false,
-     "plot_run_piezo.py", "tracking.png"},
+     "plot_run_piezo.py", "tracking.png", {"logging.every", "logging.block_rows"}, {"piezo_tracking."}},
     {"teleoperation", ValidateTeleoperation, RunTeleoperationExperiment, DescribeTeleoperationValues, true,
-     "plot_run_teleop.py", "teleoperation.png"},
+     "plot_run_teleop.py", "teleoperation.png", {"logging.every", "logging.block_rows"}, {}},
     {"particle_pushing", ValidateParticlePushing, RunParticlePushingExperiment, DescribeSlavePlantValues, true,
-     "plot_run_pushing.py", "pushing.png"},
+     "plot_run_pushing.py", "pushing.png", {"logging.every", "logging.block_rows"}, {"pushing.", "particle."}},
     {"stability_map", ValidateStabilityMap, RunStabilityMapExperiment, DescribeSlavePlantValues, false,
-     "plot_run_stability.py", "stability_map.png"},
+     "plot_run_stability.py", "stability_map.png", {"logging.block_rows"}, {"stability_map."}},
 }};
 
 }  // namespace

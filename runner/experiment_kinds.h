@@ -8,6 +8,7 @@
 #include <span>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "config/scenario.h"
 #include "runner/runner.h"
@@ -29,6 +30,11 @@ struct ExperimentKind {
   bool replays_operator_input = false;
   std::string_view plot_script;  ///< scripts/plots/<plot_script>, drawn by `nanoteleop run` from log.csv
   std::string_view plot_file;    ///< the PNG that script writes into the run directory
+  /// Keys the kind's run reads itself, outside validate and describe_derived_values (ValidateExperiment counts them
+  /// as used; a test checks that a run reads no other key).
+  std::vector<std::string_view> run_keys;
+  /// Key prefixes that belong to this kind alone ("pushing."): given to another kind they are an error.
+  std::vector<std::string_view> own_sections;
 };
 
 /// Every kind, in the schema's order.

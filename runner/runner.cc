@@ -61,7 +61,49 @@ void WriteFileAtomically(const std::string& path, const std::string& contents) {
   if (std::rename(partial.c_str(), path.c_str()) != 0) throw common::IoError(path + ": cannot move into place");
 }
 
-void ValidateExperiment(const config::Scenario& scenario) { FindExperimentKind(scenario).validate(scenario); }
+namespace {
+
+const ExperimentKind* OwnerOfKey(std::string_view key) {
+  for (const ExperimentKind& kind : ExperimentKinds()) {
+    for (const std::string_view section : kind.own_sections) {
+      if (key.substr(0, section.size()) == section) return &kind;
+    }
+  }
+  return nullptr;
+}
+
+}  // namespace
+
+std::vector<std::string> ValidateExperiment(const config::Scenario& scenario) {
+  scenario.ForgetReads();
+  const ExperimentKind& kind = FindExperimentKind(scenario);
+  kind.validate(scenario);
+  DerivedValueNotes notes;
+  kind.describe_derived_values(scenario, notes);
+  // The runner's own: the summary's name and seed.
+  scenario.GetText("experiment.name");
+  scenario.GetInteger("run.seed");
+
+  std::vector<std::string> unused;
+  for (const std::string& key : scenario.GivenKeysNotRead()) {
+    if (std::find(kind.run_keys.begin(), kind.run_keys.end(), key) != kind.run_keys.end()) continue;
+    const ExperimentKind* owner = OwnerOfKey(key);
+    if (owner && owner != &kind) {
+      scenario.Fail(key, "is not used by experiment.kind = " + std::string(kind.name) + ": it is a key of " +
+                             std::string(owner->name) + " (remove it, or set experiment.kind = " +
+                             std::string(owner->name) + ")");
+    }
+    unused.push_back(key);
+  }
+  std::vector<std::string> warnings;
+  if (!unused.empty()) {
+    std::string list;
+    for (const std::string& key : unused) list += (list.empty() ? "" : ", ") + key;
+    warnings.push_back("not used by experiment.kind = " + std::string(kind.name) +
+                       " with these settings (given for other kinds, commands or options that are off): " + list);
+  }
+  return warnings;
+}
 
 namespace {
 
@@ -69,7 +111,7 @@ namespace {
 RunResult Run(const config::Scenario& given, const RunOptions& options, bool files) {
   config::Scenario scenario = given;
   if (options.seed) scenario.ApplySet("run.seed=" + std::to_string(*options.seed));
-  ValidateExperiment(scenario);  // before touching the output directory
+  const std::vector<std::string> key_warnings = ValidateExperiment(scenario);  // before touching the output directory
   if (files) {
     PrepareOutDir(options.out_dir, options.force);
     WriteFileAtomically((fs::path(options.out_dir) / "scenario.resolved.yaml").string(),
@@ -81,8 +123,12 @@ RunResult Run(const config::Scenario& given, const RunOptions& options, bool fil
   summary["experiment_name"] = scenario.GetText("experiment.name");
   RunResult run = FindExperimentKind(scenario).run(scenario, options, summary);
 
+  run.warnings = key_warnings;
   if (run.max_gap_m) {
-    run.warnings = assembly::CalcInteractionWarnings(assembly::BuildInteractionSetup(scenario).params, *run.max_gap_m);
+    for (std::string& warning :
+         assembly::CalcInteractionWarnings(assembly::BuildInteractionSetup(scenario).params, *run.max_gap_m)) {
+      run.warnings.push_back(std::move(warning));
+    }
   }
   summary["warnings"] = run.warnings;
   summary["status"] = run.ok ? (run.interrupted ? "interrupted" : "ok") : "failed";

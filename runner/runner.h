@@ -72,7 +72,13 @@ struct RunResult {
 
 /// Checks the experiment's cross-field rules and builds its models without running it; throws
 /// config::ScenarioError (every model validation error is reported as one, naming the scenario).
-void ValidateExperiment(const config::Scenario& scenario);
+///
+/// Unused keys (docs/run.md "Keys a run does not use"): every key given a value other than its default (in the file
+/// or by --set) must be one the kind reads. A key of another kind's own section (`pushing.*` for a force_curve, see
+/// ExperimentKind::own_sections) is an error naming the key and both kinds; any other unused key — shared with
+/// other kinds or commands (`tip.radius` for piezo_tracking, `analysis.band_min` for any run) or an option the
+/// kind's settings switch off — is listed in the one-line warning returned (RunResult::warnings, summary.json).
+std::vector<std::string> ValidateExperiment(const config::Scenario& scenario);
 
 /// Runs the scenario's experiment into options.out_dir. Throws config::ScenarioError for a bad scenario and
 /// common::IoError for an out_dir that exists and is not empty (unless options.force) or cannot be written.

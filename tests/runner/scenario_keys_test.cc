@@ -8,7 +8,11 @@
 #include <string>
 #include <vector>
 
+#include <algorithm>
+#include <nlohmann/json.hpp>
+
 #include "config/scenario_schema.h"
+#include "runner/experiment_kinds.h"
 #include "runner/runner.h"
 #include "runner/sweep.h"
 
@@ -265,6 +269,80 @@ TEST(RunnerKeysFuzz, MutationsLoadOrAreRefusedWithOneLine) {
   // Both outcomes occur: the mutations are neither all harmless nor all fatal.
   EXPECT_GT(loaded, 100);
   EXPECT_GT(refused, 100);
+}
+
+}  // namespace
+}  // namespace nanoteleop::runner
+
+namespace nanoteleop::runner {
+namespace {
+
+// --- keys a run does not use (runner.h ValidateExperiment) ----------------------------------------------------------
+
+std::vector<std::string> WarningsOf(const std::string& yaml) {
+  config::Scenario scenario(config::ScenarioSchema());
+  scenario.LoadYamlText(yaml, "s.yaml");
+  return ValidateExperiment(scenario);
+}
+
+TEST(RunnerUnusedKeys, AKeyOfAnotherKindIsRefusedNamingBothKinds) {
+  EXPECT_EQ(RefusalOf("pushing:\n  speed: 3 nm/s\n"),
+            "s.yaml:2: pushing.speed: 3 nm/s: is not used by experiment.kind = force_curve: it is a key of "
+            "particle_pushing (remove it, or set experiment.kind = particle_pushing)");
+  EXPECT_EQ(RefusalOf("experiment:\n  kind: piezo_tracking\nforce_curve:\n  speed: 2 um/s\n"),
+            "s.yaml:4: force_curve.speed: 2 um/s: is not used by experiment.kind = piezo_tracking: it is a key of "
+            "force_curve (remove it, or set experiment.kind = force_curve)");
+}
+
+TEST(RunnerUnusedKeys, SharedKeysGiveOneWarningLine) {
+  // piezo_tracking has no tip–sample interaction: the tip and the controller are given for other kinds.
+  const std::vector<std::string> warnings =
+      WarningsOf("experiment:\n  kind: piezo_tracking\ntip:\n  radius: 31 nm\ncontroller:\n  virtual_damping: 1 N*s/m\n");
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_EQ(warnings[0],
+            "not used by experiment.kind = piezo_tracking with these settings (given for other kinds, commands or "
+            "options that are off): tip.radius, controller.virtual_damping");
+  // logging.every is read by the force curve's run itself (ExperimentKind::run_keys), not by its builders.
+  EXPECT_TRUE(WarningsOf("logging:\n  every: 3\ntip:\n  radius: 31 nm\n").empty());
+  // A value equal to the default's text does not count as given (scenario.resolved.yaml writes every key).
+  EXPECT_TRUE(WarningsOf("pushing:\n  speed: " + config::Scenario(config::ScenarioSchema()).GetRawText("pushing.speed") +
+                         "\n")
+                  .empty());
+}
+
+TEST(RunnerUnusedKeys, StabilityMapDoesNotUseLoggingEvery) {
+  const std::vector<std::string> warnings = WarningsOf("experiment:\n  kind: stability_map\nlogging:\n  every: 5\n");
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_THAT(warnings[0], HasSubstr(": logging.every"));
+}
+
+// What makes the check sound: every key a kind's run reads is read by its validation or listed in run_keys, so a
+// key the check lets through is one the run uses. Each kind runs in memory (no out_dir) on its defaults, shortened
+// where the default is long.
+TEST(RunnerUnusedKeys, EveryKeyARunReadsIsCountedByTheCheck) {
+  const std::vector<std::pair<std::string, std::string>> kinds = {
+      {"force_curve", ""},
+      {"piezo_tracking", "piezo_tracking:\n  cycles: 1\n"},
+      {"teleoperation", "run:\n  duration: 1 s\n"},
+      {"particle_pushing", "run:\n  duration: 1 s\n"},
+      {"stability_map", "stability_map:\n  position_scale_count: 2\n  force_scale_count: 2\n"},
+  };
+  for (const auto& [name, extra] : kinds) {
+    config::Scenario scenario(config::ScenarioSchema());
+    scenario.LoadYamlText("experiment:\n  kind: " + name + "\n" + extra, "s.yaml");
+    ValidateExperiment(scenario);
+    const std::vector<std::string> validated = scenario.ReadKeys();
+    scenario.ForgetReads();
+    nlohmann::json summary;
+    const ExperimentKind& kind = FindExperimentKind(scenario);
+    RunOptions options;  // no out_dir: in memory
+    kind.run(scenario, options, summary);
+    for (const std::string& key : scenario.ReadKeys()) {
+      const bool counted = std::find(validated.begin(), validated.end(), key) != validated.end() ||
+                           std::find(kind.run_keys.begin(), kind.run_keys.end(), key) != kind.run_keys.end();
+      EXPECT_TRUE(counted) << name << " reads " << key << " only while running";
+    }
+  }
 }
 
 }  // namespace
