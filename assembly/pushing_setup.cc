@@ -2,9 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <sstream>
 #include <string>
 
+#include "assembly/quantity_pairs.h"
 #include "assembly/scenario_errors.h"
 #include "assembly/teleoperation_setup.h"
 #include "common/physical_constants.h"
@@ -19,23 +19,6 @@ namespace {
 
 constexpr int kMaxPathVertices = 6;  // 5 strokes with their repositioning fit the fixture's 32 vertices
 constexpr double kSettle_s = 0.4;    // hold at the end of a stroke (the hand's ~0.1 s lag settles)
-
-// "60 nm 40 nm" → {"60 nm", "40 nm"}: a token starting a number opens a new quantity, others are its unit.
-std::vector<std::string> SplitQuantities(const std::string& text) {
-  std::vector<std::string> out;
-  std::istringstream in(text);
-  std::string token;
-  while (in >> token) {
-    const char c = token.front();
-    const bool starts_number = (c >= '0' && c <= '9') || c == '-' || c == '+' || c == '.';
-    if (starts_number || out.empty()) {
-      out.push_back(token);
-    } else {
-      out.back() += " " + token;
-    }
-  }
-  return out;
-}
 
 nanophysics::Material MaterialOf(const config::Scenario& scenario, const char* key) {
   try {
@@ -208,34 +191,15 @@ PushingSetup BuildPushingOrThrow(const config::Scenario& scenario) {
 
 std::vector<Eigen::Vector2d> ParsePushingPath(const config::Scenario& scenario) {
   constexpr const char* kKey = "pushing.path";
-  const std::string& text = scenario.GetText(kKey);
   std::vector<Eigen::Vector2d> path;
-  std::size_t start = 0;
-  while (start <= text.size()) {
-    const std::size_t end = std::min(text.find(';', start), text.size());
-    const std::string vertex(common::Trim(std::string_view(text).substr(start, end - start)));
-    const std::string label = "vertex " + std::to_string(path.size() + 1);
-    const std::vector<std::string> parts = SplitQuantities(vertex);
-    if (parts.size() != 2) {
-      scenario.Fail(kKey, label + " (\"" + vertex + "\") must be two lengths \"x y\", e.g. \"60 nm 0 nm\"");
-    }
-    Eigen::Vector2d p;
-    for (int i = 0; i < 2; ++i) {
-      std::string reason;
-      try {
-        const common::Quantity q = common::ParseQuantity(parts[static_cast<std::size_t>(i)]);
-        reason = common::DimensionMismatch(q, common::dimensions::kLength);
-        p[i] = q.value;
-      } catch (const common::QuantityError& error) {
-        reason = error.what();
-      }
-      if (!reason.empty()) scenario.Fail(kKey, label + ": \"" + parts[static_cast<std::size_t>(i)] + "\" " + reason);
-    }
+  for (const auto& [x, y] : ParseQuantityPairs(scenario, kKey, common::dimensions::kLength,
+                                              {"vertex", "two lengths \"x y\", e.g. \"60 nm 0 nm\""})) {
+    const Eigen::Vector2d p(x, y);
     if (!path.empty() && p == path.back()) {
-      scenario.Fail(kKey, label + " must differ from the vertex before it (a segment needs a length)");
+      scenario.Fail(kKey, "vertex " + std::to_string(path.size() + 1) +
+                              " must differ from the vertex before it (a segment needs a length)");
     }
     path.push_back(p);
-    start = end + 1;
   }
   if (path.size() < 2 || path.size() > static_cast<std::size_t>(kMaxPathVertices)) {
     scenario.Fail(kKey, "must have 2 to 6 vertices \"x y\" separated by ';' (has " + std::to_string(path.size()) + ")");

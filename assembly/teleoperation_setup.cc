@@ -1,10 +1,16 @@
 #include "assembly/teleoperation_setup.h"
 
 #include <cstdint>
+#include <optional>
 #include <string>
+#include <string_view>
 #include <utility>
 
+#include "assembly/quantity_pairs.h"
 #include "assembly/scenario_errors.h"
+#include "common/quantity.h"
+#include "common/text.h"
+#include "common/validation.h"
 #include "session/touch_scenario.h"
 
 namespace nanoteleop::assembly {
@@ -49,6 +55,54 @@ teleop::ControllerConfig BuildController(const config::Scenario& scenario, doubl
       Eigen::Vector3d::Constant(scenario.GetQuantity("controller.coupling_damping"));
   controller.virtual_coupling.force_filter = filter;
   return controller;
+}
+
+// The key that sets `name` of the link direction `direction`: its override link.<direction>.<name> when given
+// (not auto), else the shared link.<name>.
+std::string LinkKey(const config::Scenario& scenario, std::string_view direction, std::string_view name) {
+  std::string override_key = "link." + std::string(direction) + "." + std::string(name);
+  if (scenario.GetRawText(override_key) != "auto") return override_key;
+  return "link." + std::string(name);
+}
+
+teleop::LinkDirectionParams BuildLinkDirection(const config::Scenario& scenario, std::string_view direction) {
+  const auto quantity = [&](std::string_view name) { return scenario.GetQuantity(LinkKey(scenario, direction, name)); };
+  teleop::LinkDirectionParams link;
+  link.delay_s = quantity("delay");
+  link.jitter_s = quantity("jitter");
+  link.loss_probability = quantity("loss_probability");
+  link.loss_burst_length = quantity("loss_burst_length");
+  link.reorder_probability = quantity("reorder_probability");
+  link.duplicate_probability = quantity("duplicate_probability");
+  const std::string jitter_key = LinkKey(scenario, direction, "jitter");
+  const std::string delay_key = LinkKey(scenario, direction, "delay");
+  const std::string on = " on the " + std::string(direction) + " link";
+  if (link.jitter_s > link.delay_s) {
+    scenario.Fail(jitter_key, "must be <= " + delay_key + " (" + scenario.GetRawText(delay_key) + ")" + on +
+                                  ": a delay cannot be negative");
+  }
+  const std::string loss_key = LinkKey(scenario, direction, "loss_probability");
+  if (link.loss_probability >= 1.0) scenario.Fail(loss_key, "must be < 1 (a link that loses everything)");
+  const std::string burst_key = LinkKey(scenario, direction, "loss_burst_length");
+  if (link.loss_burst_length < 1.0) scenario.Fail(burst_key, "must be >= 1 (messages per burst)");
+  const double min_burst = link.loss_probability / (1.0 - link.loss_probability);
+  // With bursts (L > 1) the Gilbert–Elliott chain needs P(G→B) = p/(L(1 − p)) <= 1; L = 1 is Bernoulli.
+  if (link.loss_burst_length > 1.0 && link.loss_burst_length < min_burst) {
+    scenario.Fail(burst_key, "must be >= p/(1 - p) = " + common::FormatQuantity(min_burst, "") + " for " + loss_key +
+                                 " p = " + scenario.GetRawText(loss_key) + on);
+  }
+  const std::string outages_key = LinkKey(scenario, direction, "outages");
+  if (scenario.GetText(outages_key) != "none") {
+    for (const auto& [start, duration] : ParseQuantityPairs(
+             scenario, outages_key, common::dimensions::kTime,
+             {"outage", "two times \"start duration\", e.g. \"1 s 0.2 s\""})) {
+      const std::string label = "outage " + std::to_string(link.outages.size() + 1);
+      if (start < 0.0) scenario.Fail(outages_key, label + " must start at a time >= 0");
+      if (duration <= 0.0) scenario.Fail(outages_key, label + " must last a time > 0");
+      link.outages.push_back({start, duration});
+    }
+  }
+  return link;
 }
 
 TeleoperationSetup BuildTeleoperationOrThrow(const config::Scenario& scenario) {
@@ -110,6 +164,14 @@ session::SessionParams BuildClosedLoopParams(const config::Scenario& scenario, c
   human.arm_damping = scenario.GetQuantity("operator.damping");
   human.arm_stiffness = scenario.GetQuantity("operator.stiffness");
   params.controller = BuildController(scenario, 1.0 / params.loop_rate_hz);
+  params.link.command = BuildLinkDirection(scenario, "command");
+  params.link.feedback = BuildLinkDirection(scenario, "feedback");
+  const std::string& link_seed = scenario.GetText("link.seed");
+  if (link_seed != "auto") {
+    const std::optional<long> seed = common::ParseInteger(link_seed);
+    if (!seed || *seed < 0) scenario.Fail("link.seed", "must be auto or an integer >= 0");
+    params.link_seed = static_cast<std::uint64_t>(*seed);
+  }
   return params;
 }
 

@@ -9,7 +9,9 @@
 ///   sensor calibrated with its k_c; master.device = HapticDevice3Params ← master.mass, damping, max_force,
 ///   coulomb_friction, encoder_resolution; master.human ← operator.mass, damping, stiffness; controller ←
 ///   controller.* (force_filter_cutoff is a first-order H_f sampled at the loop period) with master.mass/damping in
-///   the four-channel master model; intention and master.clutch ← session::MakeTouchScript from operator.touch.*,
+///   the four-channel master model; link.command / link.feedback ← link.* with the per-direction overrides
+///   link.command.* / link.feedback.* (auto = the shared key; outages "start duration" pairs separated by ';', none =
+///   no outage), link_seed ← link.seed (auto: nullopt, the run seed); intention and master.clutch ← session::MakeTouchScript from operator.touch.*,
 ///   α_p along z, the felt stiffness α_f·α_p·k_c and the struct's initial stage height; duration_s ← run.duration
 ///   (auto: 0, the script's length).
 
@@ -27,8 +29,9 @@ struct TeleoperationSetup {
 };
 
 /// The session of `scenario` without an operator script (no intention, clutch or duration; initial_p_ST the
-/// struct's): loop, seed, scaling, the slave of `slave`, master device, operator and controller. Not validated:
-/// the caller adds its script and validates (BuildTeleoperationSetup, BuildPushingSetup).
+/// struct's): loop, seed, scaling, the slave of `slave`, master device, operator, controller and link. Not validated
+/// as a whole (the link keys are: a config::ScenarioError naming the key in effect, e.g. link.command.jitter above
+/// link.delay): the caller adds its script and validates (BuildTeleoperationSetup, BuildPushingSetup).
 session::SessionParams BuildClosedLoopParams(const config::Scenario& scenario, const SlaveSetup& slave);
 
 /// Throws config::ScenarioError naming the key (a schema rule or an inconsistent combination) or the scenario file

@@ -35,8 +35,54 @@ KeySpec Integer(std::string key, ValueRule rule, std::string default_value, std:
   return KeySpec{std::move(key), ValueKind::kInteger, {}, rule, std::move(default_value), false, {}, std::move(doc)};
 }
 
+// The link emulator's keys (teleop/link_emulator.h, docs/models.md §10.5): the shared value `link.<name>` and its
+// per-direction overrides `link.command.<name>`, `link.feedback.<name>` (auto = the shared value).
+void AppendLinkKeys(std::vector<KeySpec>& schema) {
+  struct LinkKey {
+    const char* name;
+    common::Dimension dimension;
+    ValueRule rule;
+    const char* default_value;
+    const char* doc;
+  };
+  static const LinkKey kLinkKeys[] = {
+      {"delay", d::kTime, ValueRule::kNonNegative, "0 s", "One-way base delay of the link, in simulated time."},
+      {"jitter", d::kTime, ValueRule::kNonNegative, "0 s",
+       "Half-width of the uniform spread of the delay (each message takes delay ± jitter); must be <= the delay."},
+      {"loss_probability", d::kDimensionless, ValueRule::kUnitInterval, "0",
+       "Stationary probability that a message is lost, in [0, 1)."},
+      {"loss_burst_length", d::kDimensionless, ValueRule::kPositive, "1",
+       "Mean number of consecutive losses of the Gilbert–Elliott chain, >= 1 (1 = independent, Bernoulli losses); "
+       "when > 1 it must be >= p/(1 − p) for the loss probability p."},
+      {"reorder_probability", d::kDimensionless, ValueRule::kUnitInterval, "0",
+       "Probability that a message skips the delay and overtakes those in flight (netem's reorder)."},
+      {"duplicate_probability", d::kDimensionless, ValueRule::kUnitInterval, "0",
+       "Probability that a message is sent twice (the copy with its own delay draw)."},
+  };
+  for (const LinkKey& k : kLinkKeys) {
+    schema.push_back(Quantity(std::string("link.") + k.name, k.dimension, k.rule, k.default_value, k.doc));
+  }
+  schema.push_back(Text("link.outages", "none",
+                        "Intervals in which the link carries nothing: pairs \"start duration\" of times separated by "
+                        "';', e.g. \"1 s 0.2 s; 3 s 50 ms\" (start >= 0, duration > 0); none = no outage."));
+  schema.push_back(Text("link.seed", "auto",
+                        "Seed of the link's delivery schedule (each direction draws its own substream of it); auto = "
+                        "run.seed. The same seed gives the same schedule bit for bit."));
+  for (const char* direction : {"command", "feedback"}) {
+    const std::string prefix = std::string("link.") + direction + ".";
+    const std::string what = std::string(direction) == "command" ? "master → slave" : "slave → master";
+    for (const LinkKey& k : kLinkKeys) {
+      schema.push_back(Auto(prefix + k.name, k.dimension, k.rule,
+                            "link." + std::string(k.name) + " of the " + what + " direction; auto = link." + k.name +
+                                "."));
+    }
+    schema.push_back(Text(prefix + "outages", "auto",
+                          "link.outages of the " + what + " direction; auto = link.outages."));
+  }
+}
+
 std::vector<KeySpec> MakeSchema() {
-  return {
+  std::vector<KeySpec> schema = {
       // --- experiment, run and logging (nanoteleop run / sweep / replay, docs/run.md) ---
       Choice("experiment.kind", {"force_curve", "piezo_tracking", "teleoperation", "particle_pushing", "stability_map"},
              "What `nanoteleop run` does: force_curve = AFM force spectroscopy on the slave plant (force_curve.*, "
@@ -321,6 +367,8 @@ std::vector<KeySpec> MakeSchema() {
       Auto("force_curve.output_interval", d::kTime, ValueRule::kPositive,
            "Time between logged samples; auto = the time for 0.05 nm of piezo travel."),
   };
+  AppendLinkKeys(schema);
+  return schema;
 }
 
 }  // namespace

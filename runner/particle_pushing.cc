@@ -116,7 +116,7 @@ RunResult RunParticlePushingExperiment(const config::Scenario& scenario, const R
       ++stroke_ticks;
     }
   };
-  const auto append = [&](const session::SessionSample& s, RunLog::RowAppender row) {
+  const auto append = [&](const session::SessionSample& s, RunLog::RowAppender& row) {
     row.Integer(static_cast<long long>(s.sequence))
         .Real(s.time_s)
         .Real(s.p_MH[0])
@@ -189,6 +189,7 @@ RunResult RunParticlePushingExperiment(const config::Scenario& scenario, const R
   summary["simulated_time_s"] = s.simulated_time_s;
   summary["samples"] = s.num_ticks;
   summary["device_saturated_ticks"] = s.device_saturated_ticks;
+  summary["link"] = SessionLinkSummary(s);
   return run;
 }
 

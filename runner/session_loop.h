@@ -5,11 +5,16 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <optional>
 #include <span>
 #include <string>
+#include <utility>
+#include <vector>
+
+#include <nlohmann/json.hpp>
 
 #include "runner/log_writer.h"
 #include "runner/runner.h"
@@ -24,14 +29,57 @@ inline void ApplyReplayInput(const RunOptions& options, session::SessionParams& 
   }
 }
 
+/// The link columns every session log ends with (docs/run.md): per direction the messages sent, delivered and lost
+/// so far, and the age of the newest message the receiver holds (empty before the first).
+inline constexpr LogColumn kSessionLinkColumns[] = {
+    {"link_command_sent", "", LogColumnKind::kInteger},
+    {"link_command_delivered", "", LogColumnKind::kInteger},
+    {"link_command_lost", "", LogColumnKind::kInteger},
+    {"link_command_age_s", "s", LogColumnKind::kOptionalReal},
+    {"link_feedback_sent", "", LogColumnKind::kInteger},
+    {"link_feedback_delivered", "", LogColumnKind::kInteger},
+    {"link_feedback_lost", "", LogColumnKind::kInteger},
+    {"link_feedback_age_s", "s", LogColumnKind::kOptionalReal},
+};
+
+inline void AppendSessionLinkFields(const session::SessionSample& sample, RunLog::RowAppender& row) {
+  for (const session::SessionLinkSample* link : {&sample.command_link, &sample.feedback_link}) {
+    row.Integer(static_cast<long long>(link->sent))
+        .Integer(static_cast<long long>(link->delivered))
+        .Integer(static_cast<long long>(link->lost))
+        .Optional(std::isnan(link->newest_age_s) ? std::nullopt : std::optional<double>(link->newest_age_s));
+  }
+}
+
+/// The link statistics of summary.json: per direction what the emulator counted (teleop::LinkDirectionStats).
+inline nlohmann::json SessionLinkSummary(const session::SessionSummary& summary) {
+  nlohmann::json link;
+  for (const auto& [name, stats] : {std::pair{"command", &summary.command_link},
+                                    std::pair{"feedback", &summary.feedback_link}}) {
+    link[name] = {{"sent", stats->sent},
+                  {"delivered", stats->forwarded},
+                  {"lost", stats->lost + stats->lost_outage + stats->overflow},
+                  {"lost_by_loss", stats->lost},
+                  {"lost_in_outage", stats->lost_outage},
+                  {"overflow", stats->overflow},
+                  {"reordered", stats->reordered},
+                  {"duplicated", stats->duplicated},
+                  {"stale", stats->stale}};
+  }
+  return link;
+}
+
 /// `observe(sample)` sees every tick (for the kind's own statistics); `append(sample, row)` fills the log row of a
-/// logged tick (`row` = the next row of the RunLog of `columns`), which is written to log.csv in blocks of
+/// logged tick (`row` = the next row of the RunLog of `columns` followed by kSessionLinkColumns, which the loop
+/// fills after `append`), which is written to log.csv in blocks of
 /// `block_rows` (runner/log_writer.h). Returns the RunResult with its log, without summary.
 template <typename Observe, typename Append>
 RunResult RunSessionLoop(session::Session& session, const RunOptions& options, long every, long block_rows,
                          std::span<const LogColumn> columns, Observe&& observe, Append&& append) {
   RunResult run;
-  run.log = RunLog(columns);
+  std::vector<LogColumn> all_columns(columns.begin(), columns.end());
+  all_columns.insert(all_columns.end(), std::begin(kSessionLinkColumns), std::end(kSessionLinkColumns));
+  run.log = RunLog(all_columns);
   LogWriter log(run.log, options, block_rows,
                 static_cast<std::size_t>(session.num_ticks_total() / static_cast<std::uint64_t>(every)) + 1);
   const std::uint64_t total = session.num_ticks_total();
@@ -45,7 +93,9 @@ RunResult RunSessionLoop(session::Session& session, const RunOptions& options, l
     run.max_gap_m = std::max(run.max_gap_m.value_or(sample.gap_m), sample.gap_m);
     observe(sample);
     if (sample.sequence % static_cast<std::uint64_t>(every) == 0) {
-      append(sample, run.log.AppendRow());
+      RunLog::RowAppender row = run.log.AppendRow();
+      append(sample, row);
+      AppendSessionLinkFields(sample, row);
       log.RowAppended();
     }
     if (sample.slave_status != 0) {

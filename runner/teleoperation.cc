@@ -58,7 +58,7 @@ RunResult RunTeleoperationExperiment(const config::Scenario& scenario, const Run
       {"operator_drive_force_y_N", "N", LogColumnKind::kExactReal},
       {"operator_drive_force_z_N", "N", LogColumnKind::kExactReal},
   };
-  const auto append = [](const session::SessionSample& s, RunLog::RowAppender row) {
+  const auto append = [](const session::SessionSample& s, RunLog::RowAppender& row) {
     row.Integer(static_cast<long long>(s.sequence))
         .Real(s.time_s)
         .Real(s.p_MH[2])
@@ -101,6 +101,7 @@ RunResult RunTeleoperationExperiment(const config::Scenario& scenario, const Run
   summary["samples"] = s.num_ticks;
   summary["stale_feedback_ticks"] = s.stale_feedback_ticks;
   summary["device_saturated_ticks"] = s.device_saturated_ticks;
+  summary["link"] = SessionLinkSummary(s);
   return run;
 }
 

@@ -12,6 +12,18 @@ namespace {
 
 std::array<double, 3> ToArray(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
 
+// What the session counts as lost on a direction: the loss chain, outages and a full in-flight store.
+std::uint64_t LinkLost(const teleop::LinkDirectionStats& s) { return s.lost + s.lost_outage + s.overflow; }
+
+template <typename Message>
+void FillLinkSample(const teleop::EmulatedChannel<Message>& channel, double now_s, SessionLinkSample* out) {
+  const teleop::LinkDirectionStats& stats = channel.stats();
+  out->sent = stats.sent;
+  out->delivered = stats.forwarded;
+  out->lost = LinkLost(stats);
+  out->newest_age_s = now_s - channel.newest_forwarded_timestamp_s();
+}
+
 double SessionDuration(const SessionParams& params) {
   return params.duration_s > 0.0 ? params.duration_s : params.intention.duration();
 }
@@ -58,8 +70,9 @@ Session::Impl::Impl(const SessionParams& session_params, std::unique_ptr<teleop:
       ring(sample_ring),
       callback(std::move(sample_callback)) {
   teleop::LinkParams link_params = params.link;
-  link_params.command.seed = MakeSessionStream(params.seed, "transport.command").key();
-  link_params.feedback.seed = MakeSessionStream(params.seed, "transport.feedback").key();
+  const std::uint64_t link_seed = params.link_seed.value_or(params.seed);
+  link_params.command.seed = MakeSessionStream(link_seed, "transport.command").key();
+  link_params.feedback.seed = MakeSessionStream(link_seed, "transport.feedback").key();
   link = std::make_unique<teleop::EmulatedInProcessLink>(link_params, params.loop_rate_hz, params.loop_rate_hz, clock);
   slave = std::make_unique<SlaveSide>(params, &link->slave_side());
   if (simulated_device) device = MakeSessionMasterDevice(params);
@@ -108,6 +121,8 @@ const SessionSample& Session::Impl::Step() noexcept {
   s.pushing_mode = static_cast<std::int32_t>(slave->last_push().mode);
   s.f_fixture_M = ToArray(master->fixture_force().f_A_M);
   s.fixture_deviation_m = master->fixture_force().deviation_m;
+  FillLinkSample(link->command_channel(), s.time_s, &s.command_link);
+  FillLinkSample(link->feedback_channel(), s.time_s, &s.feedback_link);
 
   UpdateSummary();
   summary.wall_time_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -209,9 +224,8 @@ SessionSummary Session::summary() const noexcept {
   }
   m.command_link = impl_->link->command_channel().stats();
   m.feedback_link = impl_->link->feedback_channel().stats();
-  const auto lost = [](const teleop::LinkDirectionStats& s) { return s.lost + s.lost_outage + s.overflow; };
-  m.commands_lost = lost(m.command_link);
-  m.feedback_lost = lost(m.feedback_link);
+  m.commands_lost = LinkLost(m.command_link);
+  m.feedback_lost = LinkLost(m.feedback_link);
   m.real_time_factor = m.wall_time_s > 0.0 ? m.simulated_time_s / m.wall_time_s : 0.0;
   return m;
 }

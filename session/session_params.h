@@ -5,6 +5,7 @@
 /// side (session/slave_side.h).
 
 #include <cstdint>
+#include <optional>
 #include <string_view>
 #include <vector>
 
@@ -98,8 +99,11 @@ struct SessionParams {
 
   /// The link emulator per direction (teleop/link_emulator.h, docs/models.md §10.5): delay, jitter, loss, bursts,
   /// reordering, duplicates, outages, in the session's simulated time. The defaults are a perfect link. The seeds
-  /// are the session's: each direction draws from MakeSessionStream(seed, "transport.command" / "…feedback").
+  /// of `link` are ignored: each direction draws from MakeSessionStream(link_seed or else seed, "transport.command"
+  /// / "transport.feedback").
   teleop::LinkParams link{};
+  /// The seed of the link's delivery schedule; nullopt = `seed` (so link_seed = seed changes nothing).
+  std::optional<std::uint64_t> link_seed;
   SlaveSideParams slave{};
 
   void ValidateOrThrow() const;

@@ -11,6 +11,14 @@
 
 namespace nanoteleop::session {
 
+/// One direction of the link at the end of a tick (SessionSample::command_link, feedback_link).
+struct SessionLinkSample {
+  std::uint64_t sent = 0;
+  std::uint64_t delivered = 0;
+  std::uint64_t lost = 0;
+  double newest_age_s = 0.0;  ///< s, NaN while nothing has been delivered
+};
+
 /// One record per tick, plain and trivially copyable, for a runner to log (CSV blocks, replay).
 struct SessionSample {
   std::uint64_t sequence = 0;          ///< tick index n (= MasterCommand::sequence of this tick)
@@ -43,6 +51,12 @@ struct SessionSample {
   std::int32_t pushing_mode = 0;       ///< contact::PushingMode of the last sub-step
   std::array<double, 3> f_fixture_M{}; ///< virtual-fixture force added on the master, N (M)
   double fixture_deviation_m = 0.0;    ///< commanded tip's distance from the fixture path, m (S)
+  /// The link so far, per direction (teleop/link_emulator.h): messages sent, forwarded to the receiver, lost (loss
+  /// chain, outages, full store: SessionSummary::commands_lost), and the age time_s − timestamp_s of the newest
+  /// message forwarded (the one a latest-value receiver holds; NaN before the first), s. On a perfect link the
+  /// command's age is one tick (stamped at the tick's start), the feedback's 0 (stamped at the slave tick's end).
+  SessionLinkSample command_link{};
+  SessionLinkSample feedback_link{};
 };
 static_assert(std::is_trivially_copyable_v<SessionSample>);
 

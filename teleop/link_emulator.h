@@ -34,6 +34,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <string_view>
 #include <type_traits>
 #include <vector>
@@ -117,6 +118,8 @@ class EmulatedChannel {
   void Pump(double now_s, Forward&& forward) noexcept;
 
   const LinkDirectionStats& stats() const noexcept { return stats_; }
+  /// `timestamp_s` of the newest message forwarded (what a latest-value receiver holds), NaN before the first, s.
+  double newest_forwarded_timestamp_s() const noexcept { return newest_forwarded_timestamp_s_; }
   const LinkDirectionParams& params() const noexcept { return params_; }
   std::size_t capacity() const noexcept { return capacity_; }
 
@@ -147,6 +150,7 @@ class EmulatedChannel {
   std::uint64_t order_ = 0;
   bool have_forwarded_ = false;
   std::uint64_t last_forwarded_sequence_ = 0;
+  double newest_forwarded_timestamp_s_ = std::numeric_limits<double>::quiet_NaN();
   LinkDirectionStats stats_;
 };
 
@@ -335,6 +339,7 @@ void EmulatedChannel<Message>::Pump(double now_s, Forward&& forward) noexcept {
     }
     have_forwarded_ = true;
     last_forwarded_sequence_ = message.sequence;
+    newest_forwarded_timestamp_s_ = message.timestamp_s;
     ++stats_.forwarded;
     forward(message);
   }

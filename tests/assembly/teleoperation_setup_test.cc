@@ -158,5 +158,61 @@ TEST(TeleoperationSetup, RefusalsNameTheKeyTheValueAndTheRule) {
             "--set: loop.rate: 20 kHz: session.loop_rate_hz (20 kHz) must be in (0, 10 kHz]");
 }
 
+TEST(TeleoperationSetup, DefaultLinkIsPerfectAndSeededByTheRun) {
+  const session::SessionParams params = BuildTeleoperationSetup(Teleoperation()).params;
+  EXPECT_TRUE(params.link.command.perfect());
+  EXPECT_TRUE(params.link.feedback.perfect());
+  EXPECT_FALSE(params.link_seed.has_value());
+}
+
+TEST(TeleoperationSetup, LinkKeysReachBothDirectionsAndAnOverrideWins) {
+  const session::SessionParams params =
+      BuildTeleoperationSetup(Teleoperation({"link.delay=20 ms", "link.jitter=5 ms", "link.loss_probability=0.1",
+                                             "link.loss_burst_length=3", "link.reorder_probability=0.05",
+                                             "link.duplicate_probability=0.02", "link.outages=1 s 0.2 s; 3 s 50 ms",
+                                             "link.seed=42", "link.feedback.delay=30 ms",
+                                             "link.command.loss_probability=0.2", "link.feedback.outages=none"}))
+          .params;
+  const teleop::LinkDirectionParams& command = params.link.command;
+  const teleop::LinkDirectionParams& feedback = params.link.feedback;
+  EXPECT_DOUBLE_EQ(command.delay_s, 0.020);
+  EXPECT_DOUBLE_EQ(feedback.delay_s, 0.030);  // the override
+  EXPECT_DOUBLE_EQ(command.jitter_s, 0.005);
+  EXPECT_DOUBLE_EQ(feedback.jitter_s, 0.005);
+  EXPECT_DOUBLE_EQ(command.loss_probability, 0.2);  // the override
+  EXPECT_DOUBLE_EQ(feedback.loss_probability, 0.1);
+  EXPECT_DOUBLE_EQ(command.loss_burst_length, 3.0);
+  EXPECT_DOUBLE_EQ(feedback.loss_burst_length, 3.0);
+  EXPECT_DOUBLE_EQ(command.reorder_probability, 0.05);
+  EXPECT_DOUBLE_EQ(command.duplicate_probability, 0.02);
+  ASSERT_EQ(command.outages.size(), 2u);
+  EXPECT_DOUBLE_EQ(command.outages[1].start_s, 3.0);
+  EXPECT_DOUBLE_EQ(command.outages[1].duration_s, 0.050);
+  EXPECT_TRUE(feedback.outages.empty());  // the override "none"
+  ASSERT_TRUE(params.link_seed.has_value());
+  EXPECT_EQ(*params.link_seed, 42u);
+}
+
+TEST(TeleoperationSetup, LinkRefusalsNameTheKeyInEffect) {
+  EXPECT_EQ(RefusalOf(Teleoperation({"link.delay=10 ms", "link.jitter=20 ms"})),
+            "--set: link.jitter: 20 ms: must be <= link.delay (10 ms) on the command link: a delay cannot be "
+            "negative");
+  EXPECT_EQ(RefusalOf(Teleoperation({"link.delay=10 ms", "link.command.jitter=20 ms"})),
+            "--set: link.command.jitter: 20 ms: must be <= link.delay (10 ms) on the command link: a delay cannot be "
+            "negative");
+  EXPECT_EQ(RefusalOf(Teleoperation({"link.loss_probability=1"})),
+            "--set: link.loss_probability: 1: must be < 1 (a link that loses everything)");
+  EXPECT_EQ(RefusalOf(Teleoperation({"link.loss_burst_length=2", "link.feedback.loss_probability=0.8"})),
+            "--set: link.loss_burst_length: 2: must be >= p/(1 - p) = 4 for link.feedback.loss_probability p = 0.8 "
+            "on the feedback link");
+  EXPECT_EQ(RefusalOf(Teleoperation({"link.feedback.loss_probability=0.8"})), "");  // Bernoulli: any p < 1
+  EXPECT_EQ(RefusalOf(Teleoperation({"link.outages=1 s 0.2 s; 3 s"})),
+            "--set: link.outages: 1 s 0.2 s; 3 s: outage 2 (\"3 s\") must be two times \"start duration\", e.g. "
+            "\"1 s 0.2 s\"");
+  EXPECT_EQ(RefusalOf(Teleoperation({"link.command.outages=1 s 0 s"})),
+            "--set: link.command.outages: 1 s 0 s: outage 1 must last a time > 0");
+  EXPECT_EQ(RefusalOf(Teleoperation({"link.seed=-3"})), "--set: link.seed: -3: must be auto or an integer >= 0");
+}
+
 }  // namespace
 }  // namespace nanoteleop::assembly

@@ -9,3 +9,5 @@ nanoteleop_add_test(runner_particle_pushing_test SOURCES particle_pushing_test.c
 nanoteleop_add_test(runner_stability_map_test SOURCES stability_map_test.cc LIBS nanoteleop::runner LABELS runner)
 nanoteleop_add_test(runner_piezo_tracking_test SOURCES piezo_tracking_test.cc LIBS nanoteleop::runner LABELS runner)
 nanoteleop_add_test(runner_run_log_test SOURCES run_log_test.cc LIBS nanoteleop::runner LABELS runner)
+nanoteleop_add_test(runner_session_link_test SOURCES session_link_test.cc LIBS nanoteleop::runner nanoteleop::config
+                    LABELS runner)

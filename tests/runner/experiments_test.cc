@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "assembly/interaction_setup.h"
+#include "common/csv_table.h"
 #include "common/error.h"
 #include "config/scenario_schema.h"
 #include "runner/runner.h"
@@ -217,6 +218,18 @@ TEST_F(ExperimentsTest, TeleoperatedTouchFeelsTheScaledPullOff) {
   EXPECT_EQ(report.input, "re-simulated from the logged operator input");
 }
 
+// Replaces the field of `column` (named in the header line) in data row `row` of a log.csv's lines.
+void SetField(std::vector<std::string>& lines, std::size_t row, const std::string& column, const std::string& value) {
+  const std::vector<std::string> header = common::SplitCsvRow(lines[0], ',');
+  const auto at = std::find(header.begin(), header.end(), column);
+  ASSERT_NE(at, header.end()) << column;
+  std::vector<std::string> fields = common::SplitCsvRow(lines[row], ',');
+  fields[static_cast<std::size_t>(at - header.begin())] = value;
+  std::string joined = fields[0];
+  for (std::size_t i = 1; i < fields.size(); ++i) joined += "," + fields[i];
+  lines[row] = joined;
+}
+
 // The replay really is driven by the log: a changed operator input in one row changes the replayed handle motion
 // from that tick on (the input column itself is replayed as logged), while a re-simulation from the operator
 // script would instead disagree with the edited input field.
@@ -232,10 +245,8 @@ TEST_F(ExperimentsTest, TeleoperationReplayIsDrivenByTheLoggedOperatorInput) {
     for (std::string line; std::getline(in, line);) lines.push_back(line);
   }
   ASSERT_EQ(lines.size(), 1001u);
-  // Row 500 (tick 499): add 1 N along z to the operator drive force (the last column).
-  std::string& row = lines[500];
-  const std::size_t comma = row.rfind(',');
-  row = row.substr(0, comma + 1) + "1.5";
+  // Row 500 (tick 499): set the operator drive force along z to 1.5 N.
+  SetField(lines, 500, "operator_drive_force_z_N", "1.5");
   {
     std::ofstream out(log, std::ios::trunc);
     for (const auto& line : lines) out << line << "\n";
@@ -260,8 +271,7 @@ TEST_F(ExperimentsTest, TeleoperationReplayRefusesANonNumericOperatorInput) {
     for (std::string line; std::getline(in, line);) lines.push_back(line);
   }
   ASSERT_GT(lines.size(), 20u);
-  std::string& row = lines[20];
-  row = row.substr(0, row.rfind(',') + 1) + "nan";
+  SetField(lines, 20, "operator_drive_force_z_N", "nan");
   {
     std::ofstream out(log, std::ios::trunc);
     for (const auto& line : lines) out << line << "\n";
