@@ -5,12 +5,14 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "apps/commands.h"
 #include "apps/fit_result_json.h"
 #include "apps/plotting.h"
+#include "identification/option_message.h"
 #include "apps/scenario_fit_arguments.h"
 #include "calibration/scenario_fit.h"
 #include "common/quantity.h"
@@ -19,6 +21,20 @@
 
 namespace nanoteleop::apps {
 namespace {
+
+// The scenario fit's options (calibration/scenario_fit.cc names them by field) as this command's flags.
+std::string ScenarioFitFlag(const std::string& field) {
+  static const std::map<std::string, std::string> flags = {
+      {"ScenarioFitOptions.free", "--free"},
+      {"ScenarioFitOptions.matches", "--match"},
+      {"ScenarioFitOptions.abscissa", "--match-by"},
+      {"ScenarioFitOptions.segment", "--segment"},
+      {"ScenarioFitOptions.range_low/range_high", "--match-range"},
+      {"ScenarioFitOptions.loss_scale_sigmas", "--loss"},
+  };
+  const auto it = flags.find(field);
+  return it == flags.end() ? field : it->second;
+}
 
 std::string Format(double v) {
   char buffer[64];
@@ -123,7 +139,13 @@ int RunIdentifyScenario(const IdentifyScenarioOptions& options, std::ostream& ou
   fit.mask_jumps = !options.no_jump_mask;
   if (!options.loss.empty()) fit.loss = identification::ParseRobustLoss(options.loss);
 
-  const calibration::ScenarioFitResult result = calibration::FitScenario(scenario, fit);
+  const calibration::ScenarioFitResult result = [&] {
+    try {
+      return calibration::FitScenario(scenario, fit);
+    } catch (const identification::OptionError& error) {
+      throw common::ValidationError(error.message().Render(ScenarioFitFlag));
+    }
+  }();
   if (!options.out.empty()) runner::WriteFileAtomically(options.out, result.fitted_yaml);
 
   const std::string data_name = std::filesystem::path(fit.data_path).filename().string();

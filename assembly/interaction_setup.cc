@@ -112,8 +112,7 @@ InteractionSetup BuildInteractionSetup(const config::Scenario& scenario) {
         setup.hamaker_constant > 0 ? nanophysics::CalcWorkOfAdhesion(setup.hamaker_constant, a0) : 0.0;
   }
   auto& contact = setup.params.contact;
-  const auto model = contact::ParseContactModel(scenario.GetChoice("interaction.contact.model"));
-  contact.model = *model;  // the schema admits only known names
+  contact.model = contact::ParseContactModel(scenario.GetChoice("interaction.contact.model"));
   contact.reduced_modulus = setup.reduced_modulus;
   contact.effective_radius = setup.effective_radius;
   contact.work_of_adhesion = setup.work_of_adhesion;

@@ -18,11 +18,25 @@
 #include "common/robust_statistics.h"
 #include "common/validation.h"
 #include "identification/covariance.h"
+#include "identification/option_message.h"
 #include "runner/run_log.h"
 #include "runner/runner.h"
 
 namespace nanoteleop::calibration {
 namespace {
+
+using identification::OptionError;
+using identification::OptionMessage;
+
+// The options by their library names (identification/option_message.h); `nanoteleop identify scenario` renders them
+// as its flags.
+constexpr const char* kFree = "ScenarioFitOptions.free";
+constexpr const char* kMatches = "ScenarioFitOptions.matches";
+constexpr const char* kAbscissa = "ScenarioFitOptions.abscissa";
+constexpr const char* kSegment = "ScenarioFitOptions.segment";
+constexpr const char* kRange = "ScenarioFitOptions.range_low/range_high";
+constexpr const char* kLossScale = "ScenarioFitOptions.loss_scale_sigmas";
+
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 // Central-difference step in the scaled parameter θ (see the header for why 1e-4).
@@ -202,9 +216,11 @@ class Matcher {
           down = down && x[indices[i]] <= x[indices[i - 1]];
         }
         if (!up && !down) {
-          throw common::ValidationError("--match-by " + options_.abscissa.simulated_column +
-                                        ": the simulated abscissa is not monotonic and the log has no segment "
-                                        "column; match by time_s");
+          throw OptionError(OptionMessage()
+                                .Field(kAbscissa)
+                                .Text(" " + options_.abscissa.simulated_column +
+                                      ": the simulated abscissa is not monotonic and the log has no segment "
+                                      "column; match by time_s"));
         }
       }
       SimSeries& out = series[static_cast<std::size_t>(s)];
@@ -523,28 +539,33 @@ config::Scenario ApplyFreeValues(const config::Scenario& scenario, const std::ve
 }
 
 void ValidateScenarioFitOptions(const config::Scenario& scenario, const ScenarioFitOptions& options) {
-  if (options.free.empty()) throw config::ScenarioError("identify scenario: give at least one --free key=initial");
-  if (options.matches.empty()) throw config::ScenarioError("identify scenario: give at least one --match SIMULATED=COLUMN");
+  if (options.free.empty()) {
+    throw OptionError(OptionMessage().Text("identify scenario: give at least one ").Field(kFree).Text(" key=initial"));
+  }
+  if (options.matches.empty()) {
+    throw OptionError(
+        OptionMessage().Text("identify scenario: give at least one ").Field(kMatches).Text(" SIMULATED=COLUMN"));
+  }
   for (std::size_t a = 0; a < options.free.size(); ++a) {
     for (std::size_t b = 0; b < a; ++b) {
       if (options.free[a].key == options.free[b].key) {
-        throw config::ScenarioError("--free " + options.free[a].key + ": given twice");
+        throw OptionError(OptionMessage().Field(kFree).Text(" " + options.free[a].key + ": given twice"));
       }
     }
   }
   if (!options.segment.empty() && options.segment != "approach" && options.segment != "retract") {
-    throw config::ScenarioError("--segment " + options.segment + ": must be approach or retract");
+    throw OptionError(OptionMessage().Field(kSegment).Text(" " + options.segment + ": must be approach or retract"));
   }
   if (options.range_low && options.range_high && !(*options.range_low < *options.range_high)) {
-    throw config::ScenarioError("--match-range: the lower end must be below the upper end");
+    throw OptionError(OptionMessage().Field(kRange).Text(": the lower end must be below the upper end"));
   }
   if (options.loss != identification::RobustLoss::kNone && !(options.loss_scale_sigmas > 0.0)) {
-    throw config::ScenarioError("--loss: the scale must be > 0");
+    throw OptionError(OptionMessage().Field(kLossScale).Text(": the scale must be > 0"));
   }
   for (const FreeKey& free : options.free) {
     const config::KeySpec* spec = FindKeySpec(scenario, free.key);
     if (spec == nullptr || spec->kind != config::ValueKind::kQuantity) {
-      throw config::ScenarioError("--free " + free.key + ": not a quantity key of the scenario");
+      throw OptionError(OptionMessage().Field(kFree).Text(" " + free.key + ": not a quantity key of the scenario"));
     }
   }
 }
@@ -607,8 +628,13 @@ MatchedData SelectMatchedPoints(const LogTable& data, const std::vector<double>&
       used_y.push_back(value);
     }
     if (used_y.empty()) {
-      throw common::ValidationError(data.source + ": no finite data points in column '" + options.matches[m].data_column +
-                                    "' after the --segment / --match-range selection");
+      throw OptionError(OptionMessage()
+                            .Text(data.source + ": no finite data points in column '" + options.matches[m].data_column +
+                                  "' after the ")
+                            .Field(kSegment)
+                            .Text(" / ")
+                            .Field(kRange)
+                            .Text(" selection"));
     }
     matched.sigma.push_back(options.matches[m].sigma ? *options.matches[m].sigma : EstimateNoise(used_y));
   }
@@ -625,15 +651,19 @@ ScenarioFitResult FitScenario(const config::Scenario& scenario, const ScenarioFi
   const LogTable data = ReadCsvTable(options.data_path, options.segment_column);
   const auto data_x_column = data.Find(options.abscissa.data_column);
   if (!data_x_column) {
-    throw common::ValidationError(data.source + ": no column '" + options.abscissa.data_column +
-                                  "' for the abscissa (--match-by); its columns: " + data.ColumnList());
+    throw OptionError(OptionMessage()
+                          .Text(data.source + ": no column '" + options.abscissa.data_column + "' for the abscissa (")
+                          .Field(kAbscissa)
+                          .Text("); its columns: " + data.ColumnList()));
   }
   std::vector<std::size_t> data_y_columns;
   for (const MatchSpec& m : options.matches) {
     const auto found = data.Find(m.data_column);
     if (!found) {
-      throw common::ValidationError(data.source + ": no column '" + m.data_column + "' for --match " +
-                                    m.simulated_column + "=" + m.data_column + "; its columns: " + data.ColumnList());
+      throw OptionError(OptionMessage()
+                            .Text(data.source + ": no column '" + m.data_column + "' for ")
+                            .Field(kMatches)
+                            .Text(" " + m.simulated_column + "=" + m.data_column + "; its columns: " + data.ColumnList()));
     }
     data_y_columns.push_back(*found);
   }
@@ -652,14 +682,17 @@ ScenarioFitResult FitScenario(const config::Scenario& scenario, const ScenarioFi
     throw common::ValidationError("the simulation at the initial values failed: " + failure);
   }
   if (!simulated.Find(options.abscissa.simulated_column)) {
-    throw common::ValidationError("--match-by " + options.abscissa.simulated_column +
-                                  ": the simulated log has no such column; its columns: " + simulated.ColumnList());
+    throw OptionError(OptionMessage()
+                          .Field(kAbscissa)
+                          .Text(" " + options.abscissa.simulated_column +
+                                ": the simulated log has no such column; its columns: " + simulated.ColumnList()));
   }
   for (const MatchSpec& m : options.matches) {
     if (!simulated.Find(m.simulated_column)) {
-      throw common::ValidationError("--match " + m.simulated_column + "=" + m.data_column +
-                                    ": the simulated log has no column '" + m.simulated_column +
-                                    "'; its columns: " + simulated.ColumnList());
+      throw OptionError(OptionMessage()
+                            .Field(kMatches)
+                            .Text(" " + m.simulated_column + "=" + m.data_column + ": the simulated log has no column '" +
+                                  m.simulated_column + "'; its columns: " + simulated.ColumnList()));
     }
   }
   const bool by_time = options.abscissa.simulated_column == "time_s";
@@ -671,8 +704,9 @@ ScenarioFitResult FitScenario(const config::Scenario& scenario, const ScenarioFi
   const std::vector<int> label = LabelDataSegments(data, data_x, simulated, options);
   const int wanted = options.segment == "approach" ? kApproach : options.segment == "retract" ? kRetract : -1;
   if (wanted >= 0 && !sim_segments && !data_segments) {
-    throw config::ScenarioError("--segment " + options.segment +
-                                ": neither the data nor the simulated log has a segment column");
+    throw OptionError(OptionMessage()
+                          .Field(kSegment)
+                          .Text(" " + options.segment + ": neither the data nor the simulated log has a segment column"));
   }
 
   // Matched points; matched per segment, every label is approach or retract (LabelDataSegments).
@@ -706,16 +740,20 @@ ScenarioFitResult FitScenario(const config::Scenario& scenario, const ScenarioFi
       if (p.x < s.x.front() - margin || p.x > s.x.back() + margin) ++outside;
     }
     if (outside == points.size()) {
-      throw common::ValidationError(data.source + ": no overlap: none of the " + std::to_string(points.size()) +
-                                    " data points lies within the simulated " + options.abscissa.simulated_column +
-                                    " range; check --match-by and its unit, or the scenario");
+      throw OptionError(OptionMessage()
+                            .Text(data.source + ": no overlap: none of the " + std::to_string(points.size()) +
+                                  " data points lies within the simulated " + options.abscissa.simulated_column +
+                                  " range; check ")
+                            .Field(kAbscissa)
+                            .Text(" and its unit, or the scenario"));
     }
     if (outside > 0) {
-      throw common::ValidationError(data.source + ": " + std::to_string(outside) + " of " +
-                                    std::to_string(points.size()) + " data points lie outside the simulated " +
-                                    options.abscissa.simulated_column +
-                                    " range (more than one sample spacing beyond it; no extrapolation); narrow "
-                                    "--match-range or widen the scenario");
+      throw OptionError(OptionMessage()
+                            .Text(data.source + ": " + std::to_string(outside) + " of " + std::to_string(points.size()) +
+                                  " data points lie outside the simulated " + options.abscissa.simulated_column +
+                                  " range (more than one sample spacing beyond it; no extrapolation); narrow ")
+                            .Field(kRange)
+                            .Text(" or widen the scenario"));
     }
   }
 

@@ -20,7 +20,7 @@ constexpr double kMaxMaugisParameter = 1e3;
 
 std::string_view ContactModelName(ContactModel model) noexcept { return common::NameOf(kModelNames, model); }
 
-std::optional<ContactModel> ParseContactModel(std::string_view name) { return common::TryParseName(kModelNames, name); }
+ContactModel ParseContactModel(std::string_view name) { return common::ParseName(kModelNames, "contact.model", name); }
 
 void ContactParams::ValidateOrThrow() const {
   const common::Validator v("contact");

@@ -41,8 +41,9 @@ enum class ContactModel { kHertz, kDmt, kJkr, kMaugisDugdale };
 
 /// "hertz", "dmt", "jkr", "maugis_dugdale".
 std::string_view ContactModelName(ContactModel model) noexcept;
-/// Inverse of ContactModelName; std::nullopt for an unknown name.
-std::optional<ContactModel> ParseContactModel(std::string_view name);
+/// Inverse of ContactModelName; throws common::ValidationError for an unknown name
+/// (`contact.model ("hertzian") must be one of hertz, dmt, jkr, maugis_dugdale`).
+ContactModel ParseContactModel(std::string_view name);
 
 /// Effective parameters of one contact. Build from materials and radii with MakeContactParams.
 /// Defaults: Si tip (169 GPa, 0.22) of R = 20 nm on fused SiO₂ (72 GPa, 0.17), DMT, W = 0.0633 J/m²

@@ -261,7 +261,7 @@ TEST(CliTest, AnalyzeContactStiffnessForEveryContactModel) {
     const Result out = RunCli(std::string("analyze --json --set interaction.contact.model=") + model + sets);
     ASSERT_EQ(out.exit_code, 0) << out.err;
     nanoteleop::contact::ContactParams params;
-    params.model = *nanoteleop::contact::ParseContactModel(model);
+    params.model = nanoteleop::contact::ParseContactModel(model);
     params.reduced_modulus = e;
     params.effective_radius = r;
     params.work_of_adhesion = w;

@@ -18,6 +18,7 @@ namespace {
 
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
+using ::testing::Not;
 
 using Result = testing::CliResult;
 using testing::ReadFile;
@@ -82,6 +83,15 @@ TEST_F(IdentifyScenarioCliTest, RefusesOptionsOfTheOtherModelsInOneLine) {
   EXPECT_NE(unknown_key.exit_code, 0);
   EXPECT_THAT(unknown_key.err, HasSubstr("tip.radiu"));
   EXPECT_EQ(std::count(unknown_key.err.begin(), unknown_key.err.end(), '\n'), 1) << unknown_key.err;
+}
+
+// The library names the fit's options by field (calibration/scenario_fit.cc); the command prints its flags.
+TEST_F(IdentifyScenarioCliTest, RefusalsNameTheFlags) {
+  const Result twice = Run("identify scenario " + Path("curve.yaml") + " --scenario " + Path("curve.yaml") +
+                           " --free tip.radius=\"20 nm\" --free tip.radius=\"21 nm\" --match force_N=force_N");
+  EXPECT_NE(twice.exit_code, 0);
+  EXPECT_THAT(twice.err, HasSubstr("--free tip.radius: given twice"));
+  EXPECT_THAT(twice.err, Not(HasSubstr("ScenarioFitOptions")));
 }
 
 }  // namespace

@@ -171,7 +171,7 @@ TEST_F(ScenarioFitRefusalTest, MissingDataColumn) {
   const config::Scenario scenario = TruthScenario();
   ScenarioFitOptions options = TwoKeyOptions(SimulatedLog());
   options.matches.push_back(MatchSpec{"force_N", "F", "nN", kNanonewton, std::nullopt});
-  EXPECT_THAT(FitError(scenario, options), HasSubstr("log.csv: no column 'F' for --match force_N=F; its columns: sequence, time_s"));
+  EXPECT_THAT(FitError(scenario, options), HasSubstr("log.csv: no column 'F' for ScenarioFitOptions.matches force_N=F; its columns: sequence, time_s"));
 }
 
 TEST_F(ScenarioFitRefusalTest, SimulatedColumnAbsent) {
@@ -179,7 +179,7 @@ TEST_F(ScenarioFitRefusalTest, SimulatedColumnAbsent) {
   ScenarioFitOptions options = TwoKeyOptions(SimulatedLog());
   options.matches.push_back(MatchSpec{"tip_force_N", "force_N", "", 1.0, std::nullopt});
   EXPECT_THAT(FitError(scenario, options),
-              HasSubstr("--match tip_force_N=force_N: the simulated log has no column 'tip_force_N'; its columns:"));
+              HasSubstr("ScenarioFitOptions.matches tip_force_N=force_N: the simulated log has no column 'tip_force_N'; its columns:"));
 }
 
 TEST_F(ScenarioFitRefusalTest, NoOverlapOfAbscissae) {
@@ -215,7 +215,7 @@ TEST_F(ScenarioFitRefusalTest, PartialOverlapIsNotExtrapolated) {
 std::string OptionsError(const ScenarioFitOptions& options) {
   try {
     ValidateScenarioFitOptions(TruthScenario(), options);
-  } catch (const config::ScenarioError& error) {
+  } catch (const common::ValidationError& error) {
     return error.what();
   }
   return "no error";
@@ -223,20 +223,20 @@ std::string OptionsError(const ScenarioFitOptions& options) {
 
 TEST(ScenarioFitPiecesTest, OptionChecksBeforeAnyData) {
   ScenarioFitOptions options;
-  EXPECT_THAT(OptionsError(options), HasSubstr("give at least one --free"));
+  EXPECT_THAT(OptionsError(options), HasSubstr("give at least one ScenarioFitOptions.free"));
   options.free.push_back(FreeKey{"cantilever.stiffness", "N/m", 0.17, std::nullopt, std::nullopt});
-  EXPECT_THAT(OptionsError(options), HasSubstr("give at least one --match"));
+  EXPECT_THAT(OptionsError(options), HasSubstr("give at least one ScenarioFitOptions.matches"));
   options.matches.push_back(MatchSpec{"force_N", "F", "", 1.0, std::nullopt});
   EXPECT_EQ(OptionsError(options), "no error");
   ScenarioFitOptions twice = options;
   twice.free.push_back(options.free[0]);
-  EXPECT_THAT(OptionsError(twice), HasSubstr("--free cantilever.stiffness: given twice"));
+  EXPECT_THAT(OptionsError(twice), HasSubstr("ScenarioFitOptions.free cantilever.stiffness: given twice"));
   ScenarioFitOptions choice = options;
   choice.free[0].key = "slave.model";
-  EXPECT_THAT(OptionsError(choice), HasSubstr("--free slave.model: not a quantity key"));
+  EXPECT_THAT(OptionsError(choice), HasSubstr("ScenarioFitOptions.free slave.model: not a quantity key"));
   ScenarioFitOptions segment = options;
   segment.segment = "both";
-  EXPECT_THAT(OptionsError(segment), HasSubstr("--segment both: must be approach or retract"));
+  EXPECT_THAT(OptionsError(segment), HasSubstr("ScenarioFitOptions.segment both: must be approach or retract"));
   ScenarioFitOptions range = options;
   range.range_low = 2e-9;
   range.range_high = 1e-9;
@@ -244,7 +244,7 @@ TEST(ScenarioFitPiecesTest, OptionChecksBeforeAnyData) {
   ScenarioFitOptions loss = options;
   loss.loss = identification::RobustLoss::kHuber;
   loss.loss_scale_sigmas = 0.0;
-  EXPECT_THAT(OptionsError(loss), HasSubstr("--loss: the scale must be > 0"));
+  EXPECT_THAT(OptionsError(loss), HasSubstr("ScenarioFitOptions.loss_scale_sigmas: the scale must be > 0"));
 }
 
 TEST(ScenarioFitPiecesTest, DataSegmentLabels) {

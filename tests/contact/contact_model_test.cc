@@ -6,6 +6,7 @@
 #include <cmath>
 #include <string>
 
+#include "common/error.h"
 #include "common/physical_constants.h"
 #include "common/validation.h"
 
@@ -33,7 +34,12 @@ TEST(ContactModelTest, NamesRoundTrip) {
     EXPECT_EQ(ParseContactModel(ContactModelName(model)), model);
   }
   EXPECT_EQ(ContactModelName(ContactModel::kMaugisDugdale), "maugis_dugdale");
-  EXPECT_FALSE(ParseContactModel("hertzian").has_value());
+  try {
+    ParseContactModel("hertzian");
+    ADD_FAILURE() << "no error";
+  } catch (const common::ValidationError& error) {
+    EXPECT_STREQ(error.what(), "contact.model (\"hertzian\") must be one of hertz, dmt, jkr, maugis_dugdale");
+  }
 }
 
 TEST(ContactModelTest, MakeContactParamsUsesEffectiveQuantities) {
