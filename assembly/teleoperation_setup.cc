@@ -8,6 +8,7 @@
 
 #include "assembly/quantity_pairs.h"
 #include "assembly/scenario_errors.h"
+#include "common/physical_constants.h"
 #include "common/quantity.h"
 #include "common/text.h"
 #include "common/validation.h"
@@ -105,6 +106,49 @@ teleop::LinkDirectionParams BuildLinkDirection(const config::Scenario& scenario,
   return link;
 }
 
+// The slave side of the force-driven laws (docs/models.md §9.3(b)–(d); session/slave_side.h step 2b): the stage's
+// admittance from slave.force_control.*, and the servo gains K_s, B_s the slave closes. Position–position and
+// virtual coupling take them from their master-side coupling at the session's scales, K_s = K/(α_f·α_p),
+// B_s = B/(α_f·α_p), so that the coupling is one spring–damper seen at both scales (force scale α_f, controller.h
+// (b), (d)); four-channel likewise sets its C_s from C_m, and models Ẑ_s as this stage (m_s, b_s).
+void ConfigureForceDrivenSlave(const config::Scenario& scenario, session::SessionParams* params) {
+  session::ForceControlParams& force_control = params->slave.force_control;
+  force_control.damping = scenario.GetQuantity("slave.force_control.damping");
+  force_control.bandwidth_hz = scenario.GetQuantity("slave.force_control.bandwidth");
+  force_control.max_force = scenario.GetQuantity("slave.force_control.max_force");
+  teleop::ControllerConfig& controller = params->controller;
+  const Eigen::Vector3d impedance_scale = params->scaling.scale_factors.ImpedanceScale();
+  const auto servo_from_coupling = [&](const Eigen::Vector3d& stiffness, const Eigen::Vector3d& damping) {
+    force_control.servo_stiffness = stiffness.cwiseQuotient(impedance_scale);
+    force_control.servo_damping = damping.cwiseQuotient(impedance_scale);
+  };
+  switch (controller.kind) {
+    case teleop::ControllerKind::kForceReflecting:
+      force_control.enabled = false;
+      return;
+    case teleop::ControllerKind::kPositionPosition: {
+      teleop::PositionPositionParams& pp = controller.position_position;
+      servo_from_coupling(pp.master_stiffness, pp.master_damping);
+      pp.slave_stiffness = force_control.servo_stiffness;
+      pp.slave_damping = force_control.servo_damping;
+      break;
+    }
+    case teleop::ControllerKind::kFourChannel: {
+      teleop::FourChannelParams& four = controller.four_channel;
+      four.slave_mass = Eigen::Vector3d::Constant(force_control.damping / (2 * common::kPi * force_control.bandwidth_hz));
+      four.slave_damping = Eigen::Vector3d::Constant(force_control.damping);
+      servo_from_coupling(four.master_pd_stiffness, four.master_pd_damping);
+      four.slave_pd_stiffness = force_control.servo_stiffness;
+      four.slave_pd_damping = force_control.servo_damping;
+      break;
+    }
+    case teleop::ControllerKind::kVirtualCoupling:
+      servo_from_coupling(controller.virtual_coupling.coupling_stiffness, controller.virtual_coupling.coupling_damping);
+      break;
+  }
+  force_control.enabled = true;
+}
+
 TeleoperationSetup BuildTeleoperationOrThrow(const config::Scenario& scenario) {
   TeleoperationSetup setup;
   setup.slave = BuildSlaveSetup(scenario);
@@ -172,6 +216,7 @@ session::SessionParams BuildClosedLoopParams(const config::Scenario& scenario, c
     if (!seed || *seed < 0) scenario.Fail("link.seed", "must be auto or an integer >= 0");
     params.link_seed = static_cast<std::uint64_t>(*seed);
   }
+  ConfigureForceDrivenSlave(scenario, &params);
   return params;
 }
 

@@ -268,6 +268,15 @@ std::vector<KeySpec> MakeSchema() {
       Choice("slave.model", {"quasi_static", "dynamic"},
              "Slave model: quasi-static equilibrium with jump detection, or the cantilever ODE integrated with "
              "CVODE."),
+      Quantity("slave.force_control.damping", d::kDamping, ValueRule::kPositive, "1e-3 N*s/m",
+               "Damping b_s of the force-driven stage m_s·v̇ + b_s·v = sat(F_sa) + k_c·δ (session/slave_side.h "
+               "step 2b), realised when controller.architecture commands the slave's force (position_position, "
+               "four_channel, virtual_coupling)."),
+      Quantity("slave.force_control.bandwidth", d::kFrequency, ValueRule::kPositive, "1 kHz",
+               "Mechanical corner f_s = b_s/(2π·m_s) of the force-driven stage (sets m_s)."),
+      Quantity("slave.force_control.max_force", d::kForce, ValueRule::kPositive, "1 uN",
+               "Per-axis limit of the actuator force F_sa the force-driven stage realises (the command is "
+               "clamped)."),
       Boolean("piezo.z.ideal", false, "Treat the z piezo as an ideal position source (no stage dynamics)."),
       Quantity("piezo.z.natural_frequency", d::kFrequency, ValueRule::kPositive, "2 kHz",
                "Closed-loop bandwidth f_n of the z stage (second order)."),

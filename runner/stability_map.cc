@@ -24,10 +24,12 @@ namespace nanoteleop::runner {
 namespace {
 
 struct CellPrediction {
-  double felt_stiffness = 0.0;  // N/m
+  double felt_stiffness = 0.0;  // N/m, the law's (teleop/controller_two_port.h)
   bool stable = false;
   bool colgate_schenkel_passive = false;
   teleop::StabilityBounds bounds;
+  std::optional<double> coupled_max_impedance_scale;           // α_f·α_p at the coupled bound; none: never reached
+  std::optional<double> colgate_schenkel_max_impedance_scale;  // the same for C–S; none also when C–S <= 0
 };
 
 CellPrediction PredictCell(const config::Scenario& cell, double alpha_f, double alpha_p, double k_e) {
@@ -35,7 +37,16 @@ CellPrediction PredictCell(const config::Scenario& cell, double alpha_f, double 
       teleop::MakeControllerTwoPort(assembly::BuildControllerTwoPortParams(cell, alpha_p, alpha_f));
   CellPrediction prediction;
   prediction.bounds = teleop::CalcStabilityBounds(assembly::BuildStabilityBoundsParams(cell), architecture);
-  prediction.felt_stiffness = alpha_f * alpha_p * k_e;
+  prediction.felt_stiffness = teleop::CalcFeltStiffness(architecture, alpha_f * alpha_p * k_e);
+  const auto as_impedance_scale = [k_e](std::optional<double> scaled_stiffness) {
+    return scaled_stiffness ? std::optional<double>(*scaled_stiffness / k_e) : std::nullopt;
+  };
+  prediction.coupled_max_impedance_scale =
+      as_impedance_scale(teleop::CalcMaxScaledStiffness(architecture, prediction.bounds.coupled.upper));
+  if (prediction.bounds.colgate_schenkel_max_stiffness > 0.0) {
+    prediction.colgate_schenkel_max_impedance_scale = as_impedance_scale(
+        teleop::CalcMaxScaledStiffness(architecture, prediction.bounds.colgate_schenkel_max_stiffness));
+  }
   prediction.stable = prediction.felt_stiffness > prediction.bounds.coupled.lower &&
                       prediction.felt_stiffness < prediction.bounds.coupled.upper;
   prediction.colgate_schenkel_passive =
@@ -143,8 +154,10 @@ constexpr LogColumn kCellColumns[] = {
     {"reason", "", LogColumnKind::kText},
     {"predicted_stable", "", LogColumnKind::kInteger},
     {"coupled_max_felt_stiffness_N_per_m", "N/m", LogColumnKind::kReal},
+    {"coupled_max_impedance_scale", "", LogColumnKind::kOptionalReal},
     {"colgate_schenkel_passive", "", LogColumnKind::kInteger},
     {"colgate_schenkel_max_stiffness_N_per_m", "N/m", LogColumnKind::kReal},
+    {"colgate_schenkel_max_impedance_scale", "", LogColumnKind::kOptionalReal},
     {"simulated_time_s", "s", LogColumnKind::kReal},
 };
 
@@ -167,8 +180,10 @@ void AppendCellRow(RunLog& log, long sequence, const CellResult& c) {
       .Text(c.reason)
       .Integer(c.prediction.stable ? 1 : 0)
       .Real(c.prediction.bounds.coupled.upper)
+      .Optional(c.prediction.coupled_max_impedance_scale)
       .Integer(c.prediction.colgate_schenkel_passive ? 1 : 0)
       .Real(c.prediction.bounds.colgate_schenkel_max_stiffness)
+      .Optional(c.prediction.colgate_schenkel_max_impedance_scale)
       .Real(c.simulated_time_s);
 }
 
@@ -301,12 +316,14 @@ RunResult RunStabilityMapExperiment(const config::Scenario& scenario, const RunO
   summary["position_scales"] = grid.position_scales;
   summary["simulated_time_s"] = simulated;
   nlohmann::json controllers = nlohmann::json::object();
+  nlohmann::json agreement_by_controller = nlohmann::json::object();
   for (const std::string& name : grid.controllers) {
     const Counts& counts = per_controller[name];
     // The bounds do not depend on the scales; any cell's scenario gives them.
     const config::Scenario cell = assembly::MakeStabilityMapCellScenario(
         scenario, name, grid.force_scales.front(), grid.position_scales.front(), grid.cell_duration_s);
     const CellPrediction prediction = PredictCell(cell, grid.force_scales.front(), grid.position_scales.front(), k_e);
+    agreement_by_controller[name] = OptionalJson(Fraction(counts.agree, counts.compared));
     controllers[name] = {
         {"cells", counts.cells},
         {"passive_cells", counts.passive},
@@ -314,12 +331,13 @@ RunResult RunStabilityMapExperiment(const config::Scenario& scenario, const RunO
         {"agreement_with_analysis", OptionalJson(Fraction(counts.agree, counts.compared))},
         {"max_stable_impedance_scale", OptionalJson(counts.max_stable)},
         {"min_unstable_impedance_scale", OptionalJson(counts.min_unstable)},
-        {"predicted_max_impedance_scale", prediction.bounds.coupled.upper / k_e},
+        {"predicted_max_impedance_scale", OptionalJson(prediction.coupled_max_impedance_scale)},
         {"predicted_max_felt_stiffness_N_per_m", prediction.bounds.coupled.upper},
-        {"colgate_schenkel_max_impedance_scale", prediction.bounds.colgate_schenkel_max_stiffness / k_e},
+        {"colgate_schenkel_max_impedance_scale", OptionalJson(prediction.colgate_schenkel_max_impedance_scale)},
         {"colgate_schenkel_max_stiffness_N_per_m", prediction.bounds.colgate_schenkel_max_stiffness},
     };
   }
+  summary["agreement_with_analysis_by_controller"] = agreement_by_controller;
   summary["controllers"] = controllers;
   return run;
 }

@@ -10,6 +10,7 @@ namespace {
 
 constexpr double kMaxLoopRateHz = 10e3;
 constexpr int kMaxSubsteps = 1000;
+constexpr const char* kAxes[] = {"x", "y", "z"};
 
 }  // namespace
 
@@ -56,7 +57,6 @@ void SessionParams::ValidateOrThrow() const {
   master.human.ValidateOrThrow();
   scaling.ValidateOrThrow();
   for (int i = 0; i < 3; ++i) {
-    static constexpr const char* kAxes[] = {"x", "y", "z"};
     const std::string field = std::string("initial_p_ST.") + kAxes[i];
     v.InClosedRange(field, initial_p_ST[i], "m", scaling.slave_workspace.lower[i], scaling.slave_workspace.upper[i]);
   }
@@ -72,6 +72,17 @@ void SessionParams::ValidateOrThrow() const {
     slave.particle.model.ValidateOrThrow();
     v.Finite("slave.particle.initial_p_PS.x", slave.particle.initial_p_PS.x(), "m");
     v.Finite("slave.particle.initial_p_PS.y", slave.particle.initial_p_PS.y(), "m");
+  }
+  {
+    v.Positive("slave.force_control.damping", slave.force_control.damping, "N·s/m");
+    v.Positive("slave.force_control.bandwidth_hz", slave.force_control.bandwidth_hz, "Hz");
+    v.Positive("slave.force_control.max_force", slave.force_control.max_force, "N");
+    for (int i = 0; i < 3; ++i) {
+      v.Positive(std::string("slave.force_control.servo_stiffness.") + kAxes[i], slave.force_control.servo_stiffness[i],
+                 "N/m");
+      v.NonNegative(std::string("slave.force_control.servo_damping.") + kAxes[i], slave.force_control.servo_damping[i],
+                    "N·s/m");
+    }
   }
   if (master.path_fixture_enabled) master.path_fixture.ValidateOrThrow();
   if (slave.use_force_sensor) slave.sensor.ValidateOrThrow();

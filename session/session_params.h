@@ -62,6 +62,22 @@ struct ParticlePlantParams {
   Eigen::Vector2d initial_p_PS = Eigen::Vector2d::Zero();  ///< particle centre at t = 0, m (S, sample plane)
 };
 
+/// The force-driven stage of session/slave_side.h (the slave-side law of docs/models.md §9.3(b)–(d)): the piezo
+/// stage under force control, with the cantilever deflection as its force sensor, realises the admittance
+/// Z_s = m_s·s + b_s driven by the slave actuator force F_sa = f_ff + K_s·(p_ref − p_ST) + B_s·(v_ref − v_ST) plus
+/// the sensed tip force; the servo C_s = B_s + K_s/s runs on the slave at its sub-step rate on the reference and
+/// feed-forward the master sends (an impedance command). Used iff `enabled` (the assembly sets it, and the gains,
+/// for the laws that command the slave's force: position_position, four_channel, virtual_coupling); off, the stage
+/// is a position source and nothing below is read.
+struct ForceControlParams {
+  bool enabled = false;
+  double damping = 1e-3;         ///< b_s, N·s/m, > 0
+  double bandwidth_hz = 1000.0;  ///< f_s = b_s/(2π·m_s), Hz, > 0 (the stage's mechanical corner)
+  double max_force = 1e-6;       ///< per-axis clamp of F_sa, N, > 0
+  Eigen::Vector3d servo_stiffness = Eigen::Vector3d::Constant(2.0);   ///< K_s, N/m, > 0
+  Eigen::Vector3d servo_damping = Eigen::Vector3d::Constant(2e-5);    ///< B_s, N·s/m, >= 0
+};
+
 struct SlaveSideParams {
   simulation::SlaveModelKind model = simulation::SlaveModelKind::kQuasiStatic;
   simulation::SlaveParams slave{};                 ///< tip–sample, cantilever, Z piezo (dynamic model)
@@ -74,6 +90,7 @@ struct SlaveSideParams {
   actuators::CantileverSensorParams sensor{};      ///< normal_spring_constant should equal k_c (calibration)
   bool sensor_noise = false;                       ///< false: noiseless transfer (σ ignored)
   ParticlePlantParams particle{};                  ///< lateral particle plant (default off)
+  ForceControlParams force_control{};              ///< force-driven stage (default off: position source)
 };
 
 /// Everything of one session, SI. Validated by Session's constructor (ValidateOrThrow).

@@ -1,16 +1,33 @@
 #include "session/slave_side.h"
 
+#include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <string>
 #include <utility>
 
 #include "actuators/cantilever_sensor.h"
 #include "actuators/piezo_dynamics.h"
+#include "common/physical_constants.h"
 #include "common/validation.h"
 #include "scaling/workspace_box.h"
 
 namespace nanoteleop::session {
+
+namespace {
+
+// m_s·p̈ + (b_s + B_s)·ṗ + K_s·p = K_s·u as ω_n²/(s² + 2ζω_n·s + ω_n²): ω_n = √(K_s/m_s), ζ = (b_s + B_s)/(2√(K_s·m_s)).
+actuators::SecondOrderStepper MakeServoStepper(const ForceControlParams& p, int axis, double h) {
+  const double mass = p.damping / (2.0 * common::kPi * p.bandwidth_hz);
+  const double stiffness = p.servo_stiffness[axis];
+  actuators::SecondOrderParams servo;
+  servo.natural_frequency = std::sqrt(stiffness / mass) / (2.0 * common::kPi);
+  servo.damping_ratio = (p.damping + p.servo_damping[axis]) / (2.0 * std::sqrt(stiffness * mass));
+  return actuators::SecondOrderStepper(servo, h);
+}
+
+}  // namespace
 
 // The models are built once and never change (the slave model keeps its integrator workspace); everything a tick
 // changes is in `State`.
@@ -32,12 +49,16 @@ struct SlaveSide::Impl {
     int events_last_tick = 0;
     contact::ParticlePushState particle{};
     contact::ParticlePushStep push{};
+    Eigen::Vector3d admittance_p = Eigen::Vector3d::Zero();  ///< force-driven stage position, m (S)
+    Eigen::Vector3d admittance_v = Eigen::Vector3d::Zero();  ///< its velocity, m/s
   };
 
   Impl(const SessionParams& params, teleop::SlaveSideTransport* slave_transport);
   Eigen::Vector3d CalcTrueTipForce() const noexcept;
   void ReadSensorAndFill(double time) noexcept;
   void Tick() noexcept;
+  void StepForceDriven(double h) noexcept;
+  void AdvancePlant(const Eigen::Vector3d& r, double h) noexcept;
 
   const double dt;
   const int substeps;
@@ -51,6 +72,12 @@ struct SlaveSide::Impl {
   const actuators::CantileverSensorParams sensor_params;
   const bool particle_enabled;
   const contact::ParticlePushingParams particle_model;
+  const bool force_driven;
+  const ForceControlParams force_control;
+  const double stage_time_constant;  // m_s/b_s = 1/(2π·f_s), s
+  const double stage_decay;          // exp(−h·b_s/m_s) over one sub-step
+  // Per axis, the stage with its servo closed, m_s·p̈ + (b_s + B_s)·ṗ + K_s·p = K_s·u: exact ZOH over a sub-step.
+  const std::array<actuators::SecondOrderStepper, 3> servo_steppers;
   teleop::SlaveSideTransport* transport;
   State state;
 };
@@ -68,6 +95,13 @@ SlaveSide::Impl::Impl(const SessionParams& params, teleop::SlaveSideTransport* s
       sensor_params(params.slave.sensor),
       particle_enabled(params.slave.particle.enabled),
       particle_model(params.slave.particle.model),
+      force_driven(params.slave.force_control.enabled),
+      force_control(params.slave.force_control),
+      stage_time_constant(1.0 / (2.0 * common::kPi * force_control.bandwidth_hz)),
+      stage_decay(std::exp(-dt / params.slave.substeps / stage_time_constant)),
+      servo_steppers{MakeServoStepper(force_control, 0, dt / params.slave.substeps),
+                     MakeServoStepper(force_control, 1, dt / params.slave.substeps),
+                     MakeServoStepper(force_control, 2, dt / params.slave.substeps)},
       transport(slave_transport),
       state{.sensor = actuators::MakeCantileverSensorState(MakeSessionStream(params.seed, "sensor"))} {
   const Eigen::Vector3d& p0 = params.initial_p_ST;
@@ -83,6 +117,7 @@ SlaveSide::Impl::Impl(const SessionParams& params, teleop::SlaveSideTransport* s
     state.push = contact::StepParticlePush(particle_model, p0.head<2>(), state.output.state.gap, &state.particle);
   }
   state.reference = p0;
+  state.admittance_p = p0;
   state.command.p_ST_command = teleop::ToWire(p0);
   state.p_ST = Eigen::Vector3d(p0.x(), p0.y(), surface_z + state.output.state.piezo_position);
   ReadSensorAndFill(0.0);
@@ -126,43 +161,96 @@ void SlaveSide::Impl::ReadSensorAndFill(double time) noexcept {
   feedback.status_flags = flags;
 }
 
+// Slave tick step 2b (slave_side.h): per axis, F_sa = f_ff + K_s·(p_ref − p) + B_s·(v_ref − v) at the start of the
+// sub-step. Within ±max_force the servo is closed exactly, m_s·p̈ + (b_s + B_s)·ṗ + K_s·p = K_s·u with
+// u = p_ref + (B_s·v_ref + f_ff + f_T_S)/K_s held over the sub-step; beyond it the stage is the open admittance
+// m_s·v̇ + b_s·v = ±max_force + f_T_S (exact ZOH). The result is clamped to the slave workspace.
+void SlaveSide::Impl::StepForceDriven(double h) noexcept {
+  const Eigen::Vector3d p_ref = teleop::AsEigen(state.command.p_ST_command);
+  const Eigen::Vector3d v_ref = teleop::AsEigen(state.command.v_ST_command);
+  const Eigen::Vector3d f_ff = teleop::AsEigen(state.command.f_S_command);
+  const Eigen::Vector3d f_tip = CalcTrueTipForce();
+  const bool command_valid = p_ref.allFinite() && v_ref.allFinite() && f_ff.allFinite();
+  for (int axis = 0; axis < 3; ++axis) {
+    const double k_s = force_control.servo_stiffness[axis];
+    const double b_servo = force_control.servo_damping[axis];
+    double& p = state.admittance_p[axis];
+    double& v = state.admittance_v[axis];
+    // An invalid command holds the stage where it is (the servo on its own position, no feed-forward).
+    const double target = command_valid ? p_ref[axis] : p;
+    const double target_rate = command_valid ? v_ref[axis] : 0.0;
+    const double feedforward = command_valid ? f_ff[axis] : 0.0;
+    const double actuator = feedforward + k_s * (target - p) + b_servo * (target_rate - v);
+    if (std::abs(actuator) <= force_control.max_force) {
+      actuators::SecondOrderState servo{p, v};
+      servo_steppers[static_cast<std::size_t>(axis)].Step(
+          target + (b_servo * target_rate + feedforward + f_tip[axis]) / k_s, &servo);
+      p = servo.position;
+      v = servo.velocity;
+    } else {
+      state.flags |= teleop::kSlaveStageSaturated;
+      const double v_inf = (std::copysign(force_control.max_force, actuator) + f_tip[axis]) / force_control.damping;
+      p += v_inf * h + (v - v_inf) * stage_time_constant * (1.0 - stage_decay);
+      v = v_inf + (v - v_inf) * stage_decay;
+    }
+  }
+  const Eigen::Vector3d unclamped = state.admittance_p;
+  if (slave_workspace.Clamp(&state.admittance_p) != 0) {
+    state.flags |= teleop::kSlaveStageSaturated;
+    for (int axis = 0; axis < 3; ++axis) {
+      if (state.admittance_p[axis] != unclamped[axis]) state.admittance_v[axis] = 0.0;
+    }
+  }
+}
+
+void SlaveSide::Impl::AdvancePlant(const Eigen::Vector3d& r, double h) noexcept {
+  state.status = model->Advance(r.z() - surface_z, h, &state.output);
+  state.events_last_tick += state.output.num_events + state.output.num_events_dropped;
+  if (state.status != simulation::SlaveStatus::kOk) {
+    state.failed = true;
+    return;
+  }
+  for (int axis = 0; axis < 2; ++axis) {
+    actuators::SecondOrderState& st = state.lateral[static_cast<std::size_t>(axis)];
+    if (force_driven) {
+      st.position = r[axis];
+      st.velocity = state.admittance_v[axis];
+    } else if (lateral_model == LateralStageModel::kIdeal) {
+      st.velocity = (r[axis] - st.position) / h;
+      st.position = r[axis];
+    } else {
+      lateral_stepper.Step(r[axis], &st);
+    }
+  }
+  if (particle_enabled) {
+    state.push = contact::StepParticlePush(
+        particle_model, Eigen::Vector2d(state.lateral[0].position, state.lateral[1].position),
+        state.output.state.gap, &state.particle);
+  }
+}
+
 void SlaveSide::Impl::Tick() noexcept {
   const std::uint64_t tick = state.sequence;
   ++state.sequence;
   transport->ReceiveLatestCommand(&state.command);
-  const Eigen::Vector3d previous_reference = state.reference;
-  Eigen::Vector3d reference = teleop::AsEigen(state.command.p_ST_command);
   state.flags = 0;
-  if (!reference.allFinite()) reference = previous_reference;
-  if (slave_workspace.Clamp(&reference) != 0) state.flags |= teleop::kSlaveStageSaturated;
-  state.reference = reference;
   state.events_last_tick = 0;
-
-  if (!state.failed) {
-    const double h = dt / substeps;
-    for (int k = 1; k <= substeps; ++k) {
+  const double h = dt / substeps;
+  if (force_driven) {
+    for (int k = 1; k <= substeps && !state.failed; ++k) {
+      StepForceDriven(h);
+      AdvancePlant(state.admittance_p, h);
+    }
+    state.reference = state.admittance_p;
+  } else {
+    const Eigen::Vector3d previous_reference = state.reference;
+    Eigen::Vector3d reference = teleop::AsEigen(state.command.p_ST_command);
+    if (!reference.allFinite()) reference = previous_reference;
+    if (slave_workspace.Clamp(&reference) != 0) state.flags |= teleop::kSlaveStageSaturated;
+    state.reference = reference;
+    for (int k = 1; k <= substeps && !state.failed; ++k) {
       const double fraction = static_cast<double>(k) / substeps;
-      const Eigen::Vector3d r = previous_reference + (reference - previous_reference) * fraction;
-      state.status = model->Advance(r.z() - surface_z, h, &state.output);
-      state.events_last_tick += state.output.num_events + state.output.num_events_dropped;
-      if (state.status != simulation::SlaveStatus::kOk) {
-        state.failed = true;
-        break;
-      }
-      for (int axis = 0; axis < 2; ++axis) {
-        actuators::SecondOrderState& st = state.lateral[static_cast<std::size_t>(axis)];
-        if (lateral_model == LateralStageModel::kIdeal) {
-          st.velocity = (r[axis] - st.position) / h;
-          st.position = r[axis];
-        } else {
-          lateral_stepper.Step(r[axis], &st);
-        }
-      }
-      if (particle_enabled) {
-        state.push = contact::StepParticlePush(
-            particle_model, Eigen::Vector2d(state.lateral[0].position, state.lateral[1].position),
-            state.output.state.gap, &state.particle);
-      }
+      AdvancePlant(previous_reference + (reference - previous_reference) * fraction, h);
     }
   }
   const simulation::SlaveState& s = state.output.state;

@@ -5,10 +5,24 @@
 ///
 /// Slave tick n (from t_n to t_n + T, `slave_substeps` sub-steps of T/N):
 ///   1. newest MasterCommand, if one arrived (else the stage holds the last reference);
-///   2. servo: the stage reference is p_ST_command, clamped to the slave workspace. The AFM stage is a position
-///      source (docs/models.md §9.3(b)): the force commands f_S_command of the force-driven laws (position–position,
-///      four-channel) are carried on the wire but not realised — all four laws drive the stage through
-///      p_ST_command;
+///   2. servo, one of two by the controller's law (docs/models.md §9.3):
+///   2a. position-commanded (force_reflecting, virtual_coupling: their laws command p_ST,ref): the stage reference is
+///      p_ST_command, clamped to the slave workspace — the AFM stage as a position source (§9.3(a));
+///   2b. force-driven (position_position, four_channel: their laws command the slave actuator force F_sa =
+///      f_S_command; `SlaveSideParams::force_control.enabled`): the piezo stage under force control with the
+///      cantilever deflection as its force sensor realises, per axis, the slave of §9.3(c)
+///          m_s·v̇_ST + b_s·v_ST = sat(F_sa) + f_T_S,     m_s = b_s/(2π·f_s),
+///      with f_T_S the force of the sample on the tip as the deflection gives it (z: k_c·δ at the start of each
+///      sub-step, the lever being the stage's force sensor, read ideally at the sub-step rate; x, y: the particle
+///      push reaction, else 0), sat the per-axis clamp at ±force_control.max_force (N, flag kSlaveStageSaturated),
+///      b_s in N·s/m, f_s in Hz. Sign: AFM convention of teleop/controller.h — p_ST and F_sa > 0 away from the
+///      sample, f_T_S > 0 repulsive — so along one axis F_e = −f_T_S and this is §9.3(c)'s
+///      (Z_s + C_s)·v_s = C1·v_m + C3·F_h − F_e with the C_s, C1, C3 terms carried by F_sa. Integrated exactly under a
+///      zero-order hold of the force over each sub-step (F_sa held over the tick, f_T_S over the sub-step), the
+///      result clamped to the slave workspace (the velocity of a clamped axis set to 0). The admittance position is
+///      the piezo reference of step 3 (X, Y: the stage position itself). Validity: linear stage, the lever's own
+///      dynamics left to the slave model; the explicit hold of f_T_S over a sub-step needs
+///      h·k_e/(b_s + B_s) < 1 (k_e ≤ k_c; ≤ 0.2 for k_c = 0.2 N/m and the default b_s at 1 kHz, one sub-step);
 ///   3. X, Y: ideal (p = reference at the end of the tick) or second-order closed-loop stage G(s) (exact ZOH per
 ///      sub-step, actuators/piezo_dynamics.h; default §12: 500 Hz, ζ = 0.7). Z: the SlaveModel — quasi-static
 ///      (ideal piezo, equilibrium with jumps) or dynamic (CVODE across each sub-step, 2 kHz second-order piezo inside

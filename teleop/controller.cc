@@ -40,6 +40,7 @@ bool BeginTick(const BilateralCommonParams& common, const MasterMeasurement& mas
   out->status = ControllerStatus::kOk;
   out->f_A_M.setZero();
   out->slave.f_S_actuator.setZero();
+  out->slave.f_S_feedforward.setZero();
   if (!(dt > 0.0) || !std::isfinite(dt) || !AllFinite(master) || !AllFinite(slave)) {
     out->status = ControllerStatus::kInvalidInput;
     out->slave.p_ST_reference = AsEigen(slave.p_ST).allFinite() ? Eigen::Vector3d(AsEigen(slave.p_ST)) : common.p_ST_offset;
@@ -118,7 +119,7 @@ MasterCommand MakeMasterCommand(std::uint64_t sequence, const MasterMeasurement&
   command.f_H_M = ToWire(master.f_H_M);
   command.p_ST_command = ToWire(output.slave.p_ST_reference);
   command.v_ST_command = ToWire(output.slave.v_ST_reference);
-  command.f_S_command = ToWire(output.slave.f_S_actuator);
+  command.f_S_command = ToWire(output.slave.f_S_feedforward);
   command.flags = master.has_handle_force ? kMasterHandleForceValid : kMasterOk;
   return command;
 }
@@ -256,14 +257,15 @@ ControllerOutput FourChannelController::Update(const MasterMeasurement& master, 
   const Eigen::Vector3d de_s = out.slave.v_ST_reference - v_s;
   const Eigen::Vector3d z_s_of_v_m =
       alpha_p.cwiseProduct(params_.slave_mass.cwiseProduct(a_m) + params_.slave_damping.cwiseProduct(master.v_MH));
-  out.slave.f_S_actuator =
-      params_.slave_pd_stiffness.cwiseProduct(e_s) + params_.slave_pd_damping.cwiseProduct(de_s) + z_s_of_v_m;
+  out.slave.f_S_feedforward = z_s_of_v_m;
   if (master.has_handle_force) {
     const Eigen::Vector3d f_hand = filter_.Update(master.f_H_M, &state->hand_force_filter);
-    out.slave.f_S_actuator += f_hand.cwiseQuotient(alpha_f);
+    out.slave.f_S_feedforward += f_hand.cwiseQuotient(alpha_f);
   } else {
     out.status = Worse(out.status, ControllerStatus::kMissingHandleForce);
   }
+  out.slave.f_S_actuator = params_.slave_pd_stiffness.cwiseProduct(e_s) + params_.slave_pd_damping.cwiseProduct(de_s) +
+                           out.slave.f_S_feedforward;
   EndTick(params_.common, &out);
   return out;
 }
@@ -281,8 +283,12 @@ ControllerOutput VirtualCouplingController::Update(const MasterMeasurement& mast
   const Eigen::Vector3d f_hat = filter_.Update(AsEigen(slave.f_T_S), &state->filter);
   const Eigen::Vector3d stretch = master.p_MH - SlaveAtMasterScale(params_.common, slave.p_ST);
   const Eigen::Vector3d stretch_rate = master.v_MH - AsEigen(slave.v_ST).cwiseQuotient(alpha_p);
-  out.f_A_M = -params_.coupling_stiffness.cwiseProduct(stretch) - params_.coupling_damping.cwiseProduct(stretch_rate) +
-              params_.feedforward_fraction * params_.common.scales.master_newtons_per_tip_newton.cwiseProduct(f_hat);
+  const Eigen::Vector3d coupling_force =
+      params_.coupling_stiffness.cwiseProduct(stretch) + params_.coupling_damping.cwiseProduct(stretch_rate);
+  const Eigen::Vector3d& alpha_f = params_.common.scales.master_newtons_per_tip_newton;
+  out.f_A_M = -coupling_force + params_.feedforward_fraction * alpha_f.cwiseProduct(f_hat);
+  // The coupling's reaction on the slave, at slave scale (the same spring–damper, forces divided by α_f).
+  out.slave.f_S_actuator = coupling_force.cwiseQuotient(alpha_f);
   EndTick(params_.common, &out);
   return out;
 }

@@ -33,9 +33,18 @@
 ///      s/(s/ω_a + 1) (analysis.h models it). Forces f_T_S and f_H_M go through the same H_f.
 ///      F_h needs a handle force sensor (MasterMeasurement::has_handle_force); without one the C3 channel is
 ///      dropped (3-channel, status kMissingHandleForce).
-///  (d) virtual_coupling: f_A_M = −K_vc∘(p_MH − (p_ST − offset)/α_p) − B_vc∘(v_MH − v_ST/α_p) + γ_ff·α_f∘H_f[f_T_S],
-///      slave reference as (a). §9.3(d) writes the feed-forward as −α_f·F̂_s·γ_ff in the F_e convention; in the AFM
-///      convention it is +γ_ff·α_f·f_T_S, so γ_ff = 1, K_vc = B_vc = 0 reduces to (a) with b_v = 0.
+///  (d) virtual_coupling: f_A_M = −F_vc + γ_ff·α_f∘H_f[f_T_S],
+///                        F_vc = K_vc∘(p_MH − (p_ST − offset)/α_p) + B_vc∘(v_MH − v_ST/α_p)   (N, at the master);
+///                        f_S  = F_vc/α_f   (the coupling's reaction on the slave, N; slave reference as (a)).
+///      The same spring–damper acts on both ends, so it stores (α_p/α_f-scaled) energy and returns no more: in
+///      slave units it is the servo K_s = K_vc/(α_f·α_p), B_s = B_vc/(α_f·α_p) (assembly/teleoperation_setup.cc
+///      passes those to the force-driven slave). §9.3(d) writes the feed-forward as −α_f·F̂_s·γ_ff in the F_e
+///      convention; in the AFM convention it is +γ_ff·α_f·f_T_S, so γ_ff = 1, K_vc = B_vc = 0 reduces to (a) with
+///      b_v = 0.
+///
+/// Slave side: (a) commands the stage position; (b)–(d) command the slave actuator force F_sa = f_S, realised by the
+/// force-driven stage of session/slave_side.h (step 2b), which runs the servo part of f_S (K_s, B_s on
+/// p_ST_reference, v_ST_reference) at its own rate and takes the rest, f_S_feedforward, from the wire.
 ///
 /// Real-time contract: `Update` is noexcept, does not allocate, throw or do I/O, and returns a status. Parameters
 /// are validated once at construction (common::ValidationError). State lives in a separate struct; the laws are
@@ -71,7 +80,11 @@ enum class ControllerStatus {
 struct SlaveCommand {
   Eigen::Vector3d p_ST_reference = Eigen::Vector3d::Zero();  ///< m, for position-servo slaves (the piezo loop)
   Eigen::Vector3d v_ST_reference = Eigen::Vector3d::Zero();  ///< m/s
-  Eigen::Vector3d f_S_actuator = Eigen::Vector3d::Zero();    ///< N, for force-driven slave laws (b), (c); else 0
+  Eigen::Vector3d f_S_actuator = Eigen::Vector3d::Zero();    ///< N, F_sa of the force-driven laws (b)–(d); (a): 0
+  /// N, the part of f_S_actuator that does not depend on the slave state (the C1 model term and C3 of (c); 0 for
+  /// (b), (d)): what the master sends as MasterCommand::f_S_command. The slave side closes the rest, its servo
+  /// C_s on (p_ST_reference, v_ST_reference), itself at its own rate (session/slave_side.h step 2b).
+  Eigen::Vector3d f_S_feedforward = Eigen::Vector3d::Zero();
 };
 
 struct ControllerOutput {

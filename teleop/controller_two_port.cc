@@ -37,7 +37,9 @@ ControllerTwoPort MakeControllerTwoPort(const ControllerTwoPortParams& p) {
       model.master_damping = p.master_damping;
       model.master_pd_stiffness = p.master_pd_stiffness;
       model.master_pd_damping = p.master_pd_damping;
-      return AsTwoPort(model, model.master_pd_damping);
+      ControllerTwoPort two_port = AsTwoPort(model, model.master_pd_damping);
+      two_port.coupling_stiffness = model.master_pd_stiffness;
+      return two_port;
     }
     case ControllerKind::kFourChannel: {
       FourChannelModel model;
@@ -61,7 +63,22 @@ ControllerTwoPort MakeControllerTwoPort(const ControllerTwoPortParams& p) {
   model.coupling_stiffness = p.coupling_stiffness;
   model.coupling_damping = p.coupling_damping;
   model.force_lag_s = p.force_lag_s;
-  return AsTwoPort(model, model.coupling_damping);
+  ControllerTwoPort two_port = AsTwoPort(model, model.coupling_damping);
+  two_port.coupling_stiffness = model.coupling_stiffness;
+  return two_port;
+}
+
+double CalcFeltStiffness(const ControllerTwoPort& two_port, double scaled_environment_stiffness) {
+  const double k_c = two_port.coupling_stiffness;
+  if (k_c <= 0.0) return scaled_environment_stiffness;
+  return k_c * scaled_environment_stiffness / (k_c + scaled_environment_stiffness);
+}
+
+std::optional<double> CalcMaxScaledStiffness(const ControllerTwoPort& two_port, double max_felt_stiffness) {
+  const double k_c = two_port.coupling_stiffness;
+  if (k_c <= 0.0) return max_felt_stiffness;
+  if (k_c <= max_felt_stiffness) return std::nullopt;
+  return max_felt_stiffness * k_c / (k_c - max_felt_stiffness);
 }
 
 StabilityBounds CalcStabilityBounds(const StabilityBoundsParams& p, const ControllerTwoPort& two_port) {

@@ -9,7 +9,16 @@
 ///   coupled stability of scheme (a): −k_h < K < b/τ + b²/m + k_h·b·τ/m with m = m_h + m_m,
 ///     b = b_h + b_m + the controller's loop damping, τ = τ_f + T (force filter lag + one tick) (V18).
 /// The coupled bound is derived for scheme (a); for the other controllers it is evaluated with their loop damping.
+///
+/// Felt stiffness in contact (static, per axis), K' = α_f·α_p·k_e the scaled environment stiffness:
+///   force_reflecting, four_channel: K = K';
+///   position_position, virtual_coupling: K = K_c·K'/(K_c + K'), K_c = K_m resp. K_vc — the coupling spring in series
+///     with the scaled environment, since the slave is force-driven by the same coupling at slave scale
+///     (K_s = K_c/(α_f·α_p), session/slave_side.h step 2b; docs/models.md §9.3(b), (d): the felt stiffness is capped
+///     by the coupling gain). γ_ff = 0 (the stability map's and the schema's case).
 /// Validity: linear, continuous-time models; saturation, friction and quantisation are not in them.
+
+#include <optional>
 
 #include "teleop/analysis.h"
 #include "teleop/controller.h"
@@ -36,9 +45,16 @@ struct ControllerTwoPort {
   PoleCondition poles = PoleCondition::kAssumed;
   double rendered_damping = 0.0;  ///< digital damping on the master, N·s/m (costs physical damping under C–S)
   double loop_damping = 0.0;      ///< damping the controller adds in the coupled (continuous) model, N·s/m
+  double coupling_stiffness = 0.0;  ///< K_c in series with the scaled environment, N/m; 0 = none (K = K')
 };
 
 ControllerTwoPort MakeControllerTwoPort(const ControllerTwoPortParams& params);
+
+/// The felt stiffness K (N/m) of the file comment for a scaled environment stiffness K' = α_f·α_p·k_e >= 0 (N/m).
+double CalcFeltStiffness(const ControllerTwoPort& two_port, double scaled_environment_stiffness);
+/// The largest K' whose felt stiffness stays below `max_felt_stiffness` (N/m, > 0); nullopt when every K' does
+/// (a series coupling K_c <= max_felt_stiffness).
+std::optional<double> CalcMaxScaledStiffness(const ControllerTwoPort& two_port, double max_felt_stiffness);
 
 struct StabilityBoundsParams {
   double master_mass = 0.0;         ///< kg

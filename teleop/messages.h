@@ -56,7 +56,7 @@ struct MasterCommand {
   WireVector3 f_H_M{};          ///< N (valid if kMasterHandleForceValid)
   WireVector3 p_ST_command{};   ///< reference tip/stage position in S, m
   WireVector3 v_ST_command{};   ///< reference velocity in S, m/s
-  WireVector3 f_S_command{};    ///< slave actuator force for force-driven slave laws (four-channel), N
+  WireVector3 f_S_command{};    ///< feed-forward slave actuator force (ControllerOutput f_S_feedforward), N
   std::uint32_t flags = kMasterOk;
 };
 

@@ -48,13 +48,17 @@ def main() -> int:
                        label=None if label in shown else label, zorder=3)
             shown.add(label)
         first = cells[0]
-        k_e = float(first["felt_stiffness_N_per_m"]) / float(first["impedance_scale"])
+        # The bounds are lines of constant α_f·α_p (the impedance scale at which the law's felt stiffness reaches
+        # them); an empty field = never reached (a series coupling softer than the bound) or C–S <= 0.
         coupled = float(first["coupled_max_felt_stiffness_N_per_m"])
         colgate = float(first["colgate_schenkel_max_stiffness_N_per_m"])
-        ax.plot(line_ps, [coupled / (k_e * p) for p in line_ps], color="tab:blue", linewidth=1.2,
-                label=f"coupled bound K = {coupled:.4g} N/m")
-        if colgate > 0:
-            ax.plot(line_ps, [colgate / (k_e * p) for p in line_ps], color="tab:blue", linewidth=1, linestyle="--",
+        if first["coupled_max_impedance_scale"]:
+            scale = float(first["coupled_max_impedance_scale"])
+            ax.plot(line_ps, [scale / p for p in line_ps], color="tab:blue", linewidth=1.2,
+                    label=f"coupled bound K = {coupled:.4g} N/m")
+        if first["colgate_schenkel_max_impedance_scale"]:
+            scale = float(first["colgate_schenkel_max_impedance_scale"])
+            ax.plot(line_ps, [scale / p for p in line_ps], color="tab:blue", linewidth=1, linestyle="--",
                     label=f"Colgate–Schenkel K = {colgate:.4g} N/m")
         ax.set_xscale("log")
         ax.set_yscale("log")

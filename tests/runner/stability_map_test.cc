@@ -148,6 +148,63 @@ TEST_F(StabilityMapTest, ForceReflectingPassiveBelowAndNotPassiveBeyondTheCouple
   EXPECT_GE(fr.at("min_unstable_impedance_scale").get<double>(), 1e4 * (1 - 1e-12));
 }
 
+// Position–position and virtual coupling drive the slave's force (session/slave_side.h step 2b) through the same
+// coupling at both scales, so the felt stiffness is the coupling in series with α_f·α_p·k_e
+// (teleop/controller_two_port.h) and stays below the coupled bound: every cell on either side of the impedance scale
+// where α_f·α_p·k_e alone would cross it (7.7e3 for force_reflecting) is predicted stable and observed passive.
+// With K_c raised to 20 kN/m the bound is reached at a finite scale: the prediction flips there (the cells beyond
+// it clip the 3 N device, so their verdict is inconclusive and not compared).
+TEST_F(StabilityMapTest, CouplingLawsFeelTheSeriesStiffnessAndArePassiveAcrossTheScaledBound) {
+  config::Scenario scenario = ShippedMap();
+  scenario.ApplySet("stability_map.controllers=position_position,virtual_coupling");
+  scenario.ApplySet("stability_map.position_scale_min=1e-5");
+  scenario.ApplySet("stability_map.position_scale_max=1e-5");
+  scenario.ApplySet("stability_map.position_scale_count=1");
+  scenario.ApplySet("stability_map.force_scale_min=1e7");
+  scenario.ApplySet("stability_map.force_scale_max=1e10");
+  scenario.ApplySet("stability_map.force_scale_count=4");  // α_f·α_p = 1e2 … 1e5, across 7.7e3 and 2.2e4
+  const RunResult result = Run(scenario, "coupling");
+  ASSERT_TRUE(result.ok) << result.message;
+  const std::vector<Row> rows = ReadLog(root_ / "coupling" / "log.csv");
+  ASSERT_EQ(rows.size(), 8u);
+  for (const Row& row : rows) {
+    const double k_c = scenario.GetQuantity(row.at("controller") == "position_position"
+                                                ? "controller.master_pd_stiffness"
+                                                : "controller.coupling_stiffness");
+    // k_e just under k_c = 0.2 N/m (as in the force-reflecting test), so K' = α_f·α_p·k_e within 1 %.
+    const double scaled = 0.2 * std::stod(row.at("impedance_scale"));
+    const double felt = std::stod(row.at("felt_stiffness_N_per_m"));
+    EXPECT_NEAR(felt, k_c * scaled / (k_c + scaled), 0.01 * felt);
+    EXPECT_EQ(row.at("coupled_max_impedance_scale"), "") << "a coupling below the bound never reaches it";
+    EXPECT_EQ(row.at("predicted_stable"), "1");
+    EXPECT_EQ(row.at("contact"), "1");
+    EXPECT_EQ(row.at("passive"), "1") << row.at("controller") << " at α_f = " << row.at("force_scale");
+    EXPECT_EQ(row.at("stable"), "1");
+  }
+  std::ifstream in(root_ / "coupling" / "summary.json");
+  const nlohmann::json summary = nlohmann::json::parse(in);
+  EXPECT_EQ(summary.at("agreement_with_analysis_by_controller").at("position_position"), 1.0);
+  EXPECT_EQ(summary.at("agreement_with_analysis_by_controller").at("virtual_coupling"), 1.0);
+
+  // The stiff coupling: the bound K_max·K_c/(K_c − K_max) in impedance scale, from the closed forms.
+  scenario.ApplySet("controller.master_pd_stiffness=2e4 N/m");
+  scenario.ApplySet("stability_map.controllers=position_position");
+  scenario.ApplySet("stability_map.force_scale_min=1e9");
+  scenario.ApplySet("stability_map.force_scale_max=1e10");
+  scenario.ApplySet("stability_map.force_scale_count=2");
+  scenario.ApplySet("stability_map.duration=1 s");
+  ASSERT_TRUE(Run(scenario, "stiff").ok);
+  const std::vector<Row> stiff = ReadLog(root_ / "stiff" / "log.csv");
+  ASSERT_EQ(stiff.size(), 2u);
+  const double bound = std::stod(stiff[0].at("coupled_max_felt_stiffness_N_per_m"));
+  const double k_e = std::stod(stiff[0].at("felt_stiffness_N_per_m")) * 2e4 /
+                     (2e4 - std::stod(stiff[0].at("felt_stiffness_N_per_m"))) / 1e4;  // K' / (α_f·α_p)
+  EXPECT_NEAR(std::stod(stiff[0].at("coupled_max_impedance_scale")), bound * 2e4 / (2e4 - bound) / k_e,
+              1e-9 * bound / k_e);
+  EXPECT_EQ(stiff[0].at("predicted_stable"), "1");  // α_f·α_p = 1e4 < 2.9e4
+  EXPECT_EQ(stiff[1].at("predicted_stable"), "0");  // α_f·α_p = 1e5
+}
+
 TEST_F(StabilityMapTest, SameScenarioAndSeedGiveAByteIdenticalLog) {
   config::Scenario scenario = ShippedMap();
   scenario.ApplySet("stability_map.controllers=force_reflecting,virtual_coupling");
@@ -208,6 +265,9 @@ INSTANTIATE_TEST_SUITE_P(
         Refusal{"stability_map.position_scale_count=0", "stability_map.position_scale_count"},
         Refusal{"stability_map.duration=0 s", "stability_map.duration"},
         Refusal{"stability_map.passivity_tolerance=-1 uJ", "stability_map.passivity_tolerance"},
+        Refusal{"slave.force_control.damping=0 N*s/m", "--set: slave.force_control.damping: 0 N*s/m: must be > 0"},
+        Refusal{"slave.force_control.max_force=2 m",
+                "--set: slave.force_control.max_force: 2 m: is a length (m); expected a force (N)"},
         Refusal{"run.duration=2 s",
                 "run.duration: 2 s: must be auto for experiment.kind = stability_map (stability_map.duration sets "
                 "each cell's duration)"}));

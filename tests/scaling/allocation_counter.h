@@ -10,6 +10,10 @@ namespace nanoteleop::testing {
 inline std::atomic<long> g_allocation_count{0};
 }  // namespace nanoteleop::testing
 
+// GCC's -Wmismatched-new-delete misfires when these replacements are inlined into the including translation unit's
+// own new/delete pairs (malloc/free inside matching replacements); the pairing is correct.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
 void* operator new(std::size_t size) {
   nanoteleop::testing::g_allocation_count.fetch_add(1, std::memory_order_relaxed);
   if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
@@ -17,3 +21,4 @@ void* operator new(std::size_t size) {
 }
 void operator delete(void* p) noexcept { std::free(p); }
 void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+#pragma GCC diagnostic pop
