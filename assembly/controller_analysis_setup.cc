@@ -29,6 +29,10 @@ ControllerAnalysisSetup BuildControllerAnalysisSetup(const config::Scenario& sce
   z_width.device_damping = scenario.GetQuantity("master.damping");
   z_width.sample_period_s = 1.0 / rate;
   z_width.force_gain = scenario.GetQuantity("master.force_gain");
+  z_width.virtual_mass = scenario.GetQuantity("master.admittance.virtual_mass");
+  z_width.virtual_damping = scenario.GetQuantity("master.admittance.virtual_damping");
+  z_width.inner_stiffness = scenario.GetQuantity("master.admittance.inner_stiffness");
+  z_width.inner_damping = scenario.GetQuantity("master.admittance.inner_damping");
   return setup;
 }
 

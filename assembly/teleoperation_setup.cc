@@ -13,6 +13,7 @@
 #include "common/text.h"
 #include "common/validation.h"
 #include "session/touch_scenario.h"
+#include "teleop/master_control.h"
 
 namespace nanoteleop::assembly {
 namespace {
@@ -203,6 +204,18 @@ session::SessionParams BuildClosedLoopParams(const config::Scenario& scenario, c
   device.coulomb_friction = scenario.GetQuantity("master.coulomb_friction");
   device.encoder_resolution = scenario.GetQuantity("master.encoder_resolution");
   params.master.device = device;
+  teleop::MasterControlParams& control = params.master.control;
+  control.mode = teleop::ParseMasterControlMode(scenario.GetChoice("master.control_mode"));
+  if (control.mode == teleop::MasterControlMode::kClosedLoopImpedance) {
+    control.force_gain = scenario.GetQuantity("master.force_gain");
+  } else if (control.mode == teleop::MasterControlMode::kClosedLoopAdmittance) {
+    control.virtual_mass = scenario.GetQuantity("master.admittance.virtual_mass");
+    control.virtual_damping = scenario.GetQuantity("master.admittance.virtual_damping");
+    control.inner_stiffness = scenario.GetQuantity("master.admittance.inner_stiffness");
+    control.inner_damping = scenario.GetQuantity("master.admittance.inner_damping");
+  }
+  // A closed-loop mode reads the hand force: the device has a handle force sensor.
+  params.master.handle_force_sensor = control.mode != teleop::MasterControlMode::kOpenLoopImpedance;
   teleop::HumanOperatorParams& human = params.master.human;
   human.arm_mass = scenario.GetQuantity("operator.mass");
   human.arm_damping = scenario.GetQuantity("operator.damping");

@@ -9,10 +9,17 @@
 #include "common/validation.h"
 #include "teleop/human_operator.h"
 #include "teleop/intention.h"
+#include "teleop/master_control.h"
 
 namespace nanoteleop::session {
 
 namespace {
+
+teleop::MasterControlParams ControlParams(const SessionParams& params) {
+  teleop::MasterControlParams control = params.master.control;
+  control.sample_period_s = 1.0 / params.loop_rate_hz;
+  return control;
+}
 
 teleop::ControllerConfig PrepareControllerConfig(const SessionParams& params, const Eigen::Vector3d& anchor,
                                                  double dt) {
@@ -69,6 +76,7 @@ struct MasterSide::Impl {
     teleop::PassivityStatus passivity_status = teleop::PassivityStatus::kPassive;
     teleop::MasterDeviceStatus device_status{};
     teleop::FixtureForce fixture_force{};
+    teleop::MasterControlState control{};
   };
 
   Impl(const SessionParams& params, std::unique_ptr<teleop::MasterDevice> master_device,
@@ -87,6 +95,7 @@ struct MasterSide::Impl {
   const scaling::ScalingMap scaling;
   const teleop::ScaledPassivityController passivity;
   const teleop::PathGuidanceFixture fixture;
+  const teleop::MasterControlLaw control_law;
   Eigen::Vector3d anchor_offset;                                   // o_0, the controller's p_ST_offset
   std::optional<const teleop::VirtualFixtureRenderer> fixture_renderer;  // with the fixture enabled
   std::unique_ptr<teleop::MasterDevice> device;
@@ -108,6 +117,7 @@ MasterSide::Impl::Impl(const SessionParams& params, std::unique_ptr<teleop::Mast
       scaling(params.scaling),
       passivity(MakeSessionPassivityParams(params)),
       fixture(params.master.path_fixture),
+      control_law(ControlParams(params)),
       device(std::move(master_device)),
       transport(master_transport) {
   if (device == nullptr) throw common::ValidationError("session.master.device (null) must be a device");
@@ -205,10 +215,20 @@ void MasterSide::Impl::Tick() noexcept {
         fixture, alpha_p.cwiseProduct(measurement.p_MH) + s.scaling.offset_S, alpha_p.cwiseProduct(measurement.v_MH));
     f_A_command += s.fixture_force.f_A_M;
   }
+  // 8. The device's control mode renders that force (open loop: as it is).
+  if (control_law.params().mode != teleop::MasterControlMode::kOpenLoopImpedance) {
+    teleop::MasterControlInput control_input;
+    control_input.p_MH = measurement.p_MH;
+    control_input.v_MH = measurement.v_MH;
+    control_input.f_H_M = measurement.f_H_M;
+    control_input.has_handle_force = measurement.has_handle_force;
+    control_input.f_display_M = f_A_command;
+    f_A_command = control_law.Update(control_input, &s.control).f_A_M;
+  }
   s.device_status = device->Step(f_hand_applied, f_A_command);
   s.f_A_applied = handle.f_a_M;
 
-  // 8. Command to the slave.
+  // 9. Command to the slave.
   teleop::MasterCommand command = teleop::MakeMasterCommand(s.sequence, measurement, s.controller_output);
   if (!s.scaling.engaged) command.flags |= teleop::kMasterClutchOpen;
   transport->SendCommand(command);

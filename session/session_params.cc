@@ -55,6 +55,15 @@ void SessionParams::ValidateOrThrow() const {
   }
   teleop::ValidateOrThrow(master.device);
   master.human.ValidateOrThrow();
+  {
+    teleop::MasterControlParams control = master.control;
+    control.sample_period_s = 1.0 / loop_rate_hz;
+    control.ValidateOrThrow();
+    v.Require(control.mode == teleop::MasterControlMode::kOpenLoopImpedance || master.handle_force_sensor,
+              "master.handle_force_sensor", 0.0, "",
+              "on for master.control.mode = " + std::string(teleop::MasterControlModeName(control.mode)) +
+                  " (a closed-loop mode reads the hand force)");
+  }
   scaling.ValidateOrThrow();
   for (int i = 0; i < 3; ++i) {
     const std::string field = std::string("initial_p_ST.") + kAxes[i];

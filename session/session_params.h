@@ -21,6 +21,7 @@
 #include "teleop/human_operator.h"
 #include "teleop/intention.h"
 #include "teleop/link_emulator.h"
+#include "teleop/master_control.h"
 #include "teleop/master_device.h"
 #include "teleop/passivity.h"
 #include "teleop/transport.h"
@@ -43,6 +44,10 @@ struct MasterSideParams {
   teleop::HumanOperatorParams human{};    ///< §12 operator (m_a 0.1 kg, b_a 2 N·s/m, k_a 300 N/m)
   bool lump_arm_mass = true;              ///< integrate m_m + m_a and apply F_h without the arm inertia
   bool handle_force_sensor = false;       ///< MasterMeasurement::has_handle_force (four-channel C3)
+  /// How the device renders the force to be felt (teleop/master_control.h, docs/models.md §10.1): open-loop
+  /// impedance (f_A = f_D, the default), closed-loop impedance or admittance; the closed-loop modes need
+  /// handle_force_sensor. sample_period_s is the session's loop period (overridden).
+  teleop::MasterControlParams control{};
   std::vector<ClutchInterval> clutch;     ///< sorted, non-overlapping
   /// Path-guidance virtual fixture in S, rendered while engaged and added after the passivity controller.
   bool path_fixture_enabled = false;

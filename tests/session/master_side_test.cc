@@ -187,3 +187,93 @@ TEST(MasterSideDeviceTest, ANullDeviceIsRefused) {
 
 }  // namespace
 }  // namespace nanoteleop::session
+
+namespace nanoteleop::session {
+namespace {
+
+// --- the device's control mode (teleop/master_control.h, docs/models.md §10.1) --------------------------------------
+
+// rms of the hand force along z over the free approach (0.2 … 1.0 s of the touch script: hold, then the 0.8 s
+// approach above the surface), N.
+double FreeMotionHandForceRms(const SessionParams& params) {
+  double sum = 0.0;
+  int n = 0;
+  Session session(params, nullptr, [&](const SessionSample& s) {
+    if (s.time_s > 0.25 && s.time_s < 0.95) {
+      sum += s.f_human[2] * s.f_human[2];
+      ++n;
+    }
+  });
+  session.Run(1000);
+  return std::sqrt(sum / n);
+}
+
+TEST(MasterControlModeInSession, ClosedLoopImpedanceWithZeroGainIsOpenLoop) {
+  SessionParams open = MakeTouchSessionParams();
+  SessionParams closed = open;
+  closed.master.handle_force_sensor = true;
+  closed.master.control.mode = teleop::MasterControlMode::kClosedLoopImpedance;
+  closed.master.control.force_gain = 0.0;
+  Session a(open), b(closed);
+  for (int i = 0; i < 3000; ++i) {
+    const SessionSample& x = a.Step();
+    const SessionSample& y = b.Step();
+    ASSERT_EQ(x.f_H_M, y.f_H_M) << i;  // f_A = f_D + 0·(f_D + f_H) = f_D
+    ASSERT_EQ(x.p_MH, y.p_MH) << i;
+  }
+}
+
+TEST(MasterControlModeInSession, ClosedLoopImpedanceBeyondItsSampledBoundDiverges) {
+  // The handle force sensor reads the hand force including the arm's inertial reaction −m_a·ẍ of the previous
+  // tick, so f_A = K_F·(f_D + f_H) is a sampled acceleration feedback whose pole is −K_F·m_a/(m_d + m_a): unstable
+  // for K_F > (m_d + m_a)/m_a = 2 with the touch's 0.1 kg device and 0.1 kg arm. At K_F = 4 (pole −2) the free
+  // approach diverges into the device's 3 N limit; the open loop holds the hand force at mN.
+  const SessionParams open = MakeTouchSessionParams();
+  SessionParams closed = open;
+  closed.master.handle_force_sensor = true;
+  closed.master.control.mode = teleop::MasterControlMode::kClosedLoopImpedance;
+  closed.master.control.force_gain = 4.0;
+  const double open_rms = FreeMotionHandForceRms(open);
+  EXPECT_LT(open_rms, 0.01);
+  EXPECT_GT(FreeMotionHandForceRms(closed), 100.0 * open_rms);
+}
+
+TEST(MasterControlModeInSession, AdmittanceRunsTheVirtualDynamics) {
+  // Admittance: the handle follows the virtual mass–damper driven by the hand force, through the stiff inner loop.
+  // With a heavier virtual damping the same operator moves the handle less far over the approach.
+  SessionParams light = MakeTouchSessionParams();
+  light.master.handle_force_sensor = true;
+  light.master.control.mode = teleop::MasterControlMode::kClosedLoopAdmittance;
+  light.master.control.virtual_mass = 0.05;
+  light.master.control.virtual_damping = 1.0;
+  light.master.control.inner_stiffness = 5000.0;
+  light.master.control.inner_damping = 2.0;
+  SessionParams heavy = light;
+  heavy.master.control.virtual_damping = 20.0;
+  const auto travel = [](const SessionParams& params) {
+    Session session(params);
+    const double z0 = session.Step().p_MH[2];
+    double z = z0;
+    for (int i = 1; i < 1000; ++i) z = session.Step().p_MH[2];
+    return z0 - z;  // the approach moves the handle down
+  };
+  const double light_travel = travel(light), heavy_travel = travel(heavy);
+  EXPECT_GT(light_travel, 0.0);
+  EXPECT_LT(heavy_travel, light_travel);
+}
+
+TEST(MasterControlModeInSession, ClosedLoopModesNeedTheHandleForceSensor) {
+  SessionParams params = MakeTouchSessionParams();
+  params.master.control.mode = teleop::MasterControlMode::kClosedLoopAdmittance;
+  try {
+    params.ValidateOrThrow();
+    FAIL() << "no error";
+  } catch (const common::ValidationError& error) {
+    EXPECT_STREQ(error.what(),
+                 "session.master.handle_force_sensor (0) must be on for master.control.mode = closed_loop_admittance (a "
+                 "closed-loop mode reads the hand force)");
+  }
+}
+
+}  // namespace
+}  // namespace nanoteleop::session
