@@ -1,13 +1,18 @@
 #include "assembly/teleoperation_setup.h"
 
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <optional>
 #include <string>
 #include <string_view>
+#include <vector>
 #include <utility>
 
 #include "assembly/quantity_pairs.h"
 #include "assembly/scenario_errors.h"
+#include "common/csv_table.h"
+#include "common/error.h"
 #include "common/physical_constants.h"
 #include "common/quantity.h"
 #include "common/text.h"
@@ -150,6 +155,56 @@ void ConfigureForceDrivenSlave(const config::Scenario& scenario, session::Sessio
   force_control.enabled = true;
 }
 
+// The hand force of an operator input file (docs/operator_input.md) at every tick start n·T up to its last row,
+// linearly interpolated. Throws config::ScenarioError on operator.input naming the file, row and column.
+std::vector<Eigen::Vector3d> ReadOperatorInput(const config::Scenario& scenario, double loop_rate_hz) {
+  constexpr const char* kKey = "operator.input";
+  static constexpr const char* kForceColumns[] = {"hand_force_x_N", "hand_force_y_N", "hand_force_z_N"};
+  const std::string& path = scenario.GetText(kKey);
+  common::CsvTable table;
+  try {
+    table = common::ReadCsvTable(path);
+  } catch (const common::Error& error) {
+    scenario.Fail(kKey, error.what());
+  }
+  const auto column = [&](const char* name) {
+    const std::optional<std::size_t> index = table.Find(name);
+    if (!index) {
+      scenario.Fail(kKey, path + ": has no column " + std::string(name) + " (columns: " + table.ColumnList() +
+                              "; needs time_s, hand_force_x_N, hand_force_y_N, hand_force_z_N)");
+    }
+    return &table.numeric[*index];
+  };
+  const std::vector<double>& time = *column("time_s");
+  const std::vector<double>* force[3] = {column(kForceColumns[0]), column(kForceColumns[1]), column(kForceColumns[2])};
+  if (table.rows() < 2) scenario.Fail(kKey, path + ": needs at least two rows (has " + std::to_string(table.rows()) + ")");
+  for (std::size_t row = 0; row < table.rows(); ++row) {
+    const std::string at = path + " row " + std::to_string(row + 1) + ": ";
+    if (!std::isfinite(time[row])) scenario.Fail(kKey, at + "time_s must be a finite number");
+    if (row == 0 && time[row] != 0.0) scenario.Fail(kKey, at + "time_s must start at 0");
+    if (row > 0 && time[row] <= time[row - 1]) scenario.Fail(kKey, at + "time_s must increase from row to row");
+    for (int axis = 0; axis < 3; ++axis) {
+      if (!std::isfinite((*force[axis])[row])) {
+        scenario.Fail(kKey, at + kForceColumns[axis] + " must be a finite number");
+      }
+    }
+  }
+  const double dt = 1.0 / loop_rate_hz;
+  const auto ticks = static_cast<std::size_t>(std::floor(time.back() * loop_rate_hz + 1e-9)) + 1;
+  std::vector<Eigen::Vector3d> drive;
+  drive.reserve(ticks);
+  std::size_t row = 0;
+  for (std::size_t n = 0; n < ticks; ++n) {
+    const double t = static_cast<double>(n) * dt;
+    while (row + 2 < table.rows() && time[row + 1] <= t) ++row;
+    const double w = std::clamp((t - time[row]) / (time[row + 1] - time[row]), 0.0, 1.0);
+    Eigen::Vector3d f;
+    for (int axis = 0; axis < 3; ++axis) f[axis] = (1.0 - w) * (*force[axis])[row] + w * (*force[axis])[row + 1];
+    drive.push_back(f);
+  }
+  return drive;
+}
+
 TeleoperationSetup BuildTeleoperationOrThrow(const config::Scenario& scenario) {
   TeleoperationSetup setup;
   setup.slave = BuildSlaveSetup(scenario);
@@ -176,6 +231,15 @@ TeleoperationSetup BuildTeleoperationOrThrow(const config::Scenario& scenario) {
 
   params.duration_s = scenario.GetQuantityOrAuto("run.duration").value_or(0.0);
   setup.duration_s = params.duration_s > 0.0 ? params.duration_s : params.intention.duration();
+  if (scenario.GetText("operator.input") != "model") {
+    // The recorded hand force drives the handle with the clutch engaged; the run ends at the file's last row.
+    params.master.recorded_operator_drive_force = ReadOperatorInput(scenario, params.loop_rate_hz);
+    params.master.clutch.clear();
+    const double input_s =
+        static_cast<double>(params.master.recorded_operator_drive_force.size()) / params.loop_rate_hz;
+    if (params.duration_s <= 0.0 || params.duration_s > input_s) params.duration_s = input_s;
+    setup.duration_s = params.duration_s;
+  }
   params.ValidateOrThrow();
   return setup;
 }

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -213,12 +214,26 @@ void Scenario::LoadYamlText(std::string_view text, std::string_view source_name)
   for (const auto& [key, value, source] : values) Assign(key, value, source);
 }
 
+void Scenario::ResolveFilePaths(const std::string& scenario_path) {
+  for (auto& [key, entry] : entries_) {
+    if (!entry.spec->file_path || entry.is_default || entry.text == entry.spec->default_value) continue;
+    const std::string_view origin = entry.source.origin;
+    if (origin.substr(0, origin.rfind(':')) != scenario_path) continue;  // given by --set or another file
+    const std::filesystem::path path(entry.text);
+    if (path.is_absolute()) continue;
+    entry.text = std::filesystem::absolute(std::filesystem::path(scenario_path).parent_path() / path)
+                     .lexically_normal()
+                     .string();
+  }
+}
+
 void Scenario::LoadYamlFile(const std::string& path) {
   std::ifstream file(path);
   if (!file) throw ScenarioError(path + ": cannot open scenario file");
   std::stringstream buffer;
   buffer << file.rdbuf();
   LoadYamlText(buffer.str(), path);
+  ResolveFilePaths(path);
 }
 
 void Scenario::ApplySet(std::string_view assignment) {

@@ -51,6 +51,9 @@ struct KeySpec {
   bool auto_allowed = false;  ///< whether "auto" is a legal value
   std::vector<std::string> choices;  ///< for kChoice
   std::string doc;                   ///< one sentence for docs/scenario.md and --help
+  /// A text naming a file: a relative path other than the default, given in a scenario file, is made absolute
+  /// against that file's directory as it is loaded (so scenario.resolved.yaml names the same file from anywhere).
+  bool file_path = false;
 };
 
 /// Where a value came from: "file.yaml:12", "--set", or "default".
@@ -121,6 +124,8 @@ class Scenario {
   };
 
   void Assign(std::string_view key, std::string_view text, const ValueSource& source);
+  // Makes the relative file_path values that `scenario_path` gave absolute (KeySpec::file_path).
+  void ResolveFilePaths(const std::string& scenario_path);
   const Entry& Find(std::string_view key, ValueKind kind) const;
   static void Parse(Entry& entry, std::string_view text, const ValueSource& source);
 

@@ -31,6 +31,12 @@ KeySpec Text(std::string key, std::string default_value, std::string doc) {
                  std::move(doc)};
 }
 
+KeySpec FilePath(std::string key, std::string default_value, std::string doc) {
+  KeySpec spec = Text(std::move(key), std::move(default_value), std::move(doc));
+  spec.file_path = true;
+  return spec;
+}
+
 KeySpec Integer(std::string key, ValueRule rule, std::string default_value, std::string doc) {
   return KeySpec{std::move(key), ValueKind::kInteger, {}, rule, std::move(default_value), false, {}, std::move(doc)};
 }
@@ -327,6 +333,10 @@ std::vector<KeySpec> MakeSchema() {
       Quantity("operator.damping", d::kDamping, ValueRule::kNonNegative, "2 N*s/m", "Hand damping b_h."),
       Quantity("operator.stiffness", d::kStiffness, ValueRule::kNonNegative, "300 N/m", "Hand stiffness k_h (grasp)."),
       // --- the operator's touch script (experiment.kind = teleoperation, stability_map; session/touch_scenario.h) ---
+      FilePath("operator.input", "model",
+               "What drives the handle in a teleoperation run: model = the operator model following the touch script "
+               "(operator.touch.*); else a CSV file of the hand force (docs/operator_input.md), relative to the "
+               "scenario file."),
       Quantity("operator.touch.press_force", d::kForce, ValueRule::kPositive, "0.2 N",
                "Felt force at the hand the operator presses to after the approach (the press target follows the felt "
                "stiffness α_f·α_p·k_c)."),

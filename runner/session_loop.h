@@ -24,6 +24,8 @@ namespace nanoteleop::runner {
 
 /// Replay: the logged operator drive force (RunOptions::replay_operator_drive_force) becomes the session's input.
 inline void ApplyReplayInput(const RunOptions& options, session::SessionParams& params) {
+  if (options.replay_operator_drive_force.empty()) return;
+  params.master.recorded_operator_drive_force.clear();  // replaces an operator input file's force
   for (const auto& drive : options.replay_operator_drive_force) {
     params.master.recorded_operator_drive_force.emplace_back(drive[0], drive[1], drive[2]);
   }

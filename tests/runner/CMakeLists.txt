@@ -11,3 +11,5 @@ nanoteleop_add_test(runner_piezo_tracking_test SOURCES piezo_tracking_test.cc LI
 nanoteleop_add_test(runner_run_log_test SOURCES run_log_test.cc LIBS nanoteleop::runner LABELS runner)
 nanoteleop_add_test(runner_session_link_test SOURCES session_link_test.cc LIBS nanoteleop::runner nanoteleop::config
                     LABELS runner)
+nanoteleop_add_test(runner_operator_input_test SOURCES operator_input_test.cc LIBS nanoteleop::runner nanoteleop::config
+                    LABELS runner)
