@@ -16,8 +16,4 @@ nanoteleop_add_library(runner
   PRIVATE_LIBS nanoteleop::actuators nlohmann_json::nlohmann_json yaml-cpp)
 target_compile_definitions(nanoteleop_runner PRIVATE NANOTELEOP_VERSION="${PROJECT_VERSION}"
                            NANOTELEOP_GIT_REVISION="${NANOTELEOP_GIT_REVISION}")
-# The teleoperation experiment kind needs session/ (the in-process closed loop); without it the kind is refused.
-if(TARGET nanoteleop::session)
-  target_link_libraries(nanoteleop_runner PRIVATE nanoteleop::session)
-  target_compile_definitions(nanoteleop_runner PRIVATE NANOTELEOP_HAVE_SESSION=1)
-endif()
+target_link_libraries(nanoteleop_runner PRIVATE nanoteleop::session)

@@ -10,17 +10,14 @@
 
 #include "runner/log_writer.h"
 
-#ifdef NANOTELEOP_HAVE_SESSION
 #include "assembly/pushing_setup.h"
 #include "assembly/scenario_errors.h"
 #include "contact/particle_pushing.h"
 #include "runner/session_loop.h"
 #include "session/session.h"
-#endif
 
 namespace nanoteleop::runner {
 
-#ifdef NANOTELEOP_HAVE_SESSION
 namespace {
 
 namespace fs = std::filesystem;
@@ -192,17 +189,5 @@ RunResult RunParticlePushingExperiment(const config::Scenario& scenario, const R
   summary["link"] = SessionLinkSummary(s);
   return run;
 }
-
-#else
-
-void ValidateParticlePushing(const config::Scenario& scenario) {
-  scenario.Fail("experiment.kind", "needs the session module, which is not part of this build");
-}
-RunResult RunParticlePushingExperiment(const config::Scenario& scenario, const RunOptions&, nlohmann::json&) {
-  ValidateParticlePushing(scenario);
-  return {};
-}
-
-#endif
 
 }  // namespace nanoteleop::runner

@@ -1,7 +1,7 @@
 #pragma once
 /// The run loop shared by the experiment kinds that drive a session/ Session (teleoperation, particle_pushing):
 /// step to the end, honour the stop flag, report progress, log every N-th tick, stop at a slave failure, and fill
-/// the RunResult's rows, wall time and real-time factor. Needs NANOTELEOP_HAVE_SESSION.
+/// the RunResult's rows, wall time and real-time factor.
 
 #include <algorithm>
 #include <chrono>

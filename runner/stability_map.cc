@@ -14,13 +14,10 @@
 #include "assembly/stability_map_setup.h"
 #include "runner/log_writer.h"
 
-#ifdef NANOTELEOP_HAVE_SESSION
 #include "session/session.h"
-#endif
 
 namespace nanoteleop::runner {
 
-#ifdef NANOTELEOP_HAVE_SESSION
 namespace {
 
 struct CellPrediction {
@@ -341,17 +338,5 @@ RunResult RunStabilityMapExperiment(const config::Scenario& scenario, const RunO
   summary["controllers"] = controllers;
   return run;
 }
-
-#else
-
-void ValidateStabilityMap(const config::Scenario& scenario) {
-  scenario.Fail("experiment.kind", "needs the session module, which is not part of this build");
-}
-RunResult RunStabilityMapExperiment(const config::Scenario& scenario, const RunOptions&, nlohmann::json&) {
-  ValidateStabilityMap(scenario);
-  return {};
-}
-
-#endif
 
 }  // namespace nanoteleop::runner

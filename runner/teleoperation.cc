@@ -7,18 +7,12 @@
 #include "common/validation.h"
 #include "runner/log_writer.h"
 
-#ifdef NANOTELEOP_HAVE_SESSION
 #include "assembly/scenario_errors.h"
 #include "assembly/teleoperation_setup.h"
 #include "runner/session_loop.h"
 #include "session/session.h"
-#endif
 
 namespace nanoteleop::runner {
-
-#ifdef NANOTELEOP_HAVE_SESSION
-
-bool TeleoperationAvailable() { return true; }
 
 void ValidateTeleoperation(const config::Scenario& scenario) {
   // Building the session also validates the controller with the session's scales and periods, and finds the
@@ -110,21 +104,5 @@ void DescribeTeleoperationValues(const config::Scenario& scenario, DerivedValueN
   NoteSlavePlantValues(scenario, setup.slave, notes);
   NoteIfAuto(scenario, notes, "run.duration", common::FormatQuantity(setup.duration_s, "s"));
 }
-
-#else
-
-bool TeleoperationAvailable() { return false; }
-void DescribeTeleoperationValues(const config::Scenario& scenario, DerivedValueNotes& notes) {
-  DescribeSlavePlantValues(scenario, notes);
-}
-void ValidateTeleoperation(const config::Scenario& scenario) {
-  scenario.Fail("experiment.kind", "needs the session module, which is not part of this build");
-}
-RunResult RunTeleoperationExperiment(const config::Scenario& scenario, const RunOptions&, nlohmann::json&) {
-  ValidateTeleoperation(scenario);
-  return {};
-}
-
-#endif
 
 }  // namespace nanoteleop::runner

@@ -21,8 +21,7 @@
 
 namespace nanoteleop::runner {
 
-/// False when the session module is not part of this build (the kind is then refused).
-bool TeleoperationAvailable();
+/// Builds the session (validating the controller with its scales and periods) without running it.
 void ValidateTeleoperation(const config::Scenario& scenario);
 /// The slave plant's values and run.duration (auto = the script's length).
 void DescribeTeleoperationValues(const config::Scenario& scenario, DerivedValueNotes& notes);

@@ -44,7 +44,6 @@ config::Scenario ShortTouch() {
 class ScenarioFitTeleoperationTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    if (!runner::TeleoperationAvailable()) GTEST_SKIP() << "the session module is not part of this build";
     root_ = fs::path(::testing::TempDir()) / ("calibration_teleop_" + std::to_string(::getpid()));
     fs::remove_all(root_);
     fs::create_directories(root_);

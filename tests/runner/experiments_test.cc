@@ -201,7 +201,6 @@ TEST_F(ExperimentsTest, PiezoHysteresisOrdersTheThreeModes) {
 // the tip's pull-off is the closed form 2πRW + 4πRγcosθ of the §12 pair (2 %), and the loop stays passive.
 TEST_F(ExperimentsTest, TeleoperatedTouchFeelsTheScaledPullOff) {
   const config::Scenario scenario = Experiment("teleoperated_touch");
-  if (!TeleoperationAvailable()) GTEST_SKIP() << "session/ is not part of this build";
   const nlohmann::json summary = Run(scenario, "touch");
   const double slave = Value(summary, "slave_pull_off_force_N");
   const double expected = 2 * kPi * 20e-9 * 6.5e-20 / (12 * kPi * std::pow(0.165e-9, 2)) +
@@ -234,7 +233,6 @@ void SetField(std::vector<std::string>& lines, std::size_t row, const std::strin
 // from that tick on (the input column itself is replayed as logged), while a re-simulation from the operator
 // script would instead disagree with the edited input field.
 TEST_F(ExperimentsTest, TeleoperationReplayIsDrivenByTheLoggedOperatorInput) {
-  if (!TeleoperationAvailable()) GTEST_SKIP() << "session/ is not part of this build";
   config::Scenario scenario = Experiment("teleoperated_touch");
   scenario.ApplySet("run.duration=1 s");
   Run(scenario, "touch");
@@ -260,7 +258,6 @@ TEST_F(ExperimentsTest, TeleoperationReplayIsDrivenByTheLoggedOperatorInput) {
 
 // A logged operator input that is not a finite number is refused, naming the row and the column.
 TEST_F(ExperimentsTest, TeleoperationReplayRefusesANonNumericOperatorInput) {
-  if (!TeleoperationAvailable()) GTEST_SKIP() << "session/ is not part of this build";
   config::Scenario scenario = Experiment("teleoperated_touch");
   scenario.ApplySet("run.duration=0.1 s");
   Run(scenario, "touch");

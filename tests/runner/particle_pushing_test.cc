@@ -49,7 +49,6 @@ contact::PushingThresholds ModelThresholds(const config::Scenario& scenario) {
 class ParticlePushingExperimentTest : public test_support::RunDirectoryTest {
  protected:
   void SetUp() override {
-    if (!TeleoperationAvailable()) GTEST_SKIP() << "session/ is not part of this build";
     RunDirectoryTest::SetUp();
   }
   std::string ReadHeader(const std::string& name) {
@@ -184,7 +183,6 @@ std::string Refusal(const std::string& assignment) {
 }
 
 TEST(ParticlePushingRefusalTest, EachRuleIsRefusedWithItsMessage) {
-  if (!TeleoperationAvailable()) GTEST_SKIP() << "session/ is not part of this build";
   EXPECT_EQ(Refusal("pushing.path=0 nm 0 nm"),
             "--set: pushing.path: 0 nm 0 nm: must have 2 to 6 vertices \"x y\" separated by ';' (has 1)");
   EXPECT_EQ(Refusal("pushing.path=0 nm 0 nm; 60 nm"),

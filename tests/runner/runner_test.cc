@@ -133,7 +133,6 @@ TEST_F(RunnerTest, WarnsOnceWhenTheProximityElectrostaticLawLeavesItsValidity) {
 // The same warning from the teleoperation loop (runner/session_loop.h tracks the gap of every tick): the reference
 // touch starts the tip a few nm above the sample, beyond R/5 = 3 nm of a 15 nm tip; 0.3 s of it suffice.
 TEST_F(RunnerTest, TeleoperationWarnsFromTheGapsOfItsTicks) {
-  if (!TeleoperationAvailable()) GTEST_SKIP() << "session/ is not part of this build";
   config::Scenario scenario(config::ScenarioSchema());
   scenario.LoadYamlFile(std::string(NANOTELEOP_SOURCE_DIR) + "/experiments/teleoperated_touch.yaml");
   scenario.ApplySet("run.duration=0.3 s");
