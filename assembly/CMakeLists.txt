@@ -6,3 +6,12 @@ nanoteleop_add_library(assembly
   PUBLIC_LIBS nanoteleop::config nanoteleop::session nanoteleop::contact nanoteleop::simulation nanoteleop::teleop
               nanoteleop::actuators nanoteleop::common
   PRIVATE_LIBS nanoteleop::nanophysics)
+
+# Benchmark (not a ctest): one teleoperation tick as a run builds it, every controller, link emulator and passivity
+# controller on (docs/performance.md).
+if(NANOTELEOP_BUILD_TESTS)
+  add_executable(teleoperation_tick_benchmarks benchmarks/teleoperation_tick_benchmark.cc)
+  target_include_directories(teleoperation_tick_benchmarks PRIVATE ${PROJECT_SOURCE_DIR})
+  target_link_libraries(teleoperation_tick_benchmarks PRIVATE nanoteleop::assembly benchmark::benchmark)
+  nanoteleop_set_warnings(teleoperation_tick_benchmarks)
+endif()

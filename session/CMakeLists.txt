@@ -8,6 +8,7 @@ nanoteleop_add_library(session
 # Benchmark (not a ctest): one closed-loop tick (operator, device, controller, quasi-static slave).
 if(NANOTELEOP_BUILD_TESTS)
   add_executable(session_benchmarks benchmarks/session_benchmark.cc)
+  target_include_directories(session_benchmarks PRIVATE ${PROJECT_SOURCE_DIR})
   target_link_libraries(session_benchmarks PRIVATE nanoteleop::session benchmark::benchmark)
   nanoteleop_set_warnings(session_benchmarks)
 endif()
