@@ -48,7 +48,6 @@ constexpr const char* kPress =
     "1.0,0,0,0.02\n";
 
 TEST_F(OperatorInputTest, TheFileDrivesTheHandleAndReplayReproducesTheRun) {
-  if (!TeleoperationAvailable()) GTEST_SKIP() << "session/ is not part of this build";
   Run(ScenarioWithInput(kPress), "run");
   const RunResult run = RunExperimentInMemory(ScenarioWithInput(kPress), RunOptions{});
   // Ticks at n·T for n = 0…1000 (the last row at 1 s included), linearly interpolated: tick 250 is at 0.25 s.
