@@ -1,6 +1,7 @@
 #include "runner/teleoperation.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <nlohmann/json.hpp>
 
@@ -30,8 +31,8 @@ RunResult RunTeleoperationExperiment(const config::Scenario& scenario, const Run
   ApplyReplayInput(options, params);
   const long every = scenario.GetInteger("logging.every");
   session::Session session(params);
-  // log.csv of a teleoperation run (docs/run.md): the z channels, the contact flags and the per-tick operator
-  // drive force (exact: `replay` feeds it back).
+  // log.csv of a teleoperation run (docs/run.md): the z channels, the contact flags, the per-tick operator drive
+  // force (exact: `replay` feeds it back), then the x and y of the hand, stage, reference, tip and felt force.
   static constexpr LogColumn kTeleoperationColumns[] = {
       {"sequence", "", LogColumnKind::kInteger},
       {"time_s", "s", LogColumnKind::kReal},
@@ -51,6 +52,16 @@ RunResult RunTeleoperationExperiment(const config::Scenario& scenario, const Run
       {"operator_drive_force_x_N", "N", LogColumnKind::kExactReal},
       {"operator_drive_force_y_N", "N", LogColumnKind::kExactReal},
       {"operator_drive_force_z_N", "N", LogColumnKind::kExactReal},
+      {"master_position_x_m", "m", LogColumnKind::kReal},
+      {"master_position_y_m", "m", LogColumnKind::kReal},
+      {"slave_position_x_m", "m", LogColumnKind::kReal},
+      {"slave_position_y_m", "m", LogColumnKind::kReal},
+      {"slave_reference_x_m", "m", LogColumnKind::kReal},
+      {"slave_reference_y_m", "m", LogColumnKind::kReal},
+      {"tip_force_x_N", "N", LogColumnKind::kReal},
+      {"tip_force_y_N", "N", LogColumnKind::kReal},
+      {"master_force_x_N", "N", LogColumnKind::kReal},
+      {"master_force_y_N", "N", LogColumnKind::kReal},
   };
   const auto append = [](const session::SessionSample& s, RunLog::RowAppender& row) {
     row.Integer(static_cast<long long>(s.sequence))
@@ -71,6 +82,9 @@ RunResult RunTeleoperationExperiment(const config::Scenario& scenario, const Run
         .Real(s.f_operator_drive[0])
         .Real(s.f_operator_drive[1])
         .Real(s.f_operator_drive[2]);
+    for (const std::array<double, 3>* v : {&s.p_MH, &s.p_ST, &s.p_ST_reference, &s.f_T_S, &s.f_H_M}) {
+      row.Real((*v)[0]).Real((*v)[1]);
+    }
   };
   const long block_rows = scenario.GetInteger("logging.block_rows");
   const auto observe = [](const session::SessionSample&) {};

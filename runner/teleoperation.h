@@ -7,7 +7,9 @@
 /// log.csv (z axis, the approach axis): sequence,time_s,master_position_m,master_force_N,operator_force_N,
 /// slave_position_m,slave_reference_m,tip_force_N,tip_force_measured_N,gap_m,deflection_m,contact_state,
 /// neck_formed,clutch_engaged,energy_observed_J,operator_drive_force_x_N,operator_drive_force_y_N,
-/// operator_drive_force_z_N. The operator drive force (the hand force F_h without the arm's inertial term −m_a·ẍ;
+/// operator_drive_force_z_N, then the x and y of the hand, stage, reference, tip force and felt force:
+/// master_position_x_m, master_position_y_m, slave_position_x_m, …, master_force_y_N (docs/run.md), and the link
+/// columns (runner/session_loop.h). The operator drive force (the hand force F_h without the arm's inertial term −m_a·ẍ;
 /// the arm mass is integrated with the device) is written with 17 significant digits: it is the replay input
 /// (RunOptions::replay_operator_drive_force), so a replay reproduces the run bit for bit.
 /// Summary: felt_pull_off_force_N, felt_jump_in_force_N, force_tracking_rms_error_N,

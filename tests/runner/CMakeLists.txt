@@ -13,3 +13,5 @@ nanoteleop_add_test(runner_session_link_test SOURCES session_link_test.cc LIBS n
                     LABELS runner)
 nanoteleop_add_test(runner_operator_input_test SOURCES operator_input_test.cc LIBS nanoteleop::runner nanoteleop::config
                     LABELS runner)
+nanoteleop_add_test(runner_teleoperation_log_test SOURCES teleoperation_log_test.cc
+                    LIBS nanoteleop::runner nanoteleop::session nanoteleop::config LABELS runner)

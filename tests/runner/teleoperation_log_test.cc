@@ -1,0 +1,76 @@
+// The x and y columns of the teleoperation log (runner/teleoperation.cc, docs/run.md): each equals the x or y of
+// the session sample of its tick, and the hand's x travels the touch script's lateral offset during the approach.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cmath>
+#include <cstddef>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "assembly/teleoperation_setup.h"
+#include "config/scenario_schema.h"
+#include "runner/runner.h"
+#include "session/session.h"
+
+namespace nanoteleop::runner {
+namespace {
+
+config::Scenario Touch(double duration_s) {
+  config::Scenario scenario(config::ScenarioSchema());
+  scenario.LoadYamlFile(std::string(NANOTELEOP_SOURCE_DIR) + "/experiments/teleoperated_touch.yaml");
+  scenario.ApplySet("run.duration=" + std::to_string(duration_s) + " s");
+  scenario.ApplySet("logging.every=1");
+  return scenario;
+}
+
+// Every row of the new columns against a session stepped alongside from the same scenario: the logged doubles are
+// the sample's x and y exactly (the log keeps them in memory as computed).
+TEST(TeleoperationLog, XYColumnsAreTheSessionSamplesXY) {
+  const config::Scenario scenario = Touch(2.0);
+  const RunResult run = RunExperimentInMemory(scenario, RunOptions{});
+  ASSERT_TRUE(run.ok) << run.message;
+  session::Session session(assembly::BuildTeleoperationSetup(scenario).params);
+  using Vector = std::array<double, 3> session::SessionSample::*;
+  const std::vector<std::pair<std::string, Vector>> channels = {
+      {"master_position", &session::SessionSample::p_MH},
+      {"slave_position", &session::SessionSample::p_ST},
+      {"slave_reference", &session::SessionSample::p_ST_reference},
+      {"tip_force", &session::SessionSample::f_T_S},
+      {"master_force", &session::SessionSample::f_H_M},
+  };
+  ASSERT_EQ(run.log.rows(), 2000u);
+  for (std::size_t row = 0; row < run.log.rows(); ++row) {
+    const session::SessionSample& sample = session.Step();
+    for (const auto& [name, member] : channels) {
+      const std::string unit = name.find("force") != std::string::npos ? "N" : "m";
+      for (std::size_t axis = 0; axis < 2; ++axis) {
+        const std::string column = name + (axis == 0 ? "_x_" : "_y_") + unit;
+        const auto values = run.log.Numbers(column);
+        ASSERT_TRUE(values.has_value()) << column;
+        ASSERT_EQ((*values)[row], (sample.*member)[axis]) << column << " row " << row;
+      }
+    }
+  }
+}
+
+// The touch script moves the intended hand 3 mm along x during the approach (0.2 s to 1 s) and holds it through
+// the press; y stays 0. The handle ends 5 % short of the intention (2.85 mm logged),
+// hence the 10 % tolerance; at α_p lateral = 1e-5 the stage follows by α_p times the handle's travel.
+TEST(TeleoperationLog, HandXMovesByTheLateralOffsetOfTheApproach) {
+  const RunResult run = RunExperimentInMemory(Touch(2.0), RunOptions{});
+  ASSERT_TRUE(run.ok) << run.message;
+  const auto x = *run.log.Numbers("master_position_x_m");
+  const auto y = *run.log.Numbers("master_position_y_m");
+  const auto stage_x = *run.log.Numbers("slave_position_x_m");
+  const std::size_t start = 100;  // 0.1 s, in the initial hold
+  const std::size_t pressed = 1900;  // 1.9 s, in the press
+  EXPECT_NEAR(x[start], 0.0, 1e-5);
+  EXPECT_NEAR(x[pressed] - x[start], 3e-3, 0.1 * 3e-3);
+  EXPECT_NEAR(stage_x[pressed] - stage_x[start], 1e-5 * (x[pressed] - x[start]), 0.01 * 1e-5 * 3e-3);
+  for (std::size_t row = 0; row < y.size(); ++row) ASSERT_NEAR(y[row], 0.0, 1e-9) << row;
+}
+
+}  // namespace
+}  // namespace nanoteleop::runner
