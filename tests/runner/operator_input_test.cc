@@ -9,7 +9,6 @@
 #include "config/scenario.h"
 #include "config/scenario_schema.h"
 #include "runner/runner.h"
-#include "runner/teleoperation.h"
 #include "tests/runner/run_directory_test.h"
 
 namespace nanoteleop::runner {
