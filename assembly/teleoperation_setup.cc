@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -190,6 +191,14 @@ std::vector<Eigen::Vector3d> ReadOperatorInput(const config::Scenario& scenario,
     }
   }
   const double dt = 1.0 / loop_rate_hz;
+  // The file's last time sets the size of the drive table: bounded like every run's tick count.
+  constexpr double kMaxTicks = 1e8;
+  if (time.back() * loop_rate_hz > kMaxTicks) {
+    char last[32];
+    std::snprintf(last, sizeof last, "%g s", time.back());
+    scenario.Fail(kKey, path + ": its last time_s (" + last +
+                            ") gives more than 1e8 ticks at loop.rate; shorten the file or lower loop.rate");
+  }
   const auto ticks = static_cast<std::size_t>(std::floor(time.back() * loop_rate_hz + 1e-9)) + 1;
   std::vector<Eigen::Vector3d> drive;
   drive.reserve(ticks);

@@ -74,6 +74,11 @@ TEST_F(OperatorInputTest, AMalformedFileIsRefusedNamingTheFileRowAndColumn) {
             (root_ / "in" / "touch.yaml").string() + ":4: " + prefix +
                 ": has no column hand_force_y_N (columns: time_s, hand_force_x_N, hand_force_z_N; needs time_s, "
                 "hand_force_x_N, hand_force_y_N, hand_force_z_N)");
+  // Two rows whose last time would make a drive table of 1e12 ticks are refused before any allocation.
+  EXPECT_EQ(RefusalOf(header + "0,0,0,0\n1e9,0,0,0\n"),
+            (root_ / "in" / "touch.yaml").string() + ":4: " + prefix +
+                ": its last time_s (1e+09 s) gives more than 1e8 ticks at loop.rate; shorten the file or lower "
+                "loop.rate");
 }
 
 }  // namespace
