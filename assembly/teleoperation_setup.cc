@@ -109,6 +109,12 @@ teleop::LinkDirectionParams BuildLinkDirection(const config::Scenario& scenario,
       if (duration <= 0.0) scenario.Fail(outages_key, label + " must last a time > 0");
       link.outages.push_back({start, duration});
     }
+    if (link.outages.size() > teleop::kMaxLinkOutages) {
+      scenario.Fail(outages_key, "has " + std::to_string(link.outages.size()) + " outages; at most " +
+                                     std::to_string(teleop::kMaxLinkOutages) +
+                                     " (a longer schedule is a loss process: use loss_probability and "
+                                     "loss_burst_length)");
+    }
   }
   return link;
 }

@@ -25,10 +25,21 @@ std::string Join(const std::vector<std::string>& items, std::string_view separat
   return text;
 }
 
+// A message stays one readable line: a value longer than this is quoted by its start and its length.
+constexpr std::size_t kMaxQuotedValueBytes = 120;
+
+std::string QuotedValue(std::string_view value) {
+  if (value.empty()) return "(empty)";
+  if (value.size() <= kMaxQuotedValueBytes) return std::string(value);
+  std::size_t cut = kMaxQuotedValueBytes - 20;
+  while (cut > 0 && (static_cast<unsigned char>(value[cut]) & 0xC0) == 0x80) --cut;  // not inside a UTF-8 character
+  return std::string(value.substr(0, cut)) + "… (" + std::to_string(value.size()) + " characters)";
+}
+
 [[noreturn]] void Throw(const ValueSource& source, std::string_view key, std::string_view value,
                         std::string_view rule) {
   std::string message = source.origin;
-  message.append(": ").append(key).append(": ").append(value.empty() ? "(empty)" : value).append(": ");
+  message.append(": ").append(key).append(": ").append(QuotedValue(value)).append(": ");
   message.append(rule);
   throw ScenarioError(message);
 }

@@ -70,7 +70,8 @@ void AppendLinkKeys(std::vector<KeySpec>& schema) {
   }
   schema.push_back(Text("link.outages", "none",
                         "Intervals in which the link carries nothing: pairs \"start duration\" of times separated by "
-                        "';', e.g. \"1 s 0.2 s; 3 s 50 ms\" (start >= 0, duration > 0); none = no outage."));
+                        "';', e.g. \"1 s 0.2 s; 3 s 50 ms\" (start >= 0, duration > 0; any order, overlaps joined; at most "
+                        "10000); none = no outage."));
   schema.push_back(Text("link.seed", "auto",
                         "Seed of the link's delivery schedule (each direction draws its own substream of it); auto = "
                         "run.seed. The same seed gives the same schedule bit for bit."));

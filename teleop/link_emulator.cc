@@ -1,5 +1,6 @@
 #include "teleop/link_emulator.h"
 
+#include <algorithm>
 #include <string>
 
 #include "common/error.h"
@@ -27,6 +28,9 @@ void LinkDirectionParams::ValidateOrThrow(std::string_view name) const {
                 common::FormatQuantity(loss_probability / (1.0 - loss_probability), ""));
   v.InClosedRange("reorder_probability", reorder_probability, "", 0.0, 1.0);
   v.InClosedRange("duplicate_probability", duplicate_probability, "", 0.0, 1.0);
+  v.Require(outages.size() <= kMaxLinkOutages, "outages", static_cast<double>(outages.size()), "intervals",
+            "<= " + std::to_string(kMaxLinkOutages) + " (a longer schedule is a loss process: use loss_probability and "
+            "loss_burst_length)");
   for (std::size_t i = 0; i < outages.size(); ++i) {
     const std::string index = "outages[" + std::to_string(i) + "]";
     v.NonNegative(index + ".start_s", outages[i].start_s, "s");
@@ -40,6 +44,30 @@ void LinkParams::ValidateOrThrow(std::string_view name) const {
 }
 
 namespace internal {
+
+std::vector<OutageInterval> MergeOutages(const std::vector<LinkOutage>& outages) {
+  std::vector<OutageInterval> sorted;
+  sorted.reserve(outages.size());
+  for (const LinkOutage& o : outages) sorted.push_back({o.start_s, o.start_s + o.duration_s});
+  std::sort(sorted.begin(), sorted.end(),
+            [](const OutageInterval& a, const OutageInterval& b) { return a.start_s < b.start_s; });
+  std::vector<OutageInterval> merged;
+  merged.reserve(sorted.size());
+  for (const OutageInterval& interval : sorted) {
+    if (!merged.empty() && interval.start_s <= merged.back().end_s) {
+      merged.back().end_s = std::max(merged.back().end_s, interval.end_s);
+    } else {
+      merged.push_back(interval);
+    }
+  }
+  return merged;
+}
+
+bool InMergedOutage(const std::vector<OutageInterval>& merged, double t) noexcept {
+  const auto after = std::upper_bound(merged.begin(), merged.end(), t,
+                                      [](double time, const OutageInterval& o) { return time < o.start_s; });
+  return after != merged.begin() && t < (after - 1)->end_s;
+}
 
 std::size_t InFlightCapacity(const LinkDirectionParams& params, double max_send_rate_hz, std::string_view name) {
   const common::Validator v(name);

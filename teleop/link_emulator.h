@@ -69,6 +69,16 @@ struct LinkOutage {
   double duration_s = 0.0;  ///< s, > 0
 };
 
+/// The most outage intervals one direction takes (a longer schedule is a loss process, not a list).
+inline constexpr std::size_t kMaxLinkOutages = 10000;
+
+namespace internal {
+struct OutageInterval {
+  double start_s;  // s
+  double end_s;    // s, start_s + duration_s of the outage that ends last
+};
+}  // namespace internal
+
 /// One direction of an emulated link. The defaults are a perfect link (no delay, nothing lost).
 struct LinkDirectionParams {
   double delay_s = 0.0;                ///< one-way base delay, s, >= 0
@@ -77,7 +87,7 @@ struct LinkDirectionParams {
   double loss_burst_length = 1.0;      ///< mean number of consecutive losses, >= 1 (1 = independent losses)
   double reorder_probability = 0.0;    ///< probability that a message skips the delay, in [0, 1]
   double duplicate_probability = 0.0;  ///< probability that a message is sent twice, in [0, 1]
-  std::vector<LinkOutage> outages;     ///< intervals in which every message is lost
+  std::vector<LinkOutage> outages;     ///< intervals in which every message is lost (any order, may overlap)
   std::uint64_t seed = 1;              ///< the delivery schedule's random stream
 
   /// True when the direction changes nothing (then the emulator forwards at once, in send order).
@@ -143,6 +153,8 @@ class EmulatedChannel {
   const bool perfect_;
   const double good_to_bad_;  // P(G→B) of the Gilbert–Elliott chain
   const double bad_to_good_;  // P(B→G)
+  // The outages merged into disjoint intervals sorted by start, so a send looks its time up in O(log n).
+  const std::vector<internal::OutageInterval> merged_outages_;
   std::size_t capacity_;
   std::vector<InFlight> heap_;  // reserved to capacity_ at construction
   common::RandomGenerator rng_;
@@ -244,6 +256,10 @@ namespace internal {
 inline double GoodToBad(double p, double burst) { return burst > 1.0 ? p / (burst * (1.0 - p)) : p; }
 inline double BadToGood(double burst) { return burst > 1.0 ? 1.0 / burst : 1.0; }
 std::size_t InFlightCapacity(const LinkDirectionParams& params, double max_send_rate_hz, std::string_view name);
+/// `outages` as disjoint [start, end) intervals sorted by start (overlapping or touching ones joined).
+std::vector<OutageInterval> MergeOutages(const std::vector<LinkOutage>& outages);
+/// Whether t lies in one of `merged` (the output of MergeOutages); O(log n), noexcept.
+bool InMergedOutage(const std::vector<OutageInterval>& merged, double t) noexcept;
 }  // namespace internal
 
 template <typename Message>
@@ -253,6 +269,7 @@ EmulatedChannel<Message>::EmulatedChannel(const LinkDirectionParams& params, dou
       perfect_(params.perfect()),
       good_to_bad_(internal::GoodToBad(params.loss_probability, params.loss_burst_length)),
       bad_to_good_(internal::BadToGood(params.loss_burst_length)),
+      merged_outages_(internal::MergeOutages(params.outages)),
       capacity_(internal::InFlightCapacity(params, max_send_rate_hz, name)),
       rng_(params.seed) {
   heap_.reserve(capacity_);
@@ -260,10 +277,7 @@ EmulatedChannel<Message>::EmulatedChannel(const LinkDirectionParams& params, dou
 
 template <typename Message>
 bool EmulatedChannel<Message>::InOutage(double t) const noexcept {
-  for (const LinkOutage& outage : params_.outages) {
-    if (t >= outage.start_s && t < outage.start_s + outage.duration_s) return true;
-  }
-  return false;
+  return internal::InMergedOutage(merged_outages_, t);
 }
 
 template <typename Message>

@@ -214,5 +214,16 @@ TEST(TeleoperationSetup, LinkRefusalsNameTheKeyInEffect) {
   EXPECT_EQ(RefusalOf(Teleoperation({"link.seed=-3"})), "--set: link.seed: -3: must be auto or an integer >= 0");
 }
 
+TEST(TeleoperationSetup, RefusesMoreOutagesThanTheLimitInOneShortLine) {
+  std::string outages;
+  for (std::size_t i = 0; i <= teleop::kMaxLinkOutages; ++i) outages += std::to_string(i) + " ms 0.5 ms; ";
+  outages.resize(outages.size() - 2);
+  const std::string refusal = RefusalOf(Teleoperation({"link.feedback.outages=" + outages}));
+  EXPECT_EQ(refusal, "--set: link.feedback.outages: " + outages.substr(0, 100) + "… (" +
+                         std::to_string(outages.size()) +
+                         " characters): has 10001 outages; at most 10000 (a longer schedule is a loss process: use "
+                         "loss_probability and loss_burst_length)");
+}
+
 }  // namespace
 }  // namespace nanoteleop::assembly

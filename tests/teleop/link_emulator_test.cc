@@ -212,6 +212,41 @@ TEST(EmulatedChannel, OutageLosesExactlyItsSends) {
   }
 }
 
+TEST(EmulatedChannel, OverlappingUnsortedOutagesLoseTheirUnion) {
+  // Given in any order, overlapping, touching and nested: the union is [0.1, 0.25) ∪ [0.4, 0.45) ∪ [0.7, 0.8).
+  LinkDirectionParams params;
+  params.outages = {{0.7, 0.1}, {0.2, 0.05}, {0.1, 0.1}, {0.12, 0.01}, {0.4, 0.05}, {0.15, 0.02}};
+  const std::vector<internal::OutageInterval> merged = internal::MergeOutages(params.outages);
+  ASSERT_EQ(merged.size(), 3u);
+  // A brute-force scan of the given list is the independent answer, at every 0.1 ms from -1 ms to 1 s.
+  for (int i = -10; i <= 10000; ++i) {
+    const double t = i * 1e-4;
+    bool expected = false;
+    for (const LinkOutage& o : params.outages) expected = expected || (t >= o.start_s && t < o.start_s + o.duration_s);
+    EXPECT_EQ(internal::InMergedOutage(merged, t), expected) << "t = " << t;
+  }
+  EmulatedChannel<SlaveFeedback> channel(params, kRate_Hz);
+  Schedule(channel, 1000);
+  // Sends at 100 … 249, 400 … 449 and 700 … 799 ms (each interval's edges land on ticks within rounding).
+  const std::uint64_t lost = channel.stats().lost_outage;
+  EXPECT_GE(lost, 150u + 50u + 100u - 3u);
+  EXPECT_LE(lost, 150u + 50u + 100u + 3u);
+}
+
+TEST(EmulatedChannel, RefusesMoreOutagesThanTheLimit) {
+  LinkDirectionParams params;
+  for (std::size_t i = 0; i <= kMaxLinkOutages; ++i) params.outages.push_back({1e-3 * static_cast<double>(i), 1e-4});
+  try {
+    params.ValidateOrThrow("link.command");
+    FAIL() << "accepted " << params.outages.size() << " outages";
+  } catch (const common::ValidationError& e) {
+    EXPECT_NE(std::string(e.what()).find("link.command.outages (10001 intervals) must be <= 10000"), std::string::npos)
+        << e.what();
+  }
+  params.outages.pop_back();
+  EXPECT_NO_THROW(params.ValidateOrThrow("link.command"));
+}
+
 TEST(EmulatedChannel, FullStoreDropsWithoutAllocating) {
   LinkDirectionParams params;
   params.delay_s = 0.01;
