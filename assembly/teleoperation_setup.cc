@@ -29,6 +29,7 @@ constexpr long kMaxRetractStrokes = 1000;
 // The keys of the session fields whose validation rules the schema's rules do not already imply.
 constexpr FieldKey kSessionFieldKeys[] = {
     {"session.loop_rate_hz", "loop.rate"},
+    {"session.passivity_method", "passivity.method"},
 };
 
 teleop::ForceFilterParams FirstOrderFilter(double cutoff_hz, double dt) {
@@ -300,6 +301,15 @@ session::SessionParams BuildClosedLoopParams(const config::Scenario& scenario, c
   human.arm_damping = scenario.GetQuantity("operator.damping");
   human.arm_stiffness = scenario.GetQuantity("operator.stiffness");
   params.controller = BuildController(scenario, 1.0 / params.loop_rate_hz);
+  params.passivity_method = teleop::ParsePassivityMethod(scenario.GetChoice("passivity.method"));
+  params.passivity.max_damping = Eigen::Vector3d::Constant(scenario.GetQuantity("passivity.max_damping"));
+  params.passivity.min_velocity = scenario.GetQuantity("passivity.min_velocity");
+  params.wave_impedance = scenario.GetQuantity("passivity.wave_impedance");
+  if (params.passivity_method == teleop::PassivityMethod::kWaveVariables &&
+      params.controller.kind != teleop::ControllerKind::kForceReflecting) {
+    scenario.Fail("passivity.method", "wave_variables needs controller.architecture = force_reflecting (position "
+                                      "forward, force back), not " + scenario.GetChoice("controller.architecture"));
+  }
   params.link.command = BuildLinkDirection(scenario, "command");
   params.link.feedback = BuildLinkDirection(scenario, "feedback");
   const std::string& link_seed = scenario.GetText("link.seed");

@@ -372,6 +372,21 @@ std::vector<KeySpec> MakeSchema() {
                "Master position controller C_m stiffness (position_position, four_channel)."),
       Quantity("controller.master_pd_damping", d::kDamping, ValueRule::kNonNegative, "5 N*s/m",
                "Master position controller C_m damping."),
+      // --- passivity on the delayed, lossy channel (docs/models.md §10.6) ---
+      Choice("passivity.method", {"observer", "one_port", "two_port", "wave_variables"},
+             "Passivity layer of the loop: observer = the one-port passivity observer only (the force untouched); "
+             "one_port = its Hannaford–Ryu controller on the received slave values; two_port = the two-port "
+             "time-domain passivity approach on the delayed channel (each side sends its input energy); "
+             "wave_variables = scaled wave variables (controller.architecture = force_reflecting only)."),
+      Quantity("passivity.max_damping", d::kDamping, ValueRule::kPositive, "50 N*s/m",
+               "Largest damping a passivity controller adds on the master per axis (one_port, two_port; master "
+               "scale)."),
+      Quantity("passivity.min_velocity", d::kVelocity, ValueRule::kPositive, "1e-6 m/s",
+               "Master speed below which a passivity controller adds no damping (one_port, two_port)."),
+      Quantity("passivity.wave_impedance", d::kDamping, ValueRule::kPositive, "1 N*s/m",
+               "Wave impedance b of wave_variables at master scale: its series stiffness b/T equals the felt "
+               "contact stiffness α_f·α_p·k_c = 20 N/m of the reference touch at T = 50 ms one way, and its "
+               "apparent inertia b·T = 0.05 kg stays below the hand and device mass."),
       Quantity("loop.rate", d::kFrequency, ValueRule::kPositive, "1 kHz", "Haptic control loop rate 1/T."),
       Quantity("analysis.band_min", d::kFrequency, ValueRule::kPositive, "0.1 Hz",
                "Lowest frequency of the transparency and Llewellyn analysis."),

@@ -187,6 +187,7 @@ RunResult RunParticlePushingExperiment(const config::Scenario& scenario, const R
   summary["samples"] = s.num_ticks;
   summary["device_saturated_ticks"] = s.device_saturated_ticks;
   summary["link"] = SessionLinkSummary(s);
+  AddSessionPassivitySummary(r.params, s, summary);
   return run;
 }
 

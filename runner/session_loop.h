@@ -44,13 +44,31 @@ inline constexpr LogColumn kSessionLinkColumns[] = {
     {"link_feedback_age_s", "s", LogColumnKind::kOptionalReal},
 };
 
-inline void AppendSessionLinkFields(const session::SessionSample& sample, RunLog::RowAppender& row) {
+/// After them, the last columns of every session log: the true network energy per axis
+/// (session::SessionSample::energy_network_J, docs/models.md §10.6).
+inline constexpr LogColumn kSessionEnergyColumns[] = {
+    {"energy_network_x_J", "J", LogColumnKind::kReal},
+    {"energy_network_y_J", "J", LogColumnKind::kReal},
+    {"energy_network_z_J", "J", LogColumnKind::kReal},
+};
+
+inline void AppendSessionTailFields(const session::SessionSample& sample, RunLog::RowAppender& row) {
   for (const session::SessionLinkSample* link : {&sample.command_link, &sample.feedback_link}) {
     row.Integer(static_cast<long long>(link->sent))
         .Integer(static_cast<long long>(link->delivered))
         .Integer(static_cast<long long>(link->lost))
         .Optional(std::isnan(link->newest_age_s) ? std::nullopt : std::optional<double>(link->newest_age_s));
   }
+  for (const double energy : sample.energy_network_J) row.Real(energy);
+}
+
+/// The passivity values of summary.json (docs/run.md): the method, the minimum of the true network energy and what
+/// the passivity controllers dissipated.
+inline void AddSessionPassivitySummary(const session::SessionParams& params, const session::SessionSummary& summary,
+                                       nlohmann::json& out) {
+  out["passivity_method"] = std::string(teleop::PassivityMethodName(params.passivity_method));
+  out["min_energy_network_J"] = summary.min_energy_network_J;
+  out["dissipated_energy_J"] = summary.dissipated_energy_J;
 }
 
 /// The link statistics of summary.json: per direction what the emulator counted (teleop::LinkDirectionStats).
@@ -72,8 +90,8 @@ inline nlohmann::json SessionLinkSummary(const session::SessionSummary& summary)
 }
 
 /// `observe(sample)` sees every tick (for the kind's own statistics); `append(sample, row)` fills the log row of a
-/// logged tick (`row` = the next row of the RunLog of `columns` followed by kSessionLinkColumns, which the loop
-/// fills after `append`), which is written to log.csv in blocks of
+/// logged tick (`row` = the next row of the RunLog of `columns` followed by kSessionLinkColumns and
+/// kSessionEnergyColumns, which the loop fills after `append`), which is written to log.csv in blocks of
 /// `block_rows` (runner/log_writer.h). Returns the RunResult with its log, without summary.
 template <typename Observe, typename Append>
 RunResult RunSessionLoop(session::Session& session, const RunOptions& options, long every, long block_rows,
@@ -81,6 +99,7 @@ RunResult RunSessionLoop(session::Session& session, const RunOptions& options, l
   RunResult run;
   std::vector<LogColumn> all_columns(columns.begin(), columns.end());
   all_columns.insert(all_columns.end(), std::begin(kSessionLinkColumns), std::end(kSessionLinkColumns));
+  all_columns.insert(all_columns.end(), std::begin(kSessionEnergyColumns), std::end(kSessionEnergyColumns));
   run.log = RunLog(all_columns);
   LogWriter log(run.log, options, block_rows,
                 static_cast<std::size_t>(session.num_ticks_total() / static_cast<std::uint64_t>(every)) + 1);
@@ -97,7 +116,7 @@ RunResult RunSessionLoop(session::Session& session, const RunOptions& options, l
     if (sample.sequence % static_cast<std::uint64_t>(every) == 0) {
       RunLog::RowAppender row = run.log.AppendRow();
       append(sample, row);
-      AppendSessionLinkFields(sample, row);
+      AppendSessionTailFields(sample, row);
       log.RowAppended();
     }
     if (sample.slave_status != 0) {

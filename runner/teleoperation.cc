@@ -110,6 +110,7 @@ RunResult RunTeleoperationExperiment(const config::Scenario& scenario, const Run
   summary["stale_feedback_ticks"] = s.stale_feedback_ticks;
   summary["device_saturated_ticks"] = s.device_saturated_ticks;
   summary["link"] = SessionLinkSummary(s);
+  AddSessionPassivitySummary(params, s, summary);
   return run;
 }
 

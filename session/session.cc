@@ -62,13 +62,20 @@ struct Session::Impl {
   SessionSample sample{};
   SessionSummary summary{};
   SummaryState accumulated{};
+  // The true network energy (SessionSample::energy_network_J) and the port values it continues from.
+  const Eigen::Vector3d power_scale;  // α_f/α_p
+  Eigen::Vector3d energy_network = Eigen::Vector3d::Zero();
+  Eigen::Vector3d previous_p_MH = Eigen::Vector3d::Zero();
+  Eigen::Vector3d previous_p_ST = Eigen::Vector3d::Zero();
+  Eigen::Vector3d previous_f_T_S = Eigen::Vector3d::Zero();
 };
 
 Session::Impl::Impl(const SessionParams& session_params, std::unique_ptr<teleop::MasterDevice> device,
                     bool simulated_device, SampleRingBuffer* sample_ring, SampleCallback sample_callback)
     : params((session_params.ValidateOrThrow(), session_params)),
       ring(sample_ring),
-      callback(std::move(sample_callback)) {
+      callback(std::move(sample_callback)),
+      power_scale(params.scaling.scale_factors.PowerScale()) {
   teleop::LinkParams link_params = params.link;
   const std::uint64_t link_seed = params.link_seed.value_or(params.seed);
   link_params.command.seed = MakeSessionStream(link_seed, "transport.command").key();
@@ -82,6 +89,9 @@ Session::Impl::Impl(const SessionParams& session_params, std::unique_ptr<teleop:
     total_ticks = std::min<std::uint64_t>(total_ticks, params.master.recorded_operator_drive_force.size());
   }
   accumulated.previous_cantilever_force = slave->state().cantilever_force;
+  previous_p_MH = master->p_MH();
+  previous_p_ST = slave->p_ST();
+  previous_f_T_S = slave->CalcTrueTipForce();
 }
 
 const SessionSample& Session::Impl::Step() noexcept {
@@ -123,6 +133,14 @@ const SessionSample& Session::Impl::Step() noexcept {
   s.fixture_deviation_m = master->fixture_force().deviation_m;
   FillLinkSample(link->command_channel(), s.time_s, &s.command_link);
   FillLinkSample(link->feedback_channel(), s.time_s, &s.feedback_link);
+  // E_net: the master port's work −f_A_M·Δp_MH in, the environment port's (α_f/α_p)·F_e·Δp_ST out (F_e = −f_T_S).
+  const Eigen::Vector3d f_T_S = slave->CalcTrueTipForce();
+  energy_network += -master->f_A_M().cwiseProduct(master->p_MH() - previous_p_MH) +
+                    power_scale.cwiseProduct((0.5 * (f_T_S + previous_f_T_S)).cwiseProduct(slave->p_ST() - previous_p_ST));
+  previous_p_MH = master->p_MH();
+  previous_p_ST = slave->p_ST();
+  previous_f_T_S = f_T_S;
+  s.energy_network_J = ToArray(energy_network);
 
   UpdateSummary();
   summary.wall_time_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -183,6 +201,7 @@ void Session::Impl::UpdateSummary() noexcept {
   m.min_energy_observed_J = std::min(m.min_energy_observed_J, ps.energy_J.minCoeff());
   m.dissipated_energy_J = ps.dissipated_J.sum();
   m.passive = m.min_energy_observed_J >= -params.passivity_tolerance_J;
+  m.min_energy_network_J = std::min(m.min_energy_network_J, energy_network.minCoeff());
   if (!master->feedback_fresh()) ++m.stale_feedback_ticks;
   if (master->controller_output().status == teleop::ControllerStatus::kSaturated) ++m.controller_saturated_ticks;
   if (master->device_status().force_saturated) ++m.device_saturated_ticks;

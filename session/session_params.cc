@@ -22,7 +22,7 @@ teleop::PassivityParams MakeSessionPassivityParams(const SessionParams& params) 
   teleop::PassivityParams p = params.passivity;
   p.scales = params.scaling.scale_factors;
   p.sample_period_s = 1.0 / params.loop_rate_hz;
-  p.controller_enabled = params.passivity_controller;
+  p.controller_enabled = params.passivity_method == teleop::PassivityMethod::kOnePort;
   return p;
 }
 
@@ -71,6 +71,19 @@ void SessionParams::ValidateOrThrow() const {
   }
   v.NonNegative("passivity_tolerance_J", passivity_tolerance_J, "J");
   MakeSessionPassivityParams(*this).ValidateOrThrow();
+  v.Positive("wave_impedance", wave_impedance, "N·s/m");
+  if (passivity_method == teleop::PassivityMethod::kWaveVariables &&
+      controller.kind != teleop::ControllerKind::kForceReflecting) {
+    throw common::ValidationError("session.passivity_method (wave_variables) needs controller.kind = force_reflecting "
+                                  "(position forward, force back), not " +
+                                  std::string(teleop::ControllerKindName(controller.kind)));
+  }
+  if (passivity_method == teleop::PassivityMethod::kTwoPort ||
+      passivity_method == teleop::PassivityMethod::kWaveVariables) {
+    throw common::ValidationError("session.passivity_method (" +
+                                  std::string(teleop::PassivityMethodName(passivity_method)) +
+                                  ") is not available yet: observer or one_port");
+  }
   link.ValidateOrThrow("link");
   v.Require(slave.substeps >= 1 && slave.substeps <= kMaxSubsteps, "slave.substeps", slave.substeps, "",
             "in [1, 1000]");

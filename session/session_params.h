@@ -115,9 +115,13 @@ struct SessionParams {
   Eigen::Vector3d initial_p_ST{0.0, 0.0, 5e-9};
 
   teleop::ControllerConfig controller{};  ///< kind + per-law params (§12: force-reflecting, b_v)
-  bool passivity_controller = false;      ///< PC on (the observer always runs)
+  /// The passivity layer (docs/models.md §10.6): observer only (the default), the one-port PC, the two-port TDPA
+  /// on the delayed channel or scaled wave variables (force_reflecting only). The one-port observer always runs.
+  teleop::PassivityMethod passivity_method = teleop::PassivityMethod::kObserver;
   teleop::PassivityParams passivity{};    ///< max_damping, min_velocity (scales/ΔT overridden)
   double passivity_tolerance_J = 1e-6;    ///< ε of "passive = min E_obs ≥ −ε", J (>= 0)
+  /// Wave impedance b of kWaveVariables, N·s/m at master scale (> 0).
+  double wave_impedance = 1.0;
 
   /// The link emulator per direction (teleop/link_emulator.h, docs/models.md §10.5): delay, jitter, loss, bursts,
   /// reordering, duplicates, outages, in the session's simulated time. The defaults are a perfect link. The seeds
@@ -132,7 +136,7 @@ struct SessionParams {
 };
 
 /// The passivity layer the master side runs: `params.passivity` with the session's scale factors, the loop period as
-/// ΔT and the controller switched by `params.passivity_controller`.
+/// ΔT and its controller on iff `params.passivity_method` is kOnePort.
 teleop::PassivityParams MakeSessionPassivityParams(const SessionParams& params);
 
 /// The seeded substream generator of a named noise source: RandomGenerator(seed).Split(StreamId(name)).

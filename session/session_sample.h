@@ -57,6 +57,13 @@ struct SessionSample {
   /// command's age is one tick (stamped at the tick's start), the feedback's 0 (stamped at the slave tick's end).
   SessionLinkSample command_link{};
   SessionLinkSample feedback_link{};
+  /// The true network energy per axis, J at master scale (docs/models.md §10.6): what the whole delayed network
+  /// between the handle and the environment (controller, link, slave servo, passivity layer) has absorbed, from
+  /// both ports' LOCAL values of the same tick (not the received ones),
+  ///     E_net(n) = Σ_{k≤n} [−f_A_M(k)·Δp_MH(k) + (α_f/α_p)·f̄_T_S(k)·Δp_ST(k)]  ( = ΔT·Σ[F_1·v_m − (α_f/α_p)·F_e·v_s] ),
+  /// with the applied master force held over the tick, Δp the true displacement over it and f̄_T_S the mean of the
+  /// true tip force at its start and end. Passive ⇔ E_net ≥ −ε.
+  std::array<double, 3> energy_network_J{};
 };
 static_assert(std::is_trivially_copyable_v<SessionSample>);
 
@@ -79,6 +86,7 @@ struct SessionSummary {
   double min_energy_observed_J = 0.0;   ///< min over ticks and axes of E_obs
   double dissipated_energy_J = 0.0;     ///< Σ over axes of the PC's E_PC
   bool passive = true;                  ///< min E_obs ≥ −ε
+  double min_energy_network_J = 0.0;    ///< min over ticks and axes of E_net (SessionSample::energy_network_J)
   std::uint64_t stale_feedback_ticks = 0;  ///< master ticks without a new feedback message
   std::uint64_t controller_saturated_ticks = 0;
   std::uint64_t device_saturated_ticks = 0;

@@ -4,9 +4,29 @@
 #include <cmath>
 #include <string>
 
+#include "common/enum_names.h"
 #include "common/validation.h"
 
 namespace nanoteleop::teleop {
+
+namespace {
+
+constexpr common::NameTable<PassivityMethod, 4> kPassivityMethodNames = {{
+    {PassivityMethod::kObserver, "observer"},
+    {PassivityMethod::kOnePort, "one_port"},
+    {PassivityMethod::kTwoPort, "two_port"},
+    {PassivityMethod::kWaveVariables, "wave_variables"},
+}};
+
+}  // namespace
+
+std::string_view PassivityMethodName(PassivityMethod method) noexcept {
+  return common::NameOf(kPassivityMethodNames, method);
+}
+
+PassivityMethod ParsePassivityMethod(std::string_view name) {
+  return common::ParseName(kPassivityMethodNames, "passivity.method", name);
+}
 
 void PassivityParams::ValidateOrThrow() const {
   scales.ValidateOrThrow();

@@ -22,11 +22,25 @@
 /// force untouched.
 /// Units: forces N, velocities m/s, α N·s/m (master scale), energies J (master scale).
 
+#include <string_view>
+
 #include <Eigen/Core>
 
 #include "scaling/scale_factors.h"
 
 namespace nanoteleop::teleop {
+
+/// The passivity layer of a session (`passivity.method`, docs/models.md §10.6):
+///   kObserver       the one-port observer of this header, observe only (the force is untouched);
+///   kOnePort        the same with its passivity controller (Hannaford–Ryu, on the received slave values);
+///   kTwoPort        the two-port time-domain passivity approach on the delayed channel (teleop/two_port_passivity.h);
+///   kWaveVariables  scaled wave variables (teleop/wave_variables.h; force-reflecting architecture only).
+enum class PassivityMethod { kObserver, kOnePort, kTwoPort, kWaveVariables };
+
+/// observer, one_port, two_port, wave_variables.
+std::string_view PassivityMethodName(PassivityMethod method) noexcept;
+/// The inverse; throws common::ValidationError naming passivity.method and the names allowed.
+PassivityMethod ParsePassivityMethod(std::string_view name);
 
 struct PassivityParams {
   scaling::ScaleFactors scales{};

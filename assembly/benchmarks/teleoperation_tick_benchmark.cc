@@ -23,13 +23,11 @@ using nanoteleop::session::SessionParams;
 SessionParams TickParams(const std::string& architecture) {
   nanoteleop::config::Scenario scenario(nanoteleop::config::ScenarioSchema());
   for (const char* set : {"experiment.kind=teleoperation", "link.delay=50 ms", "link.jitter=5 ms",
-                          "link.loss_probability=0.05", "link.loss_burst_length=3"}) {
+                          "link.loss_probability=0.05", "link.loss_burst_length=3", "passivity.method=one_port"}) {
     scenario.ApplySet(set);
   }
   scenario.ApplySet("controller.architecture=" + architecture);
-  SessionParams params = nanoteleop::assembly::BuildTeleoperationSetup(scenario).params;
-  params.passivity_controller = true;
-  return params;
+  return nanoteleop::assembly::BuildTeleoperationSetup(scenario).params;
 }
 
 void BM_TeleoperationTick(benchmark::State& state, const std::string& architecture) {

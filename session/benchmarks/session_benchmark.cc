@@ -28,7 +28,7 @@ void BM_SessionTickQuasiStaticNoisyDelayedPassivity(benchmark::State& state) {
   params.slave.sensor.optical_lever.normal_noise_rms = 1e-3;
   params.link.command.delay_s = 5e-3;  // 5 ticks at 1 kHz
   params.link.feedback.delay_s = 5e-3;
-  params.passivity_controller = true;
+  params.passivity_method = nanoteleop::teleop::PassivityMethod::kOnePort;
   nanoteleop::session::RunSessionTicks(state, params);
 }
 BENCHMARK(BM_SessionTickQuasiStaticNoisyDelayedPassivity)->Unit(benchmark::kMicrosecond);

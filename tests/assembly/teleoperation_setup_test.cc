@@ -225,5 +225,34 @@ TEST(TeleoperationSetup, RefusesMoreOutagesThanTheLimitInOneShortLine) {
                          "loss_probability and loss_burst_length)");
 }
 
+TEST(TeleoperationSetup, DefaultPassivityIsTheObserverOnly) {
+  const session::SessionParams params = BuildTeleoperationSetup(Teleoperation()).params;
+  EXPECT_EQ(params.passivity_method, teleop::PassivityMethod::kObserver);
+  EXPECT_FALSE(session::MakeSessionPassivityParams(params).controller_enabled);
+  const teleop::PassivityParams defaults;
+  EXPECT_EQ(params.passivity.max_damping, defaults.max_damping);
+  EXPECT_EQ(params.passivity.min_velocity, defaults.min_velocity);
+}
+
+TEST(TeleoperationSetup, PassivityKeysReachTheSession) {
+  const session::SessionParams params =
+      BuildTeleoperationSetup(Teleoperation({"passivity.method=one_port", "passivity.max_damping=20 N*s/m",
+                                             "passivity.min_velocity=1e-5 m/s", "passivity.wave_impedance=3 N*s/m"}))
+          .params;
+  EXPECT_EQ(params.passivity_method, teleop::PassivityMethod::kOnePort);
+  EXPECT_TRUE(session::MakeSessionPassivityParams(params).controller_enabled);
+  EXPECT_EQ(params.passivity.max_damping, Eigen::Vector3d::Constant(20.0));
+  EXPECT_DOUBLE_EQ(params.passivity.min_velocity, 1e-5);
+  EXPECT_DOUBLE_EQ(params.wave_impedance, 3.0);
+  EXPECT_EQ(teleop::ParsePassivityMethod(teleop::PassivityMethodName(teleop::PassivityMethod::kWaveVariables)),
+            teleop::PassivityMethod::kWaveVariables);
+}
+
+TEST(TeleoperationSetup, WaveVariablesNeedTheForceReflectingArchitecture) {
+  EXPECT_EQ(RefusalOf(Teleoperation({"passivity.method=wave_variables", "controller.architecture=four_channel"})),
+            "--set: passivity.method: wave_variables: wave_variables needs controller.architecture = "
+            "force_reflecting (position forward, force back), not four_channel");
+}
+
 }  // namespace
 }  // namespace nanoteleop::assembly

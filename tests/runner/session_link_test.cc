@@ -80,6 +80,28 @@ TEST(SessionLinkLog, LoggedCountsEqualTheSummaryOfALossyRun) {
   }
 }
 
+TEST(SessionLinkLog, SessionLogsEndWithTheNetworkEnergyAndTheSummaryHasItsMinimum) {
+  for (const std::string kind : {"teleoperation", "particle_pushing"}) {
+    SCOPED_TRACE(kind);
+    const RunResult run = RunOfKind(kind, With(kLossyLink, "passivity.method=one_port"));
+    ASSERT_TRUE(run.ok) << run.message;
+    const std::vector<LogColumn>& columns = run.log.columns();
+    ASSERT_GE(columns.size(), 3u);
+    EXPECT_EQ(std::string(columns[columns.size() - 3].name), "energy_network_x_J");
+    EXPECT_EQ(std::string(columns[columns.size() - 1].name), "energy_network_z_J");
+    double min_logged = 0.0;
+    for (const std::string axis : {"x", "y", "z"}) {
+      const auto energy = *run.log.Numbers("energy_network_" + axis + "_J");
+      for (const double e : energy) min_logged = std::min(min_logged, e);
+    }
+    const nlohmann::json summary = nlohmann::json::parse(run.summary_json);
+    EXPECT_EQ(summary["passivity_method"], "one_port");
+    // Every tick is logged (logging.every = 1); the log prints 12 significant digits.
+    EXPECT_NEAR(summary["min_energy_network_J"].get<double>(), min_logged, 1e-11 * std::abs(min_logged) + 1e-15);
+    EXPECT_GE(summary["dissipated_energy_J"].get<double>(), 0.0);
+  }
+}
+
 TEST(SessionLinkLog, TheAgeOfTheNewestFeedbackIsItsDelay) {
   // Without reordering or loss, the newest feedback the master holds is 8 ms ± 2 ms old, plus up to a tick of
   // waiting for the next message to arrive; before the first has arrived the field is empty.

@@ -160,7 +160,7 @@ SessionParams NoisyLossyParams(std::uint64_t seed) {
   p.link.feedback.loss_probability = 0.05;
   p.link.command.delay_s = 3 * kPeriod_s;
   p.link.feedback.delay_s = 3 * kPeriod_s;
-  p.passivity_controller = true;
+  p.passivity_method = teleop::PassivityMethod::kOnePort;
   return p;
 }
 
@@ -226,7 +226,7 @@ TEST(SessionDelayTest, DelayDegradesPositionTracking) {
 // coupled-stability bound of scheme (a) is K < b/τ ≈ (b_h + b_m)/(2d·T) = 2.5/0.02 = 125 N/m (docs/models.md §9.4), so
 // the uncontrolled loop goes into a limit cycle (bounded by the tip bouncing off the surface and the 3 N device
 // limit); the scaled PO/PC keeps it at rest.
-SessionParams StiffDelayedPress(bool passivity_controller) {
+SessionParams StiffDelayedPress(teleop::PassivityMethod method) {
   TouchScenarioOptions options;
   options.cantilever_stiffness = 2.0;
   options.retract_strokes = 0;
@@ -236,7 +236,7 @@ SessionParams StiffDelayedPress(bool passivity_controller) {
   p.link.command.delay_s = 10 * kPeriod_s;
   p.link.feedback.delay_s = 10 * kPeriod_s;
   p.controller.force_reflecting.virtual_damping.setZero();
-  p.passivity_controller = passivity_controller;
+  p.passivity_method = method;
   p.passivity_tolerance_J = 1e-3;
   return p;
 }
@@ -260,8 +260,8 @@ HoldRange RunAndMeasureHold(const SessionParams& params, SessionSummary* summary
 
 TEST(SessionPassivityTest, PassivityControllerKeepsADelayedStiffContactStable) {
   SessionSummary uncontrolled, controlled;
-  const HoldRange a = RunAndMeasureHold(StiffDelayedPress(false), &uncontrolled);
-  const HoldRange b = RunAndMeasureHold(StiffDelayedPress(true), &controlled);
+  const HoldRange a = RunAndMeasureHold(StiffDelayedPress(teleop::PassivityMethod::kObserver), &uncontrolled);
+  const HoldRange b = RunAndMeasureHold(StiffDelayedPress(teleop::PassivityMethod::kOnePort), &controlled);
   // Uncontrolled: a sustained oscillation of several newton peak to peak (measured −1.98 … +2.89 N) and a large
   // energy deficit (measured −1.76 J).
   EXPECT_GT(a.max - a.min, 1.0);
@@ -276,6 +276,43 @@ TEST(SessionPassivityTest, PassivityControllerKeepsADelayedStiffContactStable) {
   EXPECT_TRUE(controlled.passive);
   EXPECT_GT(controlled.dissipated_energy_J, 0.0);
   EXPECT_LT(controlled.max_master_force_N, 3.0);
+  // The true network energy (local values, docs/models.md §10.6) gives the same verdicts: measured −1.55 J
+  // uncontrolled, −1.7e-4 J with the PC.
+  EXPECT_LT(uncontrolled.min_energy_network_J, -0.1);
+  EXPECT_GE(controlled.min_energy_network_J, -1e-3);
+}
+
+TEST(SessionPassivityTest, NetworkEnergyIsTheWorkOfBothPortsFromLocalValues) {
+  // E_net(n) − E_net(n−1) = −f_A_M·Δp_MH + (α_f/α_p)·f̄_T_S·Δp_ST per axis (session_sample.h), recomputed from the
+  // samples of a delayed, lossy touch; the sum of a few products, so a few ulps of the largest term per tick.
+  SessionParams params = MakeTouchSessionParams();
+  params.link.command.delay_s = 20 * kPeriod_s;
+  params.link.feedback.delay_s = 20 * kPeriod_s;
+  params.link.feedback.loss_probability = 0.1;
+  SampleRingBuffer ring(20000);
+  Session session(params, &ring);
+  const auto to_array = [](const Eigen::Vector3d& v) { return std::array<double, 3>{v.x(), v.y(), v.z()}; };
+  const SessionSample initial{.p_MH = to_array(session.master().p_MH()),
+                              .p_ST = to_array(session.slave().p_ST()),
+                              .f_T_S = to_array(session.slave().CalcTrueTipForce())};
+  session.Run();
+  const Eigen::Vector3d scale = params.scaling.scale_factors.PowerScale();
+  Eigen::Vector3d energy = Eigen::Vector3d::Zero();
+  double min_energy = 0.0;
+  for (std::size_t i = 0; i < ring.size(); ++i) {
+    const SessionSample& now = ring[i];
+    const SessionSample& before = i == 0 ? initial : ring[i - 1];
+    for (int axis = 0; axis < 3; ++axis) {
+      const double master = -now.f_H_M[axis] * (now.p_MH[axis] - before.p_MH[axis]);
+      const double slave =
+          scale[axis] * 0.5 * (now.f_T_S[axis] + before.f_T_S[axis]) * (now.p_ST[axis] - before.p_ST[axis]);
+      energy[axis] += master + slave;
+      ASSERT_NEAR(now.energy_network_J[axis], energy[axis], 1e-12 + 1e-9 * std::abs(energy[axis]))
+          << "tick " << i << " axis " << axis;
+    }
+    min_energy = std::min(min_energy, energy.minCoeff());
+  }
+  EXPECT_NEAR(session.summary().min_energy_network_J, min_energy, 1e-12);
 }
 
 // --- models, devices, rates, laws -----------------------------------------------------------------------------------
