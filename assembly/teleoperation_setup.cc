@@ -284,6 +284,13 @@ session::SessionParams BuildClosedLoopParams(const config::Scenario& scenario, c
   device.coulomb_friction = scenario.GetQuantity("master.coulomb_friction");
   device.encoder_resolution = scenario.GetQuantity("master.encoder_resolution");
   params.master.device = device;
+  const double continuous_force = scenario.GetQuantity("master.continuous_force");
+  if (continuous_force > device.max_force) {
+    scenario.Fail("master.continuous_force",
+                  "must be <= master.max_force (" + scenario.GetRawText("master.max_force") + ")");
+  }
+  params.master.thermal_limit = teleop::ThermalForceLimitParams{
+      device.max_force, continuous_force, scenario.GetQuantity("master.thermal_time_constant")};
   teleop::MasterControlParams& control = params.master.control;
   control.mode = teleop::ParseMasterControlMode(scenario.GetChoice("master.control_mode"));
   if (control.mode == teleop::MasterControlMode::kClosedLoopImpedance) {

@@ -312,7 +312,12 @@ std::vector<KeySpec> MakeSchema() {
                "Physical viscous damping b_m of the device (what passivity of a sampled wall is paid with)."),
       Quantity("master.max_force", d::kForce, ValueRule::kPositive, "3 N", "Peak force the device can render."),
       Quantity("master.continuous_force", d::kForce, ValueRule::kPositive, "0.9 N",
-               "Continuous force rating of the device."),
+               "Continuous force rating of the device (<= master.max_force): as the motors warm (first-order I²t "
+               "load, master.thermal_time_constant) the force clamp falls from master.max_force to this, like a "
+               "vendor driver's warm-motor protection (docs/models.md §9.2)."),
+      Quantity("master.thermal_time_constant", d::kTime, ValueRule::kPositive, "30 s",
+               "Thermal time constant τ_th of the device's motor windings: a force held at F gives the load "
+               "(F/master.continuous_force)²·(1 − e^(−t/τ_th)); the clamp starts to fall at 0.7."),
       Quantity("master.coulomb_friction", d::kForce, ValueRule::kNonNegative, "0.05 N",
                "Coulomb friction f_c of the device (with the encoder resolution it bounds passive stiffness, Abbott–Okamura)."),
       Quantity("master.encoder_resolution", d::kLength, ValueRule::kPositive, "0.055 mm",

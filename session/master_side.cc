@@ -55,7 +55,11 @@ std::unique_ptr<teleop::MasterDevice> MakeSessionMasterDevice(const SessionParam
   const teleop::SimulatedMasterDeviceParams device =
       params.master.lump_arm_mass ? WithArmMass(params.master.device, params.master.human.arm_mass)
                                   : params.master.device;
-  return teleop::MakeSimulatedMasterDevice(device, 1.0 / params.loop_rate_hz, params.intention.Sample(0.0).position);
+  std::unique_ptr<teleop::MasterDevice> simulated =
+      teleop::MakeSimulatedMasterDevice(device, 1.0 / params.loop_rate_hz, params.intention.Sample(0.0).position);
+  if (!params.master.thermal_limit) return simulated;
+  return std::make_unique<teleop::ThermallyLimitedMasterDevice>(std::move(simulated), *params.master.thermal_limit,
+                                                                1.0 / params.loop_rate_hz);
 }
 
 // The models are built once and never change; the device and the controller each carry their own state

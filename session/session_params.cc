@@ -55,6 +55,7 @@ void SessionParams::ValidateOrThrow() const {
   }
   teleop::ValidateOrThrow(master.device);
   master.human.ValidateOrThrow();
+  if (master.thermal_limit) master.thermal_limit->ValidateOrThrow();
   {
     teleop::MasterControlParams control = master.control;
     control.sample_period_s = 1.0 / loop_rate_hz;

@@ -24,6 +24,7 @@
 #include "teleop/master_control.h"
 #include "teleop/master_device.h"
 #include "teleop/passivity.h"
+#include "teleop/thermal_force_limit.h"
 #include "teleop/transport.h"
 #include "teleop/virtual_fixture.h"
 
@@ -43,6 +44,8 @@ struct MasterSideParams {
   teleop::SimulatedMasterDeviceParams device{};
   teleop::HumanOperatorParams human{};    ///< §12 operator (m_a 0.1 kg, b_a 2 N·s/m, k_a 300 N/m)
   bool lump_arm_mass = true;              ///< integrate m_m + m_a and apply F_h without the arm inertia
+  /// The warm-motor force limit of the simulated device (teleop/thermal_force_limit.h); nullopt = none.
+  std::optional<teleop::ThermalForceLimitParams> thermal_limit;
   bool handle_force_sensor = false;       ///< MasterMeasurement::has_handle_force (four-channel C3)
   /// How the device renders the force to be felt (teleop/master_control.h, docs/models.md §10.1): open-loop
   /// impedance (f_A = f_D, the default), closed-loop impedance or admittance; the closed-loop modes need

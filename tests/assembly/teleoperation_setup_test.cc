@@ -158,6 +158,19 @@ TEST(TeleoperationSetup, RefusalsNameTheKeyTheValueAndTheRule) {
             "--set: loop.rate: 20 kHz: session.loop_rate_hz (20 kHz) must be in (0, 10 kHz]");
 }
 
+TEST(TeleoperationSetup, DeviceRatingsReachTheWarmMotorLimit) {
+  const session::SessionParams params =
+      BuildTeleoperationSetup(Teleoperation({"master.max_force=2.5 N", "master.continuous_force=0.7 N",
+                                             "master.thermal_time_constant=12 s"}))
+          .params;
+  ASSERT_TRUE(params.master.thermal_limit.has_value());
+  EXPECT_DOUBLE_EQ(params.master.thermal_limit->peak_force, 2.5);
+  EXPECT_DOUBLE_EQ(params.master.thermal_limit->continuous_force, 0.7);
+  EXPECT_DOUBLE_EQ(params.master.thermal_limit->time_constant, 12.0);
+  EXPECT_EQ(RefusalOf(Teleoperation({"master.max_force=2 N", "master.continuous_force=2.5 N"})),
+            "--set: master.continuous_force: 2.5 N: must be <= master.max_force (2 N)");
+}
+
 TEST(TeleoperationSetup, DefaultLinkIsPerfectAndSeededByTheRun) {
   const session::SessionParams params = BuildTeleoperationSetup(Teleoperation()).params;
   EXPECT_TRUE(params.link.command.perfect());
