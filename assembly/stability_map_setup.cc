@@ -1,23 +1,14 @@
 #include "assembly/stability_map_setup.h"
 
-#include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <sstream>
 
+#include "assembly/scenario_lists.h"
 #include "assembly/teleoperation_setup.h"
-#include "common/text.h"
 
 namespace nanoteleop::assembly {
 namespace {
 
 constexpr long kMaxAxisCount = 100;
-
-std::string Number(double value) {
-  char buffer[40];
-  std::snprintf(buffer, sizeof buffer, "%.17g", value);
-  return buffer;
-}
 
 void CheckRunDuration(const config::Scenario& scenario) {
   if (scenario.GetQuantityOrAuto("run.duration")) {
@@ -27,28 +18,11 @@ void CheckRunDuration(const config::Scenario& scenario) {
 }
 
 std::vector<std::string> ParseControllers(const config::Scenario& scenario) {
-  const char* key = "stability_map.controllers";
-  const std::vector<std::string>* known = nullptr;
+  std::vector<std::string> known;
   for (const auto& spec : scenario.schema()) {
-    if (spec.key == "controller.architecture") known = &spec.choices;
+    if (spec.key == "controller.architecture") known = spec.choices;
   }
-  std::vector<std::string> names;
-  std::stringstream stream(scenario.GetText(key));
-  for (std::string item; std::getline(stream, item, ',');) {
-    const std::string name(common::Trim(item));
-    if (name.empty()) scenario.Fail(key, "must be a comma-separated list of controller names without empty entries");
-    if (known && std::find(known->begin(), known->end(), name) == known->end()) {
-      std::string expected;
-      for (std::size_t i = 0; i < known->size(); ++i) expected += (i ? ", " : "") + (*known)[i];
-      scenario.Fail(key, "names an unknown controller '" + name + "' (expected some of " + expected + ")");
-    }
-    if (std::find(names.begin(), names.end(), name) != names.end()) {
-      scenario.Fail(key, "names the controller '" + name + "' twice");
-    }
-    names.push_back(name);
-  }
-  if (names.empty()) scenario.Fail(key, "must name at least one controller");
-  return names;
+  return ParseNameList(scenario, "stability_map.controllers", "controller", known);
 }
 
 std::vector<double> LogSpaced(const config::Scenario& scenario, const std::string& prefix) {
@@ -85,15 +59,16 @@ config::Scenario MakeStabilityMapCellScenario(const config::Scenario& scenario, 
       scenario.GetQuantity("scaling.position_lateral") / scenario.GetQuantity("scaling.position");
   config::Scenario cell = scenario;
   cell.ApplySet("controller.architecture=" + controller);
-  cell.ApplySet("scaling.force=" + Number(alpha_f));
-  cell.ApplySet("scaling.position=" + Number(alpha_p));
-  cell.ApplySet("scaling.position_lateral=" + Number(alpha_p * lateral_ratio));
-  cell.ApplySet("run.duration=" + Number(duration_s) + " s");
+  cell.ApplySet("scaling.force=" + ExactNumberText(alpha_f));
+  cell.ApplySet("scaling.position=" + ExactNumberText(alpha_p));
+  cell.ApplySet("scaling.position_lateral=" + ExactNumberText(alpha_p * lateral_ratio));
+  cell.ApplySet("run.duration=" + ExactNumberText(duration_s) + " s");
   return cell;
 }
 
 std::string DescribeStabilityMapCell(const std::string& controller, double alpha_f, double alpha_p) {
-  return "stability_map cell " + controller + ", α_f = " + Number(alpha_f) + ", α_p = " + Number(alpha_p);
+  return "stability_map cell " + controller + ", α_f = " + ExactNumberText(alpha_f) +
+         ", α_p = " + ExactNumberText(alpha_p);
 }
 
 session::SessionParams BuildStabilityMapCellParams(const config::Scenario& cell, const StabilityMapGrid& grid) {

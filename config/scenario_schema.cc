@@ -91,7 +91,9 @@ void AppendLinkKeys(std::vector<KeySpec>& schema) {
 std::vector<KeySpec> MakeSchema() {
   std::vector<KeySpec> schema = {
       // --- experiment, run and logging (nanoteleop run / sweep / replay, docs/run.md) ---
-      Choice("experiment.kind", {"force_curve", "piezo_tracking", "teleoperation", "particle_pushing", "stability_map"},
+      Choice("experiment.kind",
+             {"force_curve", "piezo_tracking", "teleoperation", "particle_pushing", "stability_map",
+              "delay_robustness"},
              "What `nanoteleop run` does: force_curve = AFM force spectroscopy on the slave plant (force_curve.*, "
              "slave.*, cantilever.*, piezo.* keys); piezo_tracking = the z piezo stage tracking a triangle wave "
              "open-loop, inverse-compensated and closed-loop (piezo_tracking.* keys); teleoperation = the scaled "
@@ -99,7 +101,9 @@ std::vector<KeySpec> MakeSchema() {
              "same loop pushing a particle along pushing.path with a virtual fixture (particle.*, pushing.* keys); "
              "stability_map = "
              "the teleoperated touch on a grid of controller × force scale × position scale, passive or not by the "
-             "passivity observer, against the analytic bounds (stability_map.* keys)."),
+             "passivity observer, against the analytic bounds (stability_map.* keys); delay_robustness = the loop over "
+             "an emulated link on a grid of one-way delay × loss × environment × passivity method, each cell "
+             "bounded or unstable by its energy and oscillation (delay_robustness.* keys)."),
       Text("experiment.name", "unnamed", "A name for the run, copied into summary.json."),
       Integer("run.seed", ValueRule::kNonNegative, "1",
               "Seed of every random number generator of the run (same scenario + seed = byte-identical log.csv)."),
@@ -140,6 +144,39 @@ std::vector<KeySpec> MakeSchema() {
                "press and hold, before the retraction)."),
       Quantity("stability_map.passivity_tolerance", d::kEnergy, ValueRule::kNonNegative, "1e-6 J",
                "ε of a cell's verdict: passive when the observed energy never falls below −ε (J at master scale)."),
+      // --- delay robustness (experiment.kind = delay_robustness; runner/delay_robustness.h) ---
+      Text("delay_robustness.delays", "0 ms, 25 ms, 50 ms, 100 ms, 200 ms, 400 ms",
+           "Comma-separated one-way link delays of the map, ascending (each cell sets link.delay of both "
+           "directions)."),
+      Text("delay_robustness.loss_probabilities", "0, 0.05, 0.1, 0.2",
+           "Comma-separated loss probabilities of the map, ascending, in [0, 1) (link.loss_probability of both "
+           "directions)."),
+      Quantity("delay_robustness.loss_burst_length", d::kDimensionless, ValueRule::kPositive, "5",
+               "Mean burst of the Gilbert–Elliott losses of every cell (link.loss_burst_length; 1 = Bernoulli)."),
+      Text("delay_robustness.environments", "free_space, hard_contact, jump_to_contact",
+           "Comma-separated environments of the map: free_space (the hand moves, the tip far from the sample), "
+           "hard_contact (a press on a stiff lever), jump_to_contact (the soft lever snaps in and is held)."),
+      Text("delay_robustness.methods", "observer, one_port",
+           "Comma-separated passivity methods of the map: observer (no control), one_port (the passivity "
+           "controller on the master)."),
+      Quantity("delay_robustness.duration", d::kTime, ValueRule::kPositive, "10 s",
+               "Simulated time per cell: the environment's script (2.5 s) and the final hold, which carries the "
+               "early and the late window (>= 2.5 s + 2·window)."),
+      Quantity("delay_robustness.window", d::kTime, ValueRule::kPositive, "2 s",
+               "Length of the early and the late window of the final hold in which the oscillation amplitudes are "
+               "taken."),
+      Quantity("delay_robustness.energy_tolerance", d::kEnergy, ValueRule::kNonNegative, "2e-3 J",
+               "ε of a cell's energy verdict: bounded while the observed energy never falls below −ε (J, master "
+               "scale)."),
+      Quantity("delay_robustness.max_growth_ratio", d::kDimensionless, ValueRule::kPositive, "0.5",
+               "Late-to-early amplitude ratio of the hand above which an oscillation beyond the amplitude floor "
+               "counts as growing or sustained (unstable)."),
+      Quantity("delay_robustness.amplitude_floor", d::kLength, ValueRule::kPositive, "0.5 mm",
+               "Hand oscillation amplitude (half peak-to-peak) below which a cell's late window counts as at rest."),
+      Quantity("delay_robustness.hard_contact_stiffness", d::kStiffness, ValueRule::kPositive, "5 N/m",
+               "Lever stiffness k_c of the hard_contact environment (felt as α_f·α_p·k_e)."),
+      Quantity("delay_robustness.free_space_clearance", d::kLength, ValueRule::kPositive, "500 nm",
+               "Height of the tip above the sample at the start of the free_space environment."),
       // --- tip ---
       Quantity("tip.radius", d::kLength, ValueRule::kPositive, "20 nm", "Tip apex radius R."),
       Text("tip.material", "silicon",

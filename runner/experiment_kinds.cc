@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 
+#include "runner/delay_robustness.h"
 #include "runner/force_curve_experiment.h"
 #include "runner/particle_pushing.h"
 #include "runner/piezo_tracking.h"
@@ -12,7 +13,7 @@
 namespace nanoteleop::runner {
 namespace {
 
-const std::array<ExperimentKind, 5> kKinds = {{
+const std::array<ExperimentKind, 6> kKinds = {{
     {"force_curve", ValidateForceCurve, RunForceCurveExperiment, DescribeForceCurveValues, false, "plot_run.py",
      "force_distance.png", {"logging.every", "logging.block_rows"}, {"force_curve."}},
     {"piezo_tracking", ValidatePiezoTracking, RunPiezoTrackingExperiment, DescribePiezoTrackingValues, false,
@@ -23,6 +24,8 @@ const std::array<ExperimentKind, 5> kKinds = {{
      "plot_run_pushing.py", "pushing.png", {"logging.every", "logging.block_rows"}, {"pushing.", "particle."}},
     {"stability_map", ValidateStabilityMap, RunStabilityMapExperiment, DescribeSlavePlantValues, false,
      "plot_run_stability.py", "stability_map.png", {"logging.block_rows"}, {"stability_map."}},
+    {"delay_robustness", ValidateDelayRobustness, RunDelayRobustnessExperiment, DescribeSlavePlantValues, false,
+     "plot_run_delay.py", "delay_robustness.png", {"logging.block_rows"}, {"delay_robustness."}},
 }};
 
 }  // namespace

@@ -1,7 +1,6 @@
 #include "runner/stability_map.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -12,7 +11,7 @@
 #include "assembly/architecture_models.h"
 #include "assembly/slave_setup.h"
 #include "assembly/stability_map_setup.h"
-#include "runner/log_writer.h"
+#include "runner/cell_grid.h"
 
 #include "session/session.h"
 
@@ -75,16 +74,6 @@ struct CellResult {
   bool compared() const { return reason != "device_saturated" && reason != "no_contact"; }
 };
 
-bool Finite(const session::SessionSample& s) {
-  for (int i = 0; i < 3; ++i) {
-    if (!std::isfinite(s.p_MH[i]) || !std::isfinite(s.f_H_M[i]) || !std::isfinite(s.p_ST[i]) ||
-        !std::isfinite(s.f_T_S[i]) || !std::isfinite(s.energy_observed_J[i])) {
-      return false;
-    }
-  }
-  return true;
-}
-
 // Runs one cell; returns false when the stop flag interrupted it (the result is then incomplete).
 bool RunCell(const session::SessionParams& params, const RunOptions& options, double done_before, double cells,
              CellResult* result) {
@@ -96,7 +85,7 @@ bool RunCell(const session::SessionParams& params, const RunOptions& options, do
     if (options.stop && options.stop->load(std::memory_order_relaxed)) return false;
     const session::SessionSample& s = session.Step();
     result->max_gap_m = std::max(result->max_gap_m.value_or(s.gap_m), s.gap_m);
-    if (!Finite(s)) {
+    if (!SessionSampleFinite(s)) {
       non_finite = true;
       break;
     }
@@ -109,9 +98,7 @@ bool RunCell(const session::SessionParams& params, const RunOptions& options, do
         if (energy < -params.passivity_tolerance_J) result->first_deficit_time_s = s.time_s;
       }
     }
-    if (options.progress && total > 0 && s.sequence % 256 == 0) {
-      options.progress((done_before + static_cast<double>(s.sequence + 1) / static_cast<double>(total)) / cells);
-    }
+    ReportCellProgress(options, done_before, cells, s.sequence, total);
   }
   const session::SessionSummary summary = session.summary();
   result->passive = summary.passive;
@@ -229,11 +216,9 @@ RunResult RunStabilityMapExperiment(const config::Scenario& scenario, const RunO
   const double cells =
       static_cast<double>(grid.controllers.size() * grid.force_scales.size() * grid.position_scales.size());
   RunResult run;
-  run.log = RunLog(kCellColumns);
-  LogWriter log(run.log, options, scenario.GetInteger("logging.block_rows"), static_cast<std::size_t>(cells));
+  CellGridLog log(run, kCellColumns, options, scenario.GetInteger("logging.block_rows"),
+                  static_cast<std::size_t>(cells));
   std::vector<CellResult> results;
-  double simulated = 0.0;
-  const auto wall_start = std::chrono::steady_clock::now();
   for (const std::string& controller : grid.controllers) {
     for (double alpha_p : grid.position_scales) {
       for (double alpha_f : grid.force_scales) {
@@ -250,19 +235,13 @@ RunResult RunStabilityMapExperiment(const config::Scenario& scenario, const RunO
           run.interrupted = true;
           break;
         }
-        simulated += result.simulated_time_s;
-        if (result.max_gap_m) run.max_gap_m = std::max(run.max_gap_m.value_or(*result.max_gap_m), *result.max_gap_m);
         AppendCellRow(run.log, static_cast<long>(results.size()), result);
-        log.RowAppended();
+        log.CellDone(result.simulated_time_s, result.max_gap_m);
         results.push_back(result);
       }
     }
   }
   log.Finish();
-  run.rows = log.rows();
-  run.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
-  run.real_time_factor = run.wall_time_s > 0 ? simulated / run.wall_time_s : 0.0;
-  if (options.progress && !run.interrupted) options.progress(1.0);
 
   struct Counts {
     long cells = 0, passive = 0, stable = 0, compared = 0, agree = 0, agree_colgate = 0, saturated = 0, no_contact = 0;
@@ -311,7 +290,7 @@ RunResult RunStabilityMapExperiment(const config::Scenario& scenario, const RunO
   summary["cell_duration_s"] = grid.cell_duration_s;
   summary["force_scales"] = grid.force_scales;
   summary["position_scales"] = grid.position_scales;
-  summary["simulated_time_s"] = simulated;
+  summary["simulated_time_s"] = log.simulated_time_s();
   nlohmann::json controllers = nlohmann::json::object();
   nlohmann::json agreement_by_controller = nlohmann::json::object();
   for (const std::string& name : grid.controllers) {

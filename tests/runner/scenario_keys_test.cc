@@ -53,7 +53,9 @@ TEST(RunnerKeys, DefaultsAreDocumentedValues) {
 }
 
 TEST(RunnerKeys, RefusesUnknownExperimentKind) {
-  EXPECT_EQ(RefusalOf("experiment:\n  kind: teleop\n"), "s.yaml:2: experiment.kind: teleop: must be one of force_curve, piezo_tracking, teleoperation, particle_pushing, stability_map");
+  EXPECT_EQ(RefusalOf("experiment:\n  kind: teleop\n"),
+            "s.yaml:2: experiment.kind: teleop: must be one of force_curve, piezo_tracking, teleoperation, "
+            "particle_pushing, stability_map, delay_robustness");
 }
 
 TEST(RunnerKeys, RefusesNegativeSeed) {
@@ -326,6 +328,7 @@ TEST(RunnerUnusedKeys, EveryKeyARunReadsIsCountedByTheCheck) {
       {"teleoperation", "run:\n  duration: 1 s\n"},
       {"particle_pushing", "run:\n  duration: 1 s\n"},
       {"stability_map", "stability_map:\n  position_scale_count: 2\n  force_scale_count: 2\n"},
+      {"delay_robustness", "delay_robustness:\n  delays: 0 ms, 50 ms\n  loss_probabilities: 0, 0.1\n"},
   };
   for (const auto& [name, extra] : kinds) {
     config::Scenario scenario(config::ScenarioSchema());
