@@ -15,9 +15,12 @@ constexpr common::NameTable<DelayEnvironment, 3> kEnvironmentNames = {{
     {DelayEnvironment::kJumpToContact, "jump_to_contact"},
 }};
 
-constexpr common::NameTable<DelayRobustnessMethod, 2> kMethodNames = {{
+// The passivity methods carry the names of passivity.method, which each cell sets.
+constexpr common::NameTable<DelayRobustnessMethod, 4> kMethodNames = {{
     {DelayRobustnessMethod::kObserver, "observer"},
     {DelayRobustnessMethod::kOnePort, "one_port"},
+    {DelayRobustnessMethod::kTwoPort, "two_port"},
+    {DelayRobustnessMethod::kWaveVariables, "wave_variables"},
 }};
 
 template <typename Enum, std::size_t N>
@@ -33,6 +36,10 @@ void CheckFixedKeys(const config::Scenario& scenario) {
   if (scenario.GetQuantityOrAuto("run.duration")) {
     scenario.Fail("run.duration", "must be auto for experiment.kind = delay_robustness (delay_robustness.duration "
                                   "sets each cell's duration)");
+  }
+  if (scenario.GetChoice("passivity.method") != "observer") {
+    scenario.Fail("passivity.method", "must be observer (the default) for experiment.kind = delay_robustness "
+                                      "(delay_robustness.methods sets each cell's)");
   }
   if (scenario.GetText("operator.input") != "model") {
     scenario.Fail("operator.input", "must be model for experiment.kind = delay_robustness (each environment sets the "
@@ -130,13 +137,13 @@ session::SessionParams BuildDelayRobustnessCellParams(const config::Scenario& sc
   cell_scenario.ApplySet("operator.touch.press_hold=" + ExactNumberText(grid.cell_duration_s - kDelayRobustnessHoldStart_s) +
                          " s");
   cell_scenario.ApplySet("operator.touch.retract_strokes=0");
+  cell_scenario.ApplySet("passivity.method=" + std::string(DelayRobustnessMethodName(cell.method)));
   if (cell.environment == DelayEnvironment::kHardContact) {
     cell_scenario.ApplySet("cantilever.stiffness=" + ExactNumberText(grid.hard_contact_stiffness) + " N/m");
   }
   session::SessionParams params;
   try {
     params = BuildTeleoperationSetup(cell_scenario).params;
-    params.passivity_controller = cell.method == DelayRobustnessMethod::kOnePort;
     params.passivity_tolerance_J = grid.energy_tolerance_J;
     if (cell.environment == DelayEnvironment::kFreeSpace) {
       const Eigen::Vector3d start = params.intention.Sample(0.0).position;

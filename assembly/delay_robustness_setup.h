@@ -4,7 +4,8 @@
 /// session BuildTeleoperationSetup builds from the scenario with
 ///   link.delay = the cell's delay, link.loss_probability = its loss, link.loss_burst_length =
 ///   delay_robustness.loss_burst_length (both directions: the per-direction overrides of these three keys must stay
-///   auto), run.duration = delay_robustness.duration, and the method's passivity layer;
+///   auto), run.duration = delay_robustness.duration, and passivity.method = the cell's method (the scenario's own
+///   must stay observer);
 /// and the environment's operator script and slave, each ending in a hold of the hand from kHoldStart_s to the end
 /// (the intention constant, so whatever the hand and the stage do there is the loop's own motion):
 ///   free_space      the stage starts delay_robustness.free_space_clearance above the sample; the hand holds 0.2 s,
@@ -16,10 +17,12 @@
 ///                   hold lasts to the end (operator.touch.press_hold = duration − 2.5 s, no retraction);
 ///   jump_to_contact the same script with the scenario's own (soft) lever: the tip snaps into contact on the
 ///                   approach to the surface and is held pressed.
-/// Methods (what the master's passivity layer does; docs/models.md §9.4, §10.2):
-///   observer  the passivity observer only (no control): the uncontrolled reference;
-///   one_port  the observer with the one-port passivity controller on the master (SessionParams::
-///             passivity_controller), which dissipates the observed deficit as added damping.
+/// Methods: the passivity layers of passivity.method (teleop::PassivityMethod, docs/models.md §10.6):
+///   observer        the passivity observer only (no control): the uncontrolled reference;
+///   one_port        the observer with the one-port passivity controller on the master, which dissipates the
+///                   deficit it observes (with the slave values as received) as added damping;
+///   two_port        the two-port time-domain passivity approach on the delayed channel;
+///   wave_variables  scaled wave variables (controller.architecture = force_reflecting).
 /// Grid order: environment, method, delay, loss (fastest).
 
 #include <string>
@@ -37,8 +40,8 @@ std::string_view DelayEnvironmentName(DelayEnvironment environment) noexcept;
 /// Throws common::ValidationError naming "delay_robustness environment" and the names allowed.
 DelayEnvironment ParseDelayEnvironment(std::string_view name);
 
-enum class DelayRobustnessMethod { kObserver, kOnePort };
-/// "observer", "one_port".
+enum class DelayRobustnessMethod { kObserver, kOnePort, kTwoPort, kWaveVariables };
+/// "observer", "one_port", "two_port", "wave_variables" (the passivity.method names).
 std::string_view DelayRobustnessMethodName(DelayRobustnessMethod method) noexcept;
 /// Throws common::ValidationError naming "delay_robustness method" and the names allowed.
 DelayRobustnessMethod ParseDelayRobustnessMethod(std::string_view name);

@@ -1,6 +1,6 @@
 # Robustness of the scaled teleoperated touch to the network: one-way delay 0–400 ms × bursty loss 0–20 % ×
 # environment (free space, a stiff press, a soft lever's jump-to-contact) × passivity method (the observer alone, and
-# the one-port passivity controller), each cell judged by its observed energy and by the hand's oscillation in the
+# the one-port passivity controller), each cell judged by its network energy and by the hand's oscillation in the
 # final hold. See experiments/delay_robustness.md. Run: nanoteleop run experiments/delay_robustness.yaml
 experiment:
   kind: delay_robustness

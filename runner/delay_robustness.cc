@@ -28,6 +28,7 @@ struct CellResult {
   double loss_burst_length = 1.0;
   std::optional<double> felt_stiffness_N_per_m;
   DelayCellMetrics metrics;
+  double min_energy_observed_J = 0.0;
   double final_energy_J = 0.0;
   double dissipated_energy_J = 0.0;
   double max_master_force_N = 0.0;
@@ -43,8 +44,6 @@ struct CellResult {
   bool bounded() const { return status == DelayCellStatus::kStable || status == DelayCellStatus::kSaturated; }
 };
 
-// The energy of a tick the verdict reads, per axis (runner/delay_robustness.h): the master's observed energy.
-const std::array<double, 3>& CellEnergy(const session::SessionSample& s) { return s.energy_observed_J; }
 
 // Runs one cell; returns false when the stop flag interrupted it.
 bool RunCell(const session::SessionParams& params, const assembly::DelayRobustnessGrid& grid,
@@ -80,8 +79,9 @@ bool RunCell(const session::SessionParams& params, const assembly::DelayRobustne
     ReportCellProgress(options, done_before, cells, s.sequence, total);
   }
   const session::SessionSummary summary = session.summary();
-  const std::array<double, 3>& energy = CellEnergy(session.last_sample());
-  m.min_energy_J = summary.min_energy_observed_J;
+  const std::array<double, 3>& energy = session.last_sample().energy_network_J;
+  m.min_energy_J = summary.min_energy_network_J;
+  result->min_energy_observed_J = summary.min_energy_observed_J;
   m.hand_amplitude_early_m = hand_early.amplitude();
   m.hand_amplitude_late_m = hand_late.amplitude();
   m.device_saturated_ticks = summary.device_saturated_ticks;
@@ -111,7 +111,8 @@ constexpr LogColumn kCellColumns[] = {
     {"loss_probability", "", LogColumnKind::kReal},
     {"loss_burst_length", "", LogColumnKind::kReal},
     {"felt_stiffness_N_per_m", "N/m", LogColumnKind::kOptionalReal},
-    {"min_energy_J", "J", LogColumnKind::kReal},
+    {"min_energy_network_J", "J", LogColumnKind::kReal},
+    {"min_energy_observed_J", "J", LogColumnKind::kReal},
     {"final_energy_J", "J", LogColumnKind::kReal},
     {"dissipated_energy_J", "J", LogColumnKind::kReal},
     {"max_master_force_N", "N", LogColumnKind::kReal},
@@ -140,6 +141,7 @@ void AppendCellRow(RunLog& log, long sequence, const CellResult& c) {
       .Real(c.loss_burst_length)
       .Optional(c.felt_stiffness_N_per_m)
       .Real(c.metrics.min_energy_J)
+      .Real(c.min_energy_observed_J)
       .Real(c.final_energy_J)
       .Real(c.dissipated_energy_J)
       .Real(c.max_master_force_N)
@@ -305,7 +307,7 @@ RunResult RunDelayRobustnessExperiment(const config::Scenario& scenario, const R
   summary["max_growth_ratio"] = grid.max_growth_ratio;
   summary["amplitude_floor_m"] = grid.amplitude_floor_m;
   summary["cell_duration_s"] = grid.cell_duration_s;
-  summary["energy_source"] = "energy_observed";
+  summary["energy_source"] = "energy_network";
   summary["simulated_time_s"] = log.simulated_time_s();
   return run;
 }

@@ -6,9 +6,11 @@
 /// cells run one after the other in the order environment, method, delay, loss (fastest), in memory (no file per cell).
 ///
 /// Per cell, from every tick of its session:
-///   energy  E(n) = the master's observed energy E_obs per axis (teleop/passivity.h, docs/models.md §9.4), which on a
-///           delayed link uses the slave's force and velocity as received, i.e. delayed; min_energy_J = the minimum
-///           over ticks and axes, final_energy_J = Σ over axes at the end;
+///   energy  E(n) = the true network energy E_net per axis (SessionSample::energy_network_J, docs/models.md §10.6):
+///           what the whole delayed network between the handle and the environment has absorbed, from both ports'
+///           local values of the same tick; min_energy_network_J = its minimum over ticks and axes, final_energy_J
+///           = Σ over axes at the end; min_energy_observed_J = the same minimum of the master's observed energy
+///           E_obs (which on a delayed link uses the slave values as received), for comparison;
 ///   amplitudes in the final hold (from 2.5 s the intention is constant, assembly/delay_robustness_setup.h): the
 ///           early window [2.5 s, 2.5 s + W) and the late window [D − W, D), W = delay_robustness.window, D =
 ///           delay_robustness.duration; the amplitude of a window is half the peak-to-peak of the position, the
@@ -16,7 +18,7 @@
 ///           (empty when the early amplitude is 0).
 /// Status, first that applies:
 ///   diverged    a logged state or the energy became NaN/inf, or the slave model failed (the cell stops there);
-///   unstable    min_energy_J < −ε (ε = delay_robustness.energy_tolerance: the network produced more than ε), or
+///   unstable    min_energy_network_J < −ε (ε = delay_robustness.energy_tolerance: the network produced more than ε), or
 ///               the hand's late amplitude > delay_robustness.amplitude_floor with amplitude_growth_ratio >
 ///               delay_robustness.max_growth_ratio (an oscillation that grows or does not die out while the
 ///               operator holds still);
@@ -27,7 +29,7 @@
 ///
 /// log.csv: one row per cell, columns
 ///   sequence,environment,method,controlled,delay_s,loss_probability,loss_burst_length,felt_stiffness_N_per_m,
-///   min_energy_J,final_energy_J,dissipated_energy_J,max_master_force_N,hand_amplitude_early_m,
+///   min_energy_network_J,min_energy_observed_J,final_energy_J,dissipated_energy_J,max_master_force_N,hand_amplitude_early_m,
 ///   hand_amplitude_late_m,slave_amplitude_early_m,slave_amplitude_late_m,amplitude_growth_ratio,
 ///   device_saturated_ticks,contact,jump_in_time_s,commands_lost,feedback_lost,status,simulated_time_s
 /// (felt_stiffness = α_f·α_p·k_c of the cell's lever, empty in free space; booleans 0/1; an empty field = absent).
@@ -35,7 +37,7 @@
 /// unstable_without_control_cells (observer cells unstable or diverged), failures (the controlled cells not bounded:
 /// environment, method, delay_s, loss_probability, status), methods.<name> (cells, controlled, all_bounded, and <status>_cells
 /// for each status), delays_s, loss_probabilities, loss_burst_length, environments, energy_tolerance_J, window_s,
-/// max_growth_ratio, amplitude_floor_m, cell_duration_s, energy_source, simulated_time_s.
+/// max_growth_ratio, amplitude_floor_m, cell_duration_s, energy_source ("energy_network"), simulated_time_s.
 
 #include <nlohmann/json_fwd.hpp>
 
@@ -67,7 +69,7 @@ struct DelayCellMetrics {
   bool slave_failed = false;
   bool contact_environment = false;
   bool contact = false;
-  double min_energy_J = 0.0;
+  double min_energy_J = 0.0;  ///< min over ticks and axes of E_net, J
   double hand_amplitude_early_m = 0.0;
   double hand_amplitude_late_m = 0.0;
   std::uint64_t device_saturated_ticks = 0;

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Plot the log.csv of a `nanoteleop run` delay_robustness experiment: one map per environment (rows) × passivity
 method (columns), one-way delay on the x axis and loss probability on the y axis, each cell coloured by its status
-(stable, saturated, no contact, unstable, diverged) and annotated with its minimum energy in mJ.
+(stable, saturated, no contact, unstable, diverged) and annotated with its minimum network energy in mJ.
 
 Usage: plot_run_delay.py LOG.csv OUT.png
 Exit status 3 when matplotlib is missing (the caller reports it as a warning).
@@ -50,7 +50,7 @@ def main() -> int:
                 y = losses.index(float(r["loss_probability"]))
                 colour = COLOURS.get(r["status"], "#7b1fa2")
                 ax.add_patch(Rectangle((x - 0.5, y - 0.5), 1, 1, facecolor=colour, edgecolor="white", linewidth=1.5))
-                energy_mJ = plot_common.number(r["min_energy_J"]) * 1e3
+                energy_mJ = plot_common.number(r["min_energy_network_J"]) * 1e3
                 # |E| below 1 µJ is the observer's rounding at rest: written 0.
                 text = "0" if abs(energy_mJ) < 1e-3 else f"{energy_mJ:.2g}" if abs(energy_mJ) < 1e4 else f"{energy_mJ:.1e}"
                 ax.text(x, y, text, ha="center", va="center", fontsize=7,
@@ -74,7 +74,7 @@ def main() -> int:
     burst = rows[0]["loss_burst_length"]
     fig.legend(handles=[Patch(facecolor=COLOURS[s], label=s) for s in present], loc="lower center",
                ncol=len(present), fontsize=8, frameon=False)
-    fig.suptitle(f"Delay robustness: status per cell, min energy in mJ (bursty loss, mean burst {burst})",
+    fig.suptitle(f"Delay robustness: status per cell, min network energy in mJ (bursty loss, mean burst {burst})",
                  fontsize=10)
     fig.tight_layout(rect=(0, 0.05, 1, 1))
     fig.savefig(sys.argv[2])

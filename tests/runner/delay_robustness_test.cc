@@ -48,7 +48,7 @@ std::vector<Cell> Cells(const RunResult& run) {
   for (std::size_t row = 0; row < log.rows(); ++row) {
     cells.push_back({std::string(log.Text(method, row)), (*log.Numbers("delay_s"))[row],
                      (*log.Numbers("loss_probability"))[row], std::string(log.Text(status, row)),
-                     (*log.Numbers("min_energy_J"))[row], (*log.Numbers("hand_amplitude_late_m"))[row]});
+                     (*log.Numbers("min_energy_network_J"))[row], (*log.Numbers("hand_amplitude_late_m"))[row]});
   }
   return cells;
 }
@@ -84,7 +84,7 @@ TEST(DelayRobustnessTest, UncontrolledHardContactGoesUnstableBehindTheDelayAndTh
   EXPECT_EQ(summary["methods"]["observer"]["all_bounded"], false);
   EXPECT_EQ(summary["methods"]["one_port"]["stable_cells"], 4);
   EXPECT_EQ(summary["methods"]["one_port"]["controlled"], true);
-  EXPECT_EQ(summary["energy_source"], "energy_observed");
+  EXPECT_EQ(summary["energy_source"], "energy_network");
 }
 
 // 400 ms one way: the one-port controller on the master, which sees the slave's power 400 ms late, lets the hard
@@ -125,7 +125,7 @@ TEST(DelayRobustnessTest, TheSameScenarioGivesTheSameLog) {
   const RunResult a = RunExperimentInMemory(scenario, {});
   const RunResult b = RunExperimentInMemory(scenario, {});
   ASSERT_EQ(a.log.rows(), b.log.rows());
-  for (const char* column : {"min_energy_J", "hand_amplitude_late_m", "max_master_force_N", "commands_lost"}) {
+  for (const char* column : {"min_energy_network_J", "hand_amplitude_late_m", "max_master_force_N", "commands_lost"}) {
     const auto x = *a.log.Numbers(column);
     const auto y = *b.log.Numbers(column);
     for (std::size_t i = 0; i < x.size(); ++i) EXPECT_EQ(x[i], y[i]) << column;
@@ -257,6 +257,9 @@ INSTANTIATE_TEST_SUITE_P(
         Refusal{"delay_robustness.methods=", "delay_robustness.methods: (empty): must name at least one method"},
         Refusal{"delay_robustness.duration=5 s",
                 "delay_robustness.duration: 5 s: must be >= 2.5 s + 2·delay_robustness.window (2 s)"},
+        Refusal{"passivity.method=one_port",
+                "passivity.method: one_port: must be observer (the default) for experiment.kind = delay_robustness "
+                "(delay_robustness.methods sets each cell's)"},
         Refusal{"run.duration=5 s", "run.duration: 5 s: must be auto for experiment.kind = delay_robustness"},
         Refusal{"link.feedback.delay=10 ms",
                 "link.feedback.delay: 10 ms: must be auto for experiment.kind = delay_robustness (the grid sets "
