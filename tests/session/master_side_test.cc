@@ -223,6 +223,28 @@ TEST(MasterControlModeInSession, ClosedLoopImpedanceWithZeroGainIsOpenLoop) {
   }
 }
 
+TEST(MasterControlModeInSession, ClosedLoopImpedanceDividesTheFreeMotionHandForceByOnePlusTheGain) {
+  // §10.1: (m_d·ẍ + b_d·ẋ)/(1 + K_F) = f_H + f_D, so in free space (f_D = 0) the hand force needed for the same
+  // motion falls by 1/(1 + K_F). The display force is not reduced: the servo's virtual damping b_v is felt in full
+  // (f_D = −b_v·v), and so is the van der Waals pull on the tip a few nm above the sample (α_f·24 pN ≈ 2 mN at
+  // α_f = 1e8, as large as the device's own m_d·ẍ + b_d·ẋ of this slow approach). Both are switched off here (b_v = 0,
+  // α_f = 100) to isolate the device's inertia and damping. The operator tracks the same intention, so its motion
+  // changes a little with the lighter handle, so the ratio is not exact: measured within 0.3 % for K_F = 0.5 … 1.5
+  // (tolerance 1 %).
+  SessionParams open = MakeTouchSessionParams();
+  open.controller.force_reflecting.virtual_damping.setZero();
+  open.scaling.scale_factors.master_newtons_per_tip_newton.setConstant(100.0);
+  const double open_rms = FreeMotionHandForceRms(open);
+  ASSERT_GT(open_rms, 0.0);
+  for (const double gain : {0.5, 1.0, 1.5}) {
+    SessionParams closed = open;
+    closed.master.handle_force_sensor = true;
+    closed.master.control.mode = teleop::MasterControlMode::kClosedLoopImpedance;
+    closed.master.control.force_gain = gain;
+    EXPECT_NEAR(FreeMotionHandForceRms(closed) / open_rms, 1.0 / (1.0 + gain), 0.01 / (1.0 + gain)) << gain;
+  }
+}
+
 TEST(MasterControlModeInSession, ClosedLoopImpedanceBeyondItsSampledBoundDiverges) {
   // The handle force sensor reads the hand force including the arm's inertial reaction −m_a·ẍ of the previous
   // tick, so f_A = K_F·(f_D + f_H) is a sampled acceleration feedback whose pole is −K_F·m_a/(m_d + m_a): unstable
