@@ -89,6 +89,23 @@ inline nlohmann::json SessionLinkSummary(const session::SessionSummary& summary)
   return link;
 }
 
+/// The run's transparency of summary.json (session/force_transparency.h): the engaged contact ticks counted and,
+/// per axis, the gain, normalized rms error and correlation of the felt against the scaled environment force
+/// (null where undefined).
+inline nlohmann::json SessionTransparencySummary(const session::SessionSummary& summary) {
+  const auto number = [](double value) { return std::isnan(value) ? nlohmann::json(nullptr) : nlohmann::json(value); };
+  nlohmann::json transparency;
+  transparency["contact_ticks"] = summary.transparency_ticks;
+  static constexpr const char* kAxes[] = {"x", "y", "z"};
+  for (std::size_t axis = 0; axis < 3; ++axis) {
+    const session::ForceTransparency& t = summary.transparency[axis];
+    transparency[kAxes[axis]] = {{"gain", number(t.gain)},
+                                 {"normalized_rms_error", number(t.normalized_rms_error)},
+                                 {"correlation", number(t.correlation)}};
+  }
+  return transparency;
+}
+
 /// `observe(sample)` sees every tick (for the kind's own statistics); `append(sample, row)` fills the log row of a
 /// logged tick (`row` = the next row of the RunLog of `columns` followed by kSessionLinkColumns and
 /// kSessionEnergyColumns, which the loop fills after `append`), which is written to log.csv in blocks of

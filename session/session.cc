@@ -42,6 +42,7 @@ struct Session::Impl {
     double pre_jump_master_force = 0.0;
     std::uint64_t jump_tick = 0;
     std::uint64_t jump_window = 0;
+    ForceTransparencyAccumulator transparency;
   };
 
   // `simulated_device`: build the device of params.master.device; else `device` is the caller's.
@@ -169,6 +170,7 @@ void Session::Impl::UpdateSummary() noexcept {
     a.position_error_sq_axis += error.cwiseAbs2();
     ++a.position_error_count;
     m.position_tracking_max_m = std::max(m.position_tracking_max_m, error.norm());
+    if (s.in_contact || s.neck_formed || s.push_force_N > 0.0) a.transparency.Add(scales.master_newtons_per_tip_newton.cwiseProduct(f_T), f_A);
   }
   m.max_master_force_N = std::max(m.max_master_force_N, f_A.norm());
 
@@ -241,6 +243,8 @@ SessionSummary Session::summary() const noexcept {
     m.position_tracking_rms_m = std::sqrt(a.position_error_sq_sum / count);
     m.position_tracking_rms_axis_m = (a.position_error_sq_axis / count).cwiseSqrt();
   }
+  m.transparency = a.transparency.Result();
+  m.transparency_ticks = a.transparency.count();
   m.command_link = impl_->link->command_channel().stats();
   m.feedback_link = impl_->link->feedback_channel().stats();
   m.commands_lost = LinkLost(m.command_link);

@@ -7,6 +7,7 @@
 
 #include <Eigen/Core>
 
+#include "session/force_transparency.h"
 #include "teleop/link_emulator.h"
 
 namespace nanoteleop::session {
@@ -79,6 +80,11 @@ struct SessionSummary {
   double felt_jump_in_force_N = 0.0;    ///< most negative change of f_H_M.z within delay + 3 ticks of it, N
   int felt_jump_in_ticks = 0;           ///< ticks from the jump-in to that extreme
   double force_tracking_rms_N = 0.0;    ///< rms |α_f∘f_T_S − f_H_M| over engaged ticks (true tip force, same tick)
+  /// The run's transparency per axis (session/force_transparency.h) over the engaged contact ticks: clutch engaged
+  /// and the tip in contact with the sample, on a neck or pushing a particle (SessionSample::in_contact,
+  /// neck_formed, push_force_N > 0).
+  std::array<ForceTransparency, 3> transparency{};
+  std::uint64_t transparency_ticks = 0;  ///< the engaged contact ticks counted
   double position_tracking_rms_m = 0.0; ///< rms |p_ST − (α_p∘p_MH + o_S)| over engaged ticks
   double position_tracking_max_m = 0.0; ///< max of the same
   Eigen::Vector3d position_tracking_rms_axis_m = Eigen::Vector3d::Zero();  ///< per axis

@@ -9,6 +9,8 @@
 #include <utility>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "assembly/teleoperation_setup.h"
 #include "config/scenario_schema.h"
 #include "runner/runner.h"
@@ -70,6 +72,44 @@ TEST(TeleoperationLog, HandXMovesByTheLateralOffsetOfTheApproach) {
   EXPECT_NEAR(x[pressed] - x[start], 3e-3, 0.1 * 3e-3);
   EXPECT_NEAR(stage_x[pressed] - stage_x[start], 1e-5 * (x[pressed] - x[start]), 0.01 * 1e-5 * 3e-3);
   for (std::size_t row = 0; row < y.size(); ++row) ASSERT_NEAR(y[row], 0.0, 1e-9) << row;
+}
+
+// summary.json `transparency` (docs/run.md, session/force_transparency.h) recomputed from the log of the same run,
+// for every controller: gain and normalized rms error from the logged z forces over the engaged contact ticks. The
+// log holds the doubles as computed, so only the order of the sums differs: tolerance 1e-12 relative.
+TEST(TeleoperationLog, TransparencyOfTheSummaryIsTheLogsForEveryController) {
+  for (const std::string controller : {"force_reflecting", "position_position", "four_channel", "virtual_coupling"}) {
+    SCOPED_TRACE(controller);
+    config::Scenario scenario = Touch(3.0);
+    scenario.ApplySet("controller.architecture=" + controller);
+    const RunResult run = RunExperimentInMemory(scenario, RunOptions{});
+    ASSERT_TRUE(run.ok) << run.message;
+    const double alpha_f = scenario.GetQuantity("scaling.force");
+    const auto tip = *run.log.Numbers("tip_force_N");
+    const auto felt = *run.log.Numbers("master_force_N");
+    const auto engaged = *run.log.Numbers("clutch_engaged");
+    const auto contact = *run.log.Numbers("contact_state");
+    const auto neck = *run.log.Numbers("neck_formed");
+    double sum_xy = 0.0, sum_xx = 0.0, sum_error = 0.0;
+    std::size_t ticks = 0;
+    for (std::size_t i = 0; i < tip.size(); ++i) {
+      if (engaged[i] == 0.0 || (contact[i] == 0.0 && neck[i] == 0.0)) continue;
+      const double x = alpha_f * tip[i];
+      sum_xy += x * felt[i];
+      sum_xx += x * x;
+      sum_error += (felt[i] - x) * (felt[i] - x);
+      ++ticks;
+    }
+    ASSERT_GT(ticks, 100u);
+    const nlohmann::json transparency = nlohmann::json::parse(run.summary_json)["transparency"];
+    EXPECT_EQ(transparency["contact_ticks"].get<std::size_t>(), ticks);
+    const double gain = sum_xy / sum_xx;
+    EXPECT_NEAR(transparency["z"]["gain"].get<double>(), gain, 1e-12 * std::abs(gain));
+    const double error = std::sqrt(sum_error / sum_xx);
+    EXPECT_NEAR(transparency["z"]["normalized_rms_error"].get<double>(), error, 1e-12 * error);
+    EXPECT_TRUE(transparency["z"]["correlation"].is_number());
+    EXPECT_TRUE(transparency["x"]["gain"].is_null());  // flat sample: no lateral tip force
+  }
 }
 
 }  // namespace

@@ -371,6 +371,36 @@ TEST(SessionShapingTest, ForceBeyondTheDevicePeakIsSaturatedAtThreeNewton) {
   EXPECT_LE(m.max_master_force_N, 3.0 + 1e-12);
 }
 
+// --- the run's own transparency (session/force_transparency.h) -------------------------------------------------
+
+TEST(SessionTransparencyTest, ForceReflectionFeelsTheScaledTipForce) {
+  // The reference touch (force-reflecting servo, 200 Hz H_f, b_v = 0.5 N·s/m): in contact the hand is given
+  // α_f·H_f[f_T_S] − b_v·v_MH, one tick late. Mostly a quasi-static press and hold, so z's gain is 1 to within the
+  // damping term and the filter lag over the contact's motion: tolerance 2 % (measured 1.0048), error < 5 %
+  // (0.0092), r > 0.999 (0.99994). x, y carry no tip force (flat sample): undefined.
+  const SessionSummary m = RunToEnd(MakeTouchSessionParams());
+  EXPECT_GT(m.transparency_ticks, 1000u);
+  EXPECT_NEAR(m.transparency[2].gain, 1.0, 0.02);
+  EXPECT_LT(m.transparency[2].normalized_rms_error, 0.05);
+  EXPECT_GT(m.transparency[2].correlation, 0.999);
+  EXPECT_TRUE(std::isnan(m.transparency[0].gain));
+}
+
+TEST(SessionTransparencyTest, ALinearForceShapingSlopeIsMeasuredAsTheGain) {
+  // Linear compression with a 1 µN knee and slope s = 0.25: the felt force is F_k + s·(|F| − F_k), i.e. s·F up to
+  // (1 − s)·F_k = 0.75 µN, for every scaled force beyond the knee — a force scale deliberately wrong by s. The
+  // damping term −b_v·v_MH is not shaped, so the +0.5 % it gives the gain above is +0.5 %/s = +2 % of s here:
+  // tolerance 4 % of s (measured 0.2550), error 1 − s within 0.05 (0.745), r > 0.999 (0.9993).
+  SessionParams params = MakeTouchSessionParams();
+  params.scaling.force_shaping.compression = scaling::ForceCompression::kLinear;
+  params.scaling.force_shaping.knee_force = 1e-6;
+  params.scaling.force_shaping.linear_slope = 0.25;
+  const SessionSummary m = RunToEnd(params);
+  EXPECT_NEAR(m.transparency[2].gain, 0.25, 0.04 * 0.25);
+  EXPECT_NEAR(m.transparency[2].normalized_rms_error, 0.75, 0.05);
+  EXPECT_GT(m.transparency[2].correlation, 0.999);
+}
+
 class SessionLawTest : public ::testing::TestWithParam<teleop::ControllerKind> {};
 
 TEST_P(SessionLawTest, EveryLawRunsTheTouchThroughTheSeam) {
