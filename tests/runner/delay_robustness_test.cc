@@ -120,6 +120,31 @@ TEST(DelayRobustnessTest, FreeSpaceAndJumpToContactAreBoundedWithoutControl) {
   }
 }
 
+// The shipped reference map states what experiments/delay_robustness.md says of it.
+TEST(DelayRobustnessTest, TheShippedMapShowsWhatItsNoteStates) {
+  config::Scenario scenario(config::ScenarioSchema());
+  scenario.LoadYamlFile(std::string(NANOTELEOP_SOURCE_DIR) + "/experiments/delay_robustness.yaml");
+  const RunResult run = RunExperimentInMemory(scenario, {});
+  ASSERT_TRUE(run.ok) << run.message;
+  const RunLog& log = run.log;
+  const std::size_t environment = *log.Find("environment");
+  const std::size_t method = *log.Find("method");
+  const std::size_t status = *log.Find("status");
+  ASSERT_EQ(log.rows(), 144u);
+  for (std::size_t row = 0; row < log.rows(); ++row) {
+    const std::string_view env = log.Text(environment, row);
+    const std::string_view m = log.Text(method, row);
+    const double delay = (*log.Numbers("delay_s"))[row];
+    SCOPED_TRACE(std::string(env) + " " + std::string(m) + " " + std::to_string(delay) + " s");
+    const bool unstable = env == "hard_contact" && (m == "observer" ? delay > 0.0 : delay > 0.2);
+    EXPECT_EQ(log.Text(status, row), unstable ? "unstable" : "stable");
+  }
+  const nlohmann::json summary = nlohmann::json::parse(run.summary_json);
+  EXPECT_EQ(summary["unstable_without_control_cells"], 20);
+  EXPECT_EQ(summary["bounded_with_control"], false);
+  EXPECT_EQ(summary["failures"].size(), 4u);  // one_port on the hard contact at 400 ms, every loss
+}
+
 TEST(DelayRobustnessTest, TheSameScenarioGivesTheSameLog) {
   config::Scenario scenario = HardContactGrid("observer", "50 ms");
   const RunResult a = RunExperimentInMemory(scenario, {});
