@@ -69,6 +69,8 @@ inline void AddSessionPassivitySummary(const session::SessionParams& params, con
   out["passivity_method"] = std::string(teleop::PassivityMethodName(params.passivity_method));
   out["min_energy_network_J"] = summary.min_energy_network_J;
   out["dissipated_energy_J"] = summary.dissipated_energy_J;
+  out["dissipated_master_J"] = summary.dissipated_master_J;
+  out["dissipated_slave_J"] = summary.dissipated_slave_J;
 }
 
 /// The link statistics of summary.json: per direction what the emulator counted (teleop::LinkDirectionStats).

@@ -69,6 +69,7 @@ struct MasterSide::Impl {
     teleop::HumanOperatorState human;
     scaling::ScalingMapState scaling{};
     teleop::PassivityState passivity{};
+    teleop::TwoPortState two_port{};
     teleop::SlaveFeedback feedback{};
     std::uint64_t sequence = 0;  // of the last tick
     std::uint64_t next_sequence = 0;
@@ -98,6 +99,8 @@ struct MasterSide::Impl {
   const teleop::HumanOperator human;
   const scaling::ScalingMap scaling;
   const teleop::ScaledPassivityController passivity;
+  const teleop::PassivityMethod passivity_method;
+  const teleop::TwoPortPassivityController two_port;
   const teleop::PathGuidanceFixture fixture;
   const teleop::MasterControlLaw control_law;
   Eigen::Vector3d anchor_offset;                                   // o_0, the controller's p_ST_offset
@@ -120,6 +123,8 @@ MasterSide::Impl::Impl(const SessionParams& params, std::unique_ptr<teleop::Mast
       human(params.master.human, dt),
       scaling(params.scaling),
       passivity(MakeSessionPassivityParams(params)),
+      passivity_method(params.passivity_method),
+      two_port(MakeSessionTwoPortParams(params)),
       fixture(params.master.path_fixture),
       control_law(ControlParams(params)),
       device(std::move(master_device)),
@@ -152,6 +157,10 @@ void MasterSide::Impl::Tick() noexcept {
 
   // 1. Newest feedback (latest-value semantics; the previous one is kept otherwise).
   s.feedback_fresh = transport->ReceiveLatestFeedback(&s.feedback);
+  const bool two_port_on = passivity_method == teleop::PassivityMethod::kTwoPort;
+  if (two_port_on && s.feedback_fresh) {
+    teleop::TakePeerEnergy(s.feedback.sequence, teleop::AsEigen(s.feedback.energy_in_J), &s.two_port);
+  }
 
   // 2. Operator.
   const teleop::HapticDevice3State& handle = device->handle();
@@ -209,9 +218,14 @@ void MasterSide::Impl::Tick() noexcept {
                                                            f_T_S_received, teleop::AsEigen(s.feedback.v_ST),
                                                            &s.passivity);
   s.passivity_status = passive.status;
+  Eigen::Vector3d f_A_command = passive.f_A_M;
+  if (two_port_on) {
+    const teleop::TwoPortMasterOutput corrected = two_port.UpdateMaster(f_A_command, measurement.v_MH, &s.two_port);
+    s.passivity_status = corrected.status;
+    f_A_command = corrected.f_A_M;
+  }
 
   // 7. Virtual fixture (at the commanded tip of the current engagement), then the device.
-  Eigen::Vector3d f_A_command = passive.f_A_M;
   s.fixture_force = teleop::FixtureForce{};
   if (fixture_renderer && s.scaling.engaged) {
     const Eigen::Vector3d& alpha_p = scales.slave_meters_per_master_meter;
@@ -235,6 +249,7 @@ void MasterSide::Impl::Tick() noexcept {
   // 9. Command to the slave.
   teleop::MasterCommand command = teleop::MakeMasterCommand(s.sequence, measurement, s.controller_output);
   if (!s.scaling.engaged) command.flags |= teleop::kMasterClutchOpen;
+  if (two_port_on) command.energy_in_J = teleop::ToWire(s.two_port.input_J);
   transport->SendCommand(command);
 }
 
@@ -256,6 +271,7 @@ const teleop::ControllerOutput& MasterSide::controller_output() const noexcept {
 }
 teleop::PassivityStatus MasterSide::passivity_status() const noexcept { return impl_->state.passivity_status; }
 const teleop::PassivityState& MasterSide::passivity_state() const noexcept { return impl_->state.passivity; }
+const teleop::TwoPortState& MasterSide::two_port_state() const noexcept { return impl_->state.two_port; }
 const teleop::MasterDeviceStatus& MasterSide::device_status() const noexcept { return impl_->state.device_status; }
 bool MasterSide::clutch_engaged() const noexcept { return impl_->state.scaling.engaged; }
 bool MasterSide::feedback_fresh() const noexcept { return impl_->state.feedback_fresh; }

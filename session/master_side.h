@@ -19,7 +19,10 @@
 ///      clutch re-anchoring, so every law sees a consistent master–slave map) and on the feedback whose f_T_S is
 ///      replaced by the shaped force f⊘α_f. The slave reference it returns is replaced by the ScalingMap command
 ///      (clamped, held while the clutch is open). While the clutch is open f_A_M = 0 (force feedback disengaged);
-///   6. scaled passivity observer (always) and controller (optional) on (f_A_M, v_MH, raw received f_T_S, v_ST);
+///   6. scaled passivity observer (always) and its controller (passivity_method one_port) on (f_A_M, v_MH, raw
+///      received f_T_S, v_ST); with two_port, the master port of the two-port passivity controller
+///      (teleop/two_port_passivity.h) on that force and v_MH, against the slave's input energy of the newest
+///      feedback taken (step 1; a lost or late feedback adds none), the master's input energy sent in step 8;
 ///   7. with `path_fixture_enabled` and the clutch engaged, the PathGuidanceFixture (teleop/virtual_fixture.h,
 ///      polyline in S) at the commanded tip p_S = α_p∘p_MH + o_S (measured p_MH, v_MH): f_A_M += α_f∘f_S, added
 ///      after the passivity controller (the observer watches the bilateral channel only; the fixture is a passive
@@ -39,6 +42,7 @@
 #include "teleop/messages.h"
 #include "teleop/passivity.h"
 #include "teleop/transport.h"
+#include "teleop/two_port_passivity.h"
 #include "teleop/virtual_fixture.h"
 
 namespace nanoteleop::session {
@@ -70,8 +74,11 @@ class MasterSide {
   /// The force applied to the device integration this tick (see SessionSample::f_operator_drive), N.
   const Eigen::Vector3d& f_operator_drive() const noexcept;
   const teleop::ControllerOutput& controller_output() const noexcept;
+  /// The status of the passivity layer's master side: the two-port PC's with two_port, else the one-port's.
   teleop::PassivityStatus passivity_status() const noexcept;
   const teleop::PassivityState& passivity_state() const noexcept;
+  /// The master port's energies (two_port; zero otherwise).
+  const teleop::TwoPortState& two_port_state() const noexcept;
   /// The device's status of the last tick.
   const teleop::MasterDeviceStatus& device_status() const noexcept;
   bool clutch_engaged() const noexcept;

@@ -201,7 +201,13 @@ void Session::Impl::UpdateSummary() noexcept {
 
   const teleop::PassivityState& ps = master->passivity_state();
   m.min_energy_observed_J = std::min(m.min_energy_observed_J, ps.energy_J.minCoeff());
-  m.dissipated_energy_J = ps.dissipated_J.sum();
+  if (params.passivity_method == teleop::PassivityMethod::kTwoPort) {
+    m.dissipated_master_J = master->two_port_state().dissipated_J.sum();
+    m.dissipated_slave_J = slave->two_port_state().dissipated_J.sum();
+  } else {
+    m.dissipated_master_J = ps.dissipated_J.sum();
+  }
+  m.dissipated_energy_J = m.dissipated_master_J + m.dissipated_slave_J;
   m.passive = m.min_energy_observed_J >= -params.passivity_tolerance_J;
   m.min_energy_network_J = std::min(m.min_energy_network_J, energy_network.minCoeff());
   if (!master->feedback_fresh()) ++m.stale_feedback_ticks;

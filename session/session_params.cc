@@ -26,6 +26,15 @@ teleop::PassivityParams MakeSessionPassivityParams(const SessionParams& params) 
   return p;
 }
 
+teleop::TwoPortPassivityParams MakeSessionTwoPortParams(const SessionParams& params) {
+  teleop::TwoPortPassivityParams p;
+  p.scales = params.scaling.scale_factors;
+  p.sample_period_s = 1.0 / params.loop_rate_hz;
+  p.max_damping = params.passivity.max_damping;
+  p.min_velocity = params.passivity.min_velocity;
+  return p;
+}
+
 void SessionParams::ValidateOrThrow() const {
   const common::Validator v("session");
   v.Require(loop_rate_hz > 0.0 && loop_rate_hz <= kMaxLoopRateHz, "loop_rate_hz", loop_rate_hz, "Hz",
@@ -79,11 +88,10 @@ void SessionParams::ValidateOrThrow() const {
                                   "(position forward, force back), not " +
                                   std::string(teleop::ControllerKindName(controller.kind)));
   }
-  if (passivity_method == teleop::PassivityMethod::kTwoPort ||
-      passivity_method == teleop::PassivityMethod::kWaveVariables) {
+  if (passivity_method == teleop::PassivityMethod::kWaveVariables) {
     throw common::ValidationError("session.passivity_method (" +
                                   std::string(teleop::PassivityMethodName(passivity_method)) +
-                                  ") is not available yet: observer or one_port");
+                                  ") is not available yet: observer, one_port or two_port");
   }
   link.ValidateOrThrow("link");
   v.Require(slave.substeps >= 1 && slave.substeps <= kMaxSubsteps, "slave.substeps", slave.substeps, "",

@@ -26,6 +26,7 @@
 #include "teleop/passivity.h"
 #include "teleop/thermal_force_limit.h"
 #include "teleop/transport.h"
+#include "teleop/two_port_passivity.h"
 #include "teleop/virtual_fixture.h"
 
 namespace nanoteleop::session {
@@ -121,7 +122,7 @@ struct SessionParams {
   /// The passivity layer (docs/models.md §10.6): observer only (the default), the one-port PC, the two-port TDPA
   /// on the delayed channel or scaled wave variables (force_reflecting only). The one-port observer always runs.
   teleop::PassivityMethod passivity_method = teleop::PassivityMethod::kObserver;
-  teleop::PassivityParams passivity{};    ///< max_damping, min_velocity (scales/ΔT overridden)
+  teleop::PassivityParams passivity{};    ///< max_damping, min_velocity of one_port and two_port (scales/ΔT overridden)
   double passivity_tolerance_J = 1e-6;    ///< ε of "passive = min E_obs ≥ −ε", J (>= 0)
   /// Wave impedance b of kWaveVariables, N·s/m at master scale (> 0).
   double wave_impedance = 1.0;
@@ -141,6 +142,10 @@ struct SessionParams {
 /// The passivity layer the master side runs: `params.passivity` with the session's scale factors, the loop period as
 /// ΔT and its controller on iff `params.passivity_method` is kOnePort.
 teleop::PassivityParams MakeSessionPassivityParams(const SessionParams& params);
+
+/// The two-port passivity controller of both sides (kTwoPort): the session's scale factors, the loop period as ΔT
+/// and max_damping, min_velocity of `params.passivity`.
+teleop::TwoPortPassivityParams MakeSessionTwoPortParams(const SessionParams& params);
 
 /// The seeded substream generator of a named noise source: RandomGenerator(seed).Split(StreamId(name)).
 common::RandomGenerator MakeSessionStream(std::uint64_t seed, std::string_view name) noexcept;

@@ -90,7 +90,9 @@ struct SessionSummary {
   Eigen::Vector3d position_tracking_rms_axis_m = Eigen::Vector3d::Zero();  ///< per axis
   double max_master_force_N = 0.0;      ///< max |f_H_M|
   double min_energy_observed_J = 0.0;   ///< min over ticks and axes of E_obs
-  double dissipated_energy_J = 0.0;     ///< Σ over axes of the PC's E_PC
+  double dissipated_energy_J = 0.0;     ///< Σ over axes of what the passivity controllers dissipated (E_PC), J
+  double dissipated_master_J = 0.0;     ///< its master-side part (one_port, two_port), J
+  double dissipated_slave_J = 0.0;      ///< its slave-side part (two_port), J
   bool passive = true;                  ///< min E_obs ≥ −ε
   double min_energy_network_J = 0.0;    ///< min over ticks and axes of E_net (SessionSample::energy_network_J)
   std::uint64_t stale_feedback_ticks = 0;  ///< master ticks without a new feedback message

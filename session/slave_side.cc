@@ -51,6 +51,9 @@ struct SlaveSide::Impl {
     contact::ParticlePushStep push{};
     Eigen::Vector3d admittance_p = Eigen::Vector3d::Zero();  ///< force-driven stage position, m (S)
     Eigen::Vector3d admittance_v = Eigen::Vector3d::Zero();  ///< its velocity, m/s
+    teleop::TwoPortState two_port{};                          ///< the slave port's energies (two_port)
+    Eigen::Vector3d drift = Eigen::Vector3d::Zero();          ///< reference − command of the two-port PC, m
+    Eigen::Vector3d f_passivity = Eigen::Vector3d::Zero();    ///< two-port damping force added to F_sa, N
   };
 
   Impl(const SessionParams& params, teleop::SlaveSideTransport* slave_transport);
@@ -58,6 +61,7 @@ struct SlaveSide::Impl {
   void ReadSensorAndFill(double time) noexcept;
   void Tick() noexcept;
   void StepForceDriven(double h) noexcept;
+  Eigen::Vector3d CorrectReference(const Eigen::Vector3d& previous, const Eigen::Vector3d& reference) noexcept;
   void AdvancePlant(const Eigen::Vector3d& r, double h) noexcept;
 
   const double dt;
@@ -78,6 +82,10 @@ struct SlaveSide::Impl {
   const double stage_decay;          // exp(−h·b_s/m_s) over one sub-step
   // Per axis, the stage with its servo closed, m_s·p̈ + (b_s + B_s)·ṗ + K_s·p = K_s·u: exact ZOH over a sub-step.
   const std::array<actuators::SecondOrderStepper, 3> servo_steppers;
+  const bool two_port_on;
+  const teleop::TwoPortPassivityController two_port;
+  // The two-port damping limit of the force-driven stage, (b_s + B_s)/2 per axis (slave_side.h step 2c).
+  const Eigen::Vector3d max_passivity_damping;
   teleop::SlaveSideTransport* transport;
   State state;
 };
@@ -102,6 +110,9 @@ SlaveSide::Impl::Impl(const SessionParams& params, teleop::SlaveSideTransport* s
       servo_steppers{MakeServoStepper(force_control, 0, dt / params.slave.substeps),
                      MakeServoStepper(force_control, 1, dt / params.slave.substeps),
                      MakeServoStepper(force_control, 2, dt / params.slave.substeps)},
+      two_port_on(params.passivity_method == teleop::PassivityMethod::kTwoPort),
+      two_port(MakeSessionTwoPortParams(params)),
+      max_passivity_damping(0.5 * (Eigen::Vector3d::Constant(force_control.damping) + force_control.servo_damping)),
       transport(slave_transport),
       state{.sensor = actuators::MakeCantileverSensorState(MakeSessionStream(params.seed, "sensor"))} {
   const Eigen::Vector3d& p0 = params.initial_p_ST;
@@ -159,6 +170,7 @@ void SlaveSide::Impl::ReadSensorAndFill(double time) noexcept {
   feedback.v_ST = teleop::ToWire(state.v_ST);
   feedback.f_T_S = teleop::ToWire(state.f_measured);
   feedback.status_flags = flags;
+  if (two_port_on) feedback.energy_in_J = teleop::ToWire(state.two_port.input_J);
 }
 
 // Slave tick step 2b (slave_side.h): per axis, F_sa = f_ff + K_s·(p_ref − p) + B_s·(v_ref − v) at the start of the
@@ -179,7 +191,7 @@ void SlaveSide::Impl::StepForceDriven(double h) noexcept {
     // An invalid command holds the stage where it is (the servo on its own position, no feed-forward).
     const double target = command_valid ? p_ref[axis] : p;
     const double target_rate = command_valid ? v_ref[axis] : 0.0;
-    const double feedforward = command_valid ? f_ff[axis] : 0.0;
+    const double feedforward = (command_valid ? f_ff[axis] : 0.0) + state.f_passivity[axis];
     const double actuator = feedforward + k_s * (target - p) + b_servo * (target_rate - v);
     if (std::abs(actuator) <= force_control.max_force) {
       actuators::SecondOrderState servo{p, v};
@@ -201,6 +213,21 @@ void SlaveSide::Impl::StepForceDriven(double h) noexcept {
       if (state.admittance_p[axis] != unclamped[axis]) state.admittance_v[axis] = 0.0;
     }
   }
+}
+
+// Slave tick step 2c (slave_side.h): the two-port PC slows the commanded reference velocity; the difference stays
+// as a drift of the reference from the command.
+Eigen::Vector3d SlaveSide::Impl::CorrectReference(const Eigen::Vector3d& previous,
+                                                  const Eigen::Vector3d& reference) noexcept {
+  const Eigen::Vector3d v_command = (reference - previous) / dt;
+  const teleop::TwoPortSlaveMotionOutput out = two_port.UpdateSlaveMotion(v_command, state.f_measured, &state.two_port);
+  Eigen::Vector3d corrected = reference;
+  for (int axis = 0; axis < 3; ++axis) {
+    if (out.v_ST[axis] == v_command[axis]) continue;  // untouched axes keep the command exactly
+    corrected[axis] = previous[axis] + out.v_ST[axis] * dt;
+    state.drift[axis] += corrected[axis] - reference[axis];
+  }
+  return corrected;
 }
 
 void SlaveSide::Impl::AdvancePlant(const Eigen::Vector3d& r, double h) noexcept {
@@ -232,11 +259,18 @@ void SlaveSide::Impl::AdvancePlant(const Eigen::Vector3d& r, double h) noexcept 
 void SlaveSide::Impl::Tick() noexcept {
   const std::uint64_t tick = state.sequence;
   ++state.sequence;
-  transport->ReceiveLatestCommand(&state.command);
+  if (transport->ReceiveLatestCommand(&state.command) && two_port_on) {
+    teleop::TakePeerEnergy(state.command.sequence, teleop::AsEigen(state.command.energy_in_J), &state.two_port);
+  }
   state.flags = 0;
   state.events_last_tick = 0;
   const double h = dt / substeps;
   if (force_driven) {
+    if (two_port_on) {
+      state.f_passivity =
+          two_port.UpdateSlaveForce(state.admittance_v, state.f_measured, max_passivity_damping, &state.two_port)
+              .f_damping_S;
+    }
     for (int k = 1; k <= substeps && !state.failed; ++k) {
       StepForceDriven(h);
       AdvancePlant(state.admittance_p, h);
@@ -244,9 +278,10 @@ void SlaveSide::Impl::Tick() noexcept {
     state.reference = state.admittance_p;
   } else {
     const Eigen::Vector3d previous_reference = state.reference;
-    Eigen::Vector3d reference = teleop::AsEigen(state.command.p_ST_command);
+    Eigen::Vector3d reference = teleop::AsEigen(state.command.p_ST_command) + state.drift;
     if (!reference.allFinite()) reference = previous_reference;
     if (slave_workspace.Clamp(&reference) != 0) state.flags |= teleop::kSlaveStageSaturated;
+    if (two_port_on) reference = CorrectReference(previous_reference, reference);
     state.reference = reference;
     for (int k = 1; k <= substeps && !state.failed; ++k) {
       const double fraction = static_cast<double>(k) / substeps;
@@ -282,5 +317,6 @@ double SlaveSide::time_step() const noexcept { return impl_->dt; }
 bool SlaveSide::particle_enabled() const noexcept { return impl_->particle_enabled; }
 const contact::ParticlePushState& SlaveSide::particle_state() const noexcept { return impl_->state.particle; }
 const contact::ParticlePushStep& SlaveSide::last_push() const noexcept { return impl_->state.push; }
+const teleop::TwoPortState& SlaveSide::two_port_state() const noexcept { return impl_->state.two_port; }
 
 }  // namespace nanoteleop::session

@@ -23,6 +23,15 @@
 ///      the piezo reference of step 3 (X, Y: the stage position itself). Validity: linear stage, the lever's own
 ///      dynamics left to the slave model; the explicit hold of f_T_S over a sub-step needs
 ///      h·k_e/(b_s + B_s) < 1 (k_e ≤ k_c; ≤ 0.2 for k_c = 0.2 N/m and the default b_s at 1 kHz, one sub-step);
+///   2c. with passivity_method two_port, the slave port of the two-port passivity controller
+///      (teleop/two_port_passivity.h, docs/models.md §10.6) against the master's input energy of the newest command
+///      taken (step 1; a lost or late command adds none), on the tip force the slave measured at the end of the
+///      previous tick: position-commanded (2a), the commanded velocity (p_ref(n) − p_ref(n − 1))/T is slowed and
+///      integrated into the reference, which keeps the difference from p_ST_command as its drift (the known TDPA
+///      position drift; every later command is offset by it); force-driven (2b), damping is added to F_sa as a
+///      force −β_s·v_ST(n) held over the tick, β_s ≤ (b_s + B_s)/2 per axis: the stage settles within a sub-step
+///      (m_s/(b_s + B_s) ≪ T), so the held damping is a one-tick feedback of gain β_s/(b_s + B_s), kept ≤ 1/2. The
+///      slave's input energy goes out with the feedback of step 5;
 ///   3. X, Y: ideal (p = reference at the end of the tick) or second-order closed-loop stage G(s) (exact ZOH per
 ///      sub-step, actuators/piezo_dynamics.h; default §12: 500 Hz, ζ = 0.7). Z: the SlaveModel — quasi-static
 ///      (ideal piezo, equilibrium with jumps) or dynamic (CVODE across each sub-step, 2 kHz second-order piezo inside
@@ -56,6 +65,7 @@
 #include "simulation/slave_model.h"
 #include "teleop/messages.h"
 #include "teleop/transport.h"
+#include "teleop/two_port_passivity.h"
 
 namespace nanoteleop::session {
 
@@ -89,6 +99,8 @@ class SlaveSide {
   /// The particle plant's state (zero when the plant is off) and its last sub-step.
   const contact::ParticlePushState& particle_state() const noexcept;
   const contact::ParticlePushStep& last_push() const noexcept;
+  /// The slave port's energies (passivity_method two_port; zero otherwise).
+  const teleop::TwoPortState& two_port_state() const noexcept;
 
  private:
   struct Impl;

@@ -58,6 +58,11 @@ struct MasterCommand {
   WireVector3 v_ST_command{};   ///< reference velocity in S, m/s
   WireVector3 f_S_command{};    ///< feed-forward slave actuator force (ControllerOutput f_S_feedforward), N
   std::uint32_t flags = kMasterOk;
+  /// Cumulative input energy of the master port per axis, J at master scale (two-port passivity,
+  /// teleop/two_port_passivity.h; 0 with another passivity method).
+  WireVector3 energy_in_J{};
+  /// Forward wave u_m per axis, √W (wave variables, teleop/wave_variables.h; 0 with another passivity method).
+  WireVector3 wave{};
 };
 
 /// Slave → master, one per slave tick.
@@ -68,6 +73,11 @@ struct SlaveFeedback {
   WireVector3 v_ST{};           ///< m/s
   WireVector3 f_T_S{};          ///< N, > 0 along z repulsive
   std::uint32_t status_flags = kSlaveOk;
+  /// Cumulative input energy of the slave port per axis, J at master scale (two-port passivity,
+  /// teleop/two_port_passivity.h; 0 with another passivity method).
+  WireVector3 energy_in_J{};
+  /// Returning wave w_s per axis, √W (wave variables, teleop/wave_variables.h; 0 with another passivity method).
+  WireVector3 wave{};
 };
 
 static_assert(std::is_trivially_copyable_v<MasterCommand>, "MasterCommand must be trivially copyable");

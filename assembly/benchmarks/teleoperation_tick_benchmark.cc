@@ -1,8 +1,8 @@
 // One 1 kHz teleoperation tick as `nanoteleop run` builds it (assembly::BuildTeleoperationSetup from the embedded
 // default with experiment.kind = teleoperation), for every controller — force-reflecting with the position-source
 // slave, the other three with the force-driven slave — with the link emulator (50 ms ± 5 ms each way, 5 % loss in
-// bursts of 3) and the passivity controller on. Issue 13's bar: ≤ 5 µs and zero heap allocations per tick
-// (docs/performance.md). The session is rebuilt outside the timed region when its script ends; allocations inside
+// bursts of 3) and the two-port passivity controllers on (passivity.method = two_port). Issue 13's bar: ≤ 5 µs and
+// zero heap allocations per tick (docs/performance.md). The session is rebuilt outside the timed region when its script ends; allocations inside
 // the timed ticks are counted by the replaced global operator new ("allocs_per_tick").
 
 #include "tests/scaling/allocation_counter.h"  // first: replaces the global allocation functions
@@ -23,7 +23,7 @@ using nanoteleop::session::SessionParams;
 SessionParams TickParams(const std::string& architecture) {
   nanoteleop::config::Scenario scenario(nanoteleop::config::ScenarioSchema());
   for (const char* set : {"experiment.kind=teleoperation", "link.delay=50 ms", "link.jitter=5 ms",
-                          "link.loss_probability=0.05", "link.loss_burst_length=3", "passivity.method=one_port"}) {
+                          "link.loss_probability=0.05", "link.loss_burst_length=3", "passivity.method=two_port"}) {
     scenario.ApplySet(set);
   }
   scenario.ApplySet("controller.architecture=" + architecture);

@@ -282,6 +282,48 @@ TEST(SessionPassivityTest, PassivityControllerKeepsADelayedStiffContactStable) {
   EXPECT_GE(controlled.min_energy_network_J, -1e-3);
 }
 
+// The stiff press of StiffDelayedPress over a long, lossy link: 100 or 200 ms each way, 10 % loss in bursts of 3.
+SessionParams StiffLossyPress(teleop::PassivityMethod method, double delay_s) {
+  SessionParams p = StiffDelayedPress(method);
+  for (teleop::LinkDirectionParams* link : {&p.link.command, &p.link.feedback}) {
+    link->delay_s = delay_s;
+    link->loss_probability = 0.1;
+    link->loss_burst_length = 3.0;
+  }
+  return p;
+}
+
+TEST(SessionPassivityTest, TwoPortKeepsALongLossyStiffContactPassiveWhereTheObserverAloneDoesNot) {
+  // The negative control first: observe only, the network puts out energy (measured min E_net −1.9 mJ at 100 ms,
+  // −11 mJ at 200 ms) and the hold oscillates (0.20 … 0.43 N at 200 ms). The one-port PC on the received values
+  // damps the hold but does not make the delayed network passive (−2.5 mJ at 200 ms). The two-port PCs keep E_net
+  // above −ε (measured −1.4e-5 J and −6.5e-6 J: the slave judges the tip force one tick old) and the hold at rest,
+  // at the price of the TDPA's conservatism: the slave is held back and drifts, the felt hold force is lower.
+  // ε = 1 mJ as in StiffDelayedPress.
+  const double epsilon = 1e-3;
+  for (const double delay_s : {0.1, 0.2}) {
+    SCOPED_TRACE(delay_s);
+    SessionSummary observer, two_port;
+    const HoldRange a = RunAndMeasureHold(StiffLossyPress(teleop::PassivityMethod::kObserver, delay_s), &observer);
+    const HoldRange b = RunAndMeasureHold(StiffLossyPress(teleop::PassivityMethod::kTwoPort, delay_s), &two_port);
+    EXPECT_LT(observer.min_energy_network_J, -epsilon);
+    EXPECT_GE(two_port.min_energy_network_J, -epsilon);
+    EXPECT_LT(two_port.min_energy_network_J, 0.0);  // the bound is met, not trivially
+    EXPECT_LT(b.max - b.min, 0.01);
+    EXPECT_GT(two_port.dissipated_master_J, 0.0);
+    EXPECT_GT(two_port.dissipated_slave_J, 0.0);
+    EXPECT_EQ(observer.dissipated_energy_J, 0.0);
+    if (delay_s == 0.2) {
+      EXPECT_GT(a.max - a.min, 0.1);
+      SessionSummary one_port;
+      RunAndMeasureHold(StiffLossyPress(teleop::PassivityMethod::kOnePort, delay_s), &one_port);
+      EXPECT_LT(one_port.min_energy_network_J, -epsilon);
+    }
+    EXPECT_GT(two_port.commands_lost, 0u);
+    EXPECT_GT(two_port.feedback_lost, 0u);
+  }
+}
+
 TEST(SessionPassivityTest, NetworkEnergyIsTheWorkOfBothPortsFromLocalValues) {
   // E_net(n) − E_net(n−1) = −f_A_M·Δp_MH + (α_f/α_p)·f̄_T_S·Δp_ST per axis (session_sample.h), recomputed from the
   // samples of a delayed, lossy touch; the sum of a few products, so a few ulps of the largest term per tick.
