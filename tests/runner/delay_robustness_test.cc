@@ -130,19 +130,22 @@ TEST(DelayRobustnessTest, TheShippedMapShowsWhatItsNoteStates) {
   const std::size_t environment = *log.Find("environment");
   const std::size_t method = *log.Find("method");
   const std::size_t status = *log.Find("status");
-  ASSERT_EQ(log.rows(), 144u);
+  ASSERT_EQ(log.rows(), 216u);
   for (std::size_t row = 0; row < log.rows(); ++row) {
     const std::string_view env = log.Text(environment, row);
     const std::string_view m = log.Text(method, row);
     const double delay = (*log.Numbers("delay_s"))[row];
     SCOPED_TRACE(std::string(env) + " " + std::string(m) + " " + std::to_string(delay) + " s");
-    const bool unstable = env == "hard_contact" && (m == "observer" ? delay > 0.0 : delay > 0.2);
+    const bool unstable = env == "hard_contact" && (m == "observer"   ? delay > 0.0
+                                                    : m == "one_port" ? delay > 0.2
+                                                                      : false);
     EXPECT_EQ(log.Text(status, row), unstable ? "unstable" : "stable");
   }
   const nlohmann::json summary = nlohmann::json::parse(run.summary_json);
   EXPECT_EQ(summary["unstable_without_control_cells"], 20);
   EXPECT_EQ(summary["bounded_with_control"], false);
   EXPECT_EQ(summary["failures"].size(), 4u);  // one_port on the hard contact at 400 ms, every loss
+  EXPECT_EQ(summary["methods"]["two_port"]["all_bounded"], true);
 }
 
 TEST(DelayRobustnessTest, TheSameScenarioGivesTheSameLog) {
