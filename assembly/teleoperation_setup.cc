@@ -163,11 +163,21 @@ void ConfigureForceDrivenSlave(const config::Scenario& scenario, session::Sessio
   force_control.enabled = true;
 }
 
-// The hand force of an operator input file (docs/operator_input.md) at every tick start n·T up to its last row,
-// linearly interpolated. Throws config::ScenarioError on operator.input naming the file, row and column.
-std::vector<Eigen::Vector3d> ReadOperatorInput(const config::Scenario& scenario, double loop_rate_hz) {
+// An operator input file (docs/operator_input.md): its time column and either the hand force or the hand position,
+// checked row by row. Throws config::ScenarioError on operator.input naming the file, row and column.
+struct OperatorInput {
+  std::vector<double> time_s;
+  std::vector<Eigen::Vector3d> values;  // N (hand force) or m (hand position), in M
+  bool positions = false;               // true: hand_position_*_m
+};
+
+OperatorInput ReadOperatorInput(const config::Scenario& scenario, double loop_rate_hz) {
   constexpr const char* kKey = "operator.input";
   static constexpr const char* kForceColumns[] = {"hand_force_x_N", "hand_force_y_N", "hand_force_z_N"};
+  static constexpr const char* kPositionColumns[] = {"hand_position_x_m", "hand_position_y_m", "hand_position_z_m"};
+  constexpr const char* kNeeds =
+      "needs time_s and either hand_force_x_N, hand_force_y_N, hand_force_z_N or hand_position_x_m, "
+      "hand_position_y_m, hand_position_z_m";
   const std::string& path = scenario.GetText(kKey);
   common::CsvTable table;
   try {
@@ -175,30 +185,39 @@ std::vector<Eigen::Vector3d> ReadOperatorInput(const config::Scenario& scenario,
   } catch (const common::Error& error) {
     scenario.Fail(kKey, error.what());
   }
+  const auto has_any = [&](const char* const (&names)[3]) {
+    return table.Find(names[0]) || table.Find(names[1]) || table.Find(names[2]);
+  };
+  const bool forces = has_any(kForceColumns), positions = has_any(kPositionColumns);
+  if (forces && positions) {
+    scenario.Fail(kKey, path + ": has both hand force and hand position columns (columns: " + table.ColumnList() +
+                            "); give one of them");
+  }
+  const char* const(&names)[3] = positions ? kPositionColumns : kForceColumns;
   const auto column = [&](const char* name) {
     const std::optional<std::size_t> index = table.Find(name);
     if (!index) {
-      scenario.Fail(kKey, path + ": has no column " + std::string(name) + " (columns: " + table.ColumnList() +
-                              "; needs time_s, hand_force_x_N, hand_force_y_N, hand_force_z_N)");
+      scenario.Fail(kKey, path + ": has no column " + std::string(name) + " (columns: " + table.ColumnList() + "; " +
+                              kNeeds + ")");
     }
     return &table.numeric[*index];
   };
   const std::vector<double>& time = *column("time_s");
-  const std::vector<double>* force[3] = {column(kForceColumns[0]), column(kForceColumns[1]), column(kForceColumns[2])};
+  const std::vector<double>* value[3] = {column(names[0]), column(names[1]), column(names[2])};
   if (table.rows() < 2) scenario.Fail(kKey, path + ": needs at least two rows (has " + std::to_string(table.rows()) + ")");
+  OperatorInput input;
+  input.positions = positions;
   for (std::size_t row = 0; row < table.rows(); ++row) {
     const std::string at = path + " row " + std::to_string(row + 1) + ": ";
     if (!std::isfinite(time[row])) scenario.Fail(kKey, at + "time_s must be a finite number");
     if (row == 0 && time[row] != 0.0) scenario.Fail(kKey, at + "time_s must start at 0");
     if (row > 0 && time[row] <= time[row - 1]) scenario.Fail(kKey, at + "time_s must increase from row to row");
     for (int axis = 0; axis < 3; ++axis) {
-      if (!std::isfinite((*force[axis])[row])) {
-        scenario.Fail(kKey, at + kForceColumns[axis] + " must be a finite number");
-      }
+      if (!std::isfinite((*value[axis])[row])) scenario.Fail(kKey, at + names[axis] + " must be a finite number");
     }
+    input.values.emplace_back((*value[0])[row], (*value[1])[row], (*value[2])[row]);
   }
-  const double dt = 1.0 / loop_rate_hz;
-  // The file's last time sets the size of the drive table: bounded like every run's tick count.
+  // The file's last time sets the run's tick count (and the size of a drive table): bounded like every run's.
   constexpr double kMaxTicks = 1e8;
   if (time.back() * loop_rate_hz > kMaxTicks) {
     char last[32];
@@ -206,17 +225,23 @@ std::vector<Eigen::Vector3d> ReadOperatorInput(const config::Scenario& scenario,
     scenario.Fail(kKey, path + ": its last time_s (" + last +
                             ") gives more than 1e8 ticks at loop.rate; shorten the file or lower loop.rate");
   }
+  input.time_s = time;
+  return input;
+}
+
+// The hand force of `input` at every tick start n·T up to its last row, linearly interpolated.
+std::vector<Eigen::Vector3d> DriveForceAtTicks(const OperatorInput& input, double loop_rate_hz) {
+  const std::vector<double>& time = input.time_s;
+  const double dt = 1.0 / loop_rate_hz;
   const auto ticks = static_cast<std::size_t>(std::floor(time.back() * loop_rate_hz + 1e-9)) + 1;
   std::vector<Eigen::Vector3d> drive;
   drive.reserve(ticks);
   std::size_t row = 0;
   for (std::size_t n = 0; n < ticks; ++n) {
     const double t = static_cast<double>(n) * dt;
-    while (row + 2 < table.rows() && time[row + 1] <= t) ++row;
+    while (row + 2 < time.size() && time[row + 1] <= t) ++row;
     const double w = std::clamp((t - time[row]) / (time[row + 1] - time[row]), 0.0, 1.0);
-    Eigen::Vector3d f;
-    for (int axis = 0; axis < 3; ++axis) f[axis] = (1.0 - w) * (*force[axis])[row] + w * (*force[axis])[row + 1];
-    drive.push_back(f);
+    drive.push_back((1.0 - w) * input.values[row] + w * input.values[row + 1]);
   }
   return drive;
 }
@@ -248,11 +273,20 @@ TeleoperationSetup BuildTeleoperationOrThrow(const config::Scenario& scenario) {
   params.duration_s = scenario.GetQuantityOrAuto("run.duration").value_or(0.0);
   setup.duration_s = params.duration_s > 0.0 ? params.duration_s : params.intention.duration();
   if (scenario.GetText("operator.input") != "model") {
-    // The recorded hand force drives the handle with the clutch engaged; the run ends at the file's last row.
-    params.master.recorded_operator_drive_force = ReadOperatorInput(scenario, params.loop_rate_hz);
+    // The file drives the run with the clutch engaged and ends it at its last row: a hand force drives the handle
+    // in place of the operator model; a hand position is the operator model's intention.
+    const OperatorInput input = ReadOperatorInput(scenario, params.loop_rate_hz);
     params.master.clutch.clear();
-    const double input_s =
-        static_cast<double>(params.master.recorded_operator_drive_force.size()) / params.loop_rate_hz;
+    double input_s = 0.0;
+    if (input.positions) {
+      params.intention = teleop::IntentionScript(input.values.front());
+      params.intention.FollowSamples(input.time_s, input.values);
+      // As for a force file: the last tick is the one at the last row's time.
+      input_s = (std::floor(input.time_s.back() * params.loop_rate_hz + 1e-9) + 1.0) / params.loop_rate_hz;
+    } else {
+      params.master.recorded_operator_drive_force = DriveForceAtTicks(input, params.loop_rate_hz);
+      input_s = static_cast<double>(params.master.recorded_operator_drive_force.size()) / params.loop_rate_hz;
+    }
     if (params.duration_s <= 0.0 || params.duration_s > input_s) params.duration_s = input_s;
     setup.duration_s = params.duration_s;
   }

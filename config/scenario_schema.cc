@@ -379,8 +379,8 @@ std::vector<KeySpec> MakeSchema() {
       // --- the operator's touch script (experiment.kind = teleoperation, stability_map; session/touch_scenario.h) ---
       FilePath("operator.input", "model",
                "What drives the handle in a teleoperation run: model = the operator model following the touch script "
-               "(operator.touch.*); else a CSV file of the hand force (docs/operator_input.md), relative to the "
-               "scenario file."),
+               "(operator.touch.*); else a CSV file of the hand force (it drives the handle) or of the hand position "
+               "(the operator model's intention) (docs/operator_input.md), relative to the scenario file."),
       Quantity("operator.touch.press_force", d::kForce, ValueRule::kPositive, "0.2 N",
                "Felt force at the hand the operator presses to after the approach (the press target follows the felt "
                "stiffness α_f·α_p·k_c)."),

@@ -12,7 +12,15 @@
 ///   Press(contact, target_force, felt_stiffness, D, direction): a move to contact + direction·F/K, i.e. beyond the
 ///     contact point by the penetration that a felt contact stiffness K (N/m, e.g. α_f·α_p·k_c) needs for the target
 ///     force F (N); direction (unit, default −z: toward the sample). `intended_force` ramps 0 → F along s(τ);
-///   FollowPath(waypoints, durations): one move per waypoint.
+///   FollowPath(waypoints, durations): one move per waypoint;
+///   FollowSamples(times, positions): a sampled trajectory (a recorded device log, a user's script), from the
+///     previous end through every sample, as a cubic Hermite spline: on [t_i, t_i+1] with h = t_i+1 − t_i, s = (t − t_i)/h,
+///       x = h00(s)·x_i + h10(s)·h·m_i + h01(s)·x_i+1 + h11(s)·h·m_i+1   (h00 = 2s³ − 3s² + 1, h10 = s³ − 2s² + s,
+///       h01 = −2s³ + 3s², h11 = s³ − s²), with the three-point tangents of non-uniform samples
+///       m_i = (h_i−1·d_i + h_i·d_i−1)/(h_i−1 + h_i), d_i = (x_i+1 − x_i)/h_i (exact for a quadratic), and the
+///       one-sided d_0, d_N−1 at the ends. Position and velocity are continuous at every sample (acceleration is
+///       piecewise linear, continuous within an interval); a quadratic trajectory is reproduced exactly away from
+///       the two end intervals. `intended_force` is 0.
 /// Before t = 0 the start position is returned; after the end, the last target (finished = true).
 /// Units: m, m/s, m/s², s, N. Built once (allocates, validates: throws common::ValidationError); `Sample` is
 /// noexcept and allocation-free (binary search over segment start times).
@@ -24,7 +32,7 @@
 
 namespace nanoteleop::teleop {
 
-enum class IntentionSegmentKind : std::uint8_t { kApproach = 0, kHold, kPress, kRetract, kPath };
+enum class IntentionSegmentKind : std::uint8_t { kApproach = 0, kHold, kPress, kRetract, kPath, kSampled };
 
 struct IntentionSample {
   Eigen::Vector3d position = Eigen::Vector3d::Zero();      ///< x_intent, m, in M.
@@ -52,6 +60,10 @@ class IntentionScript {
                          double duration, const Eigen::Vector3d& direction = -Eigen::Vector3d::UnitZ());
   IntentionScript& Retract(const Eigen::Vector3d& target, double duration);
   IntentionScript& FollowPath(const std::vector<Eigen::Vector3d>& waypoints, const std::vector<double>& durations);
+  /// `times` (s, relative to the segment start: the first 0, strictly increasing, at least two) and `positions`
+  /// (m, in M, as many; the first must equal the script's end so far, within 1e-12 m). Throws ValidationError
+  /// naming the sample.
+  IntentionScript& FollowSamples(const std::vector<double>& times, const std::vector<Eigen::Vector3d>& positions);
 
   /// The intention at time t (s). noexcept, no allocation.
   IntentionSample Sample(double time) const noexcept;
@@ -69,7 +81,15 @@ class IntentionScript {
     Eigen::Vector3d to;
     double force_from;
     double force_to;
+    std::size_t first_sample = 0;  // kSampled: its samples in samples_
+    std::size_t sample_count = 0;
   };
+  struct TrajectorySample {
+    double time;              // s, absolute script time
+    Eigen::Vector3d position;  // m
+    Eigen::Vector3d tangent;   // m/s
+  };
+  void SampleTrajectory(const Segment& seg, double time, IntentionSample* out) const noexcept;
   IntentionScript& AddMove(IntentionSegmentKind kind, const Eigen::Vector3d& target, double duration,
                            double force_to);
 
@@ -78,6 +98,8 @@ class IntentionScript {
   double end_force_ = 0.0;
   std::vector<Segment> segments_;
   std::vector<double> start_times_;
+  std::vector<TrajectorySample> samples_;
+  std::vector<double> sample_times_;  // samples_[i].time, for the binary search
 };
 
 }  // namespace nanoteleop::teleop

@@ -1,6 +1,8 @@
 #include "teleop/intention.h"
 
 #include <cmath>
+#include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -78,6 +80,57 @@ TEST(IntentionTest, PressGoesBeyondContactByForceOverStiffness) {
   EXPECT_EQ(script.Sample(2.0).intended_force, 0.5);
   EXPECT_EQ(script.Sample(3.5).intended_force, 0.0);
   EXPECT_DOUBLE_EQ(script.duration(), 3.5);
+}
+
+// A quadratic x(t) = a + b·t + c·t² sampled at uneven times: the three-point tangents are exact for it, so the
+// Hermite spline reproduces position, velocity and acceleration exactly (to rounding, 1e-12 relative) on every
+// interval but the two end ones, whose one-sided tangents are not exact.
+TEST(IntentionTest, SampledTrajectoryReproducesAQuadraticAwayFromItsEnds) {
+  const Vector3d a(0.01, -0.02, 0.03), b(0.004, 0.002, -0.006), c(-0.003, 0.001, 0.002);
+  const auto x = [&](double t) { return Vector3d(a + b * t + c * t * t); };
+  const std::vector<double> times = {0.0, 0.13, 0.2, 0.41, 0.5, 0.77, 0.9, 1.3};
+  std::vector<Vector3d> positions;
+  for (double t : times) positions.push_back(x(t));
+  IntentionScript script(a);
+  script.Hold(0.25).FollowSamples(times, positions);
+  EXPECT_DOUBLE_EQ(script.duration(), 1.55);
+  for (double t = 0.13; t <= 0.9; t += 0.01) {  // the inner intervals [0.13, 0.9] of the trajectory
+    const IntentionSample sample = script.Sample(0.25 + t);
+    EXPECT_EQ(sample.kind, IntentionSegmentKind::kSampled);
+    EXPECT_LT((sample.position - x(t)).norm(), 1e-12 * x(t).norm()) << t;
+    EXPECT_LT((sample.velocity - (b + 2.0 * c * t)).norm(), 1e-11) << t;
+    EXPECT_LT((sample.acceleration - 2.0 * c).norm(), 1e-9) << t;
+    EXPECT_EQ(sample.intended_force, 0.0);
+  }
+  // Every sample is passed through, and the velocity is continuous across each (left and right limits agree).
+  for (std::size_t i = 0; i < times.size(); ++i) {
+    EXPECT_LT((script.Sample(0.25 + times[i]).position - positions[i]).norm(), 1e-15) << i;
+  }
+  for (std::size_t i = 1; i + 1 < times.size(); ++i) {
+    const double t = 0.25 + times[i];
+    EXPECT_LT((script.Sample(t - 1e-9).velocity - script.Sample(t + 1e-9).velocity).norm(), 1e-9) << i;
+  }
+  const IntentionSample after = script.Sample(2.0);
+  EXPECT_TRUE(after.finished);
+  EXPECT_EQ(after.position, positions.back());
+}
+
+TEST(IntentionTest, SampledTrajectoryRefusesWhatItCannotFollow) {
+  IntentionScript script(Vector3d(0.0, 0.0, 0.03));
+  const std::vector<Vector3d> two = {Vector3d(0.0, 0.0, 0.03), Vector3d(0.0, 0.0, 0.02)};
+  const auto refusal = [&](const std::vector<double>& times, const std::vector<Vector3d>& positions) {
+    try {
+      IntentionScript(Vector3d(0.0, 0.0, 0.03)).FollowSamples(times, positions);
+    } catch (const common::ValidationError& error) {
+      return std::string(error.what());
+    }
+    return std::string();
+  };
+  EXPECT_EQ(refusal({0.0, 0.0}, two), "intention.samples.times[1] (0 s) must be > the previous time (increasing)");
+  EXPECT_EQ(refusal({0.1, 0.2}, two), "intention.samples.times[0] (100 ms) must be == 0 (relative to the segment start)");
+  EXPECT_NE(refusal({0.0, 1.0}, {Vector3d(0.0, 0.0, 0.02), Vector3d::Zero()}).find("the trajectory starts where"),
+            std::string::npos);
+  EXPECT_NO_THROW(script.FollowSamples({0.0, 1.0}, two));
 }
 
 TEST(IntentionTest, SampleDoesNotAllocate) {
