@@ -70,6 +70,10 @@ struct MasterSide::Impl {
     scaling::ScalingMapState scaling{};
     teleop::PassivityState passivity{};
     teleop::TwoPortState two_port{};
+    bool wave_taken = false;         // a returning wave has been taken (wave variables)
+    std::uint64_t wave_sequence = 0;  // the feedback sequence it came with
+    Eigen::Vector3d wave_u = Eigen::Vector3d::Zero();  // the forward wave of the last tick
+    Eigen::Vector3d wave_w = Eigen::Vector3d::Zero();  // the returning wave received (or zero) the last tick
     teleop::SlaveFeedback feedback{};
     std::uint64_t sequence = 0;  // of the last tick
     std::uint64_t next_sequence = 0;
@@ -101,6 +105,7 @@ struct MasterSide::Impl {
   const teleop::ScaledPassivityController passivity;
   const teleop::PassivityMethod passivity_method;
   const teleop::TwoPortPassivityController two_port;
+  const teleop::WaveVariableParams wave;
   const teleop::PathGuidanceFixture fixture;
   const teleop::MasterControlLaw control_law;
   Eigen::Vector3d anchor_offset;                                   // o_0, the controller's p_ST_offset
@@ -125,6 +130,7 @@ MasterSide::Impl::Impl(const SessionParams& params, std::unique_ptr<teleop::Mast
       passivity(MakeSessionPassivityParams(params)),
       passivity_method(params.passivity_method),
       two_port(MakeSessionTwoPortParams(params)),
+      wave(MakeSessionWaveParams(params)),
       fixture(params.master.path_fixture),
       control_law(ControlParams(params)),
       device(std::move(master_device)),
@@ -160,6 +166,15 @@ void MasterSide::Impl::Tick() noexcept {
   const bool two_port_on = passivity_method == teleop::PassivityMethod::kTwoPort;
   if (two_port_on && s.feedback_fresh) {
     teleop::TakePeerEnergy(s.feedback.sequence, teleop::AsEigen(s.feedback.energy_in_J), &s.two_port);
+  }
+  // Wave variables: the returning wave of a newer feedback, else zero (a missing wave carries no energy).
+  const bool wave_on = passivity_method == teleop::PassivityMethod::kWaveVariables;
+  Eigen::Vector3d wave_w = Eigen::Vector3d::Zero();
+  if (wave_on && s.feedback_fresh && (!s.wave_taken || s.feedback.sequence > s.wave_sequence) &&
+      teleop::AsEigen(s.feedback.wave).allFinite()) {
+    wave_w = teleop::AsEigen(s.feedback.wave);
+    s.wave_taken = true;
+    s.wave_sequence = s.feedback.sequence;
   }
 
   // 2. Operator.
@@ -212,6 +227,16 @@ void MasterSide::Impl::Tick() noexcept {
   s.controller_output.slave.p_ST_reference = position.p_ST;
   s.controller_output.slave.v_ST_reference = position.v_ST;
   if (!s.scaling.engaged) s.controller_output.f_A_M.setZero();
+  if (wave_on) {
+    // The wave transform renders the force instead of the law's; the clutch open sends and renders nothing.
+    s.wave_u.setZero();
+    if (s.scaling.engaged) {
+      const teleop::MasterWaveOutput rendered =
+          teleop::CalcMasterWave(wave, measurement.v_MH, teleop::FilterWave(wave_w, s.wave_w));
+      s.controller_output.f_A_M = rendered.f_A_M;
+      s.wave_u = rendered.u;
+    }
+  }
 
   // 6. Scaled passivity observer / controller on the raw received tip force.
   const teleop::PassivityOutput passive = passivity.Update(s.controller_output.f_A_M, measurement.v_MH,
@@ -250,6 +275,10 @@ void MasterSide::Impl::Tick() noexcept {
   teleop::MasterCommand command = teleop::MakeMasterCommand(s.sequence, measurement, s.controller_output);
   if (!s.scaling.engaged) command.flags |= teleop::kMasterClutchOpen;
   if (two_port_on) command.energy_in_J = teleop::ToWire(s.two_port.input_J);
+  if (wave_on) {
+    command.wave = teleop::ToWire(s.wave_u);
+    s.wave_w = wave_w;
+  }
   transport->SendCommand(command);
 }
 

@@ -22,7 +22,10 @@
 ///   6. scaled passivity observer (always) and its controller (passivity_method one_port) on (f_A_M, v_MH, raw
 ///      received f_T_S, v_ST); with two_port, the master port of the two-port passivity controller
 ///      (teleop/two_port_passivity.h) on that force and v_MH, against the slave's input energy of the newest
-///      feedback taken (step 1; a lost or late feedback adds none), the master's input energy sent in step 8;
+///      feedback taken (step 1; a lost or late feedback adds none), the master's input energy sent in step 8.
+///      With wave_variables (teleop/wave_variables.h; force_reflecting only) the force of step 5 is replaced by the
+///      wave rendering f_A_M = √(2b)·w_m − b·v_MH of the returning wave of a newer feedback (zero when none arrived
+///      this tick), and the forward wave u_m = √(2b)·v_MH − w_m goes out in step 8 (both zero with the clutch open);
 ///   7. with `path_fixture_enabled` and the clutch engaged, the PathGuidanceFixture (teleop/virtual_fixture.h,
 ///      polyline in S) at the commanded tip p_S = α_p∘p_MH + o_S (measured p_MH, v_MH): f_A_M += α_f∘f_S, added
 ///      after the passivity controller (the observer watches the bilateral channel only; the fixture is a passive

@@ -35,6 +35,13 @@ teleop::TwoPortPassivityParams MakeSessionTwoPortParams(const SessionParams& par
   return p;
 }
 
+teleop::WaveVariableParams MakeSessionWaveParams(const SessionParams& params) {
+  teleop::WaveVariableParams p;
+  p.scales = params.scaling.scale_factors;
+  p.impedance = params.wave_impedance;
+  return p;
+}
+
 void SessionParams::ValidateOrThrow() const {
   const common::Validator v("session");
   v.Require(loop_rate_hz > 0.0 && loop_rate_hz <= kMaxLoopRateHz, "loop_rate_hz", loop_rate_hz, "Hz",
@@ -82,16 +89,12 @@ void SessionParams::ValidateOrThrow() const {
   v.NonNegative("passivity_tolerance_J", passivity_tolerance_J, "J");
   MakeSessionPassivityParams(*this).ValidateOrThrow();
   v.Positive("wave_impedance", wave_impedance, "N·s/m");
+  MakeSessionWaveParams(*this).ValidateOrThrow();
   if (passivity_method == teleop::PassivityMethod::kWaveVariables &&
       controller.kind != teleop::ControllerKind::kForceReflecting) {
     throw common::ValidationError("session.passivity_method (wave_variables) needs controller.kind = force_reflecting "
                                   "(position forward, force back), not " +
                                   std::string(teleop::ControllerKindName(controller.kind)));
-  }
-  if (passivity_method == teleop::PassivityMethod::kWaveVariables) {
-    throw common::ValidationError("session.passivity_method (" +
-                                  std::string(teleop::PassivityMethodName(passivity_method)) +
-                                  ") is not available yet: observer, one_port or two_port");
   }
   link.ValidateOrThrow("link");
   v.Require(slave.substeps >= 1 && slave.substeps <= kMaxSubsteps, "slave.substeps", slave.substeps, "",

@@ -28,6 +28,7 @@
 #include "teleop/transport.h"
 #include "teleop/two_port_passivity.h"
 #include "teleop/virtual_fixture.h"
+#include "teleop/wave_variables.h"
 
 namespace nanoteleop::session {
 
@@ -146,6 +147,9 @@ teleop::PassivityParams MakeSessionPassivityParams(const SessionParams& params);
 /// The two-port passivity controller of both sides (kTwoPort): the session's scale factors, the loop period as ΔT
 /// and max_damping, min_velocity of `params.passivity`.
 teleop::TwoPortPassivityParams MakeSessionTwoPortParams(const SessionParams& params);
+
+/// The wave variables of both sides (kWaveVariables): the session's scale factors and `params.wave_impedance`.
+teleop::WaveVariableParams MakeSessionWaveParams(const SessionParams& params);
 
 /// The seeded substream generator of a named noise source: RandomGenerator(seed).Split(StreamId(name)).
 common::RandomGenerator MakeSessionStream(std::uint64_t seed, std::string_view name) noexcept;

@@ -54,6 +54,10 @@ struct SlaveSide::Impl {
     teleop::TwoPortState two_port{};                          ///< the slave port's energies (two_port)
     Eigen::Vector3d drift = Eigen::Vector3d::Zero();          ///< reference − command of the two-port PC, m
     Eigen::Vector3d f_passivity = Eigen::Vector3d::Zero();    ///< two-port damping force added to F_sa, N
+    Eigen::Vector3d wave_reference = Eigen::Vector3d::Zero();  ///< reference integrated from the waves, m
+    Eigen::Vector3d wave_w = Eigen::Vector3d::Zero();          ///< returning wave of the last tick, √W
+    bool wave_taken = false;                                   ///< a forward wave has been taken
+    std::uint64_t wave_sequence = 0;                           ///< the command sequence it came with
   };
 
   Impl(const SessionParams& params, teleop::SlaveSideTransport* slave_transport);
@@ -86,6 +90,8 @@ struct SlaveSide::Impl {
   const teleop::TwoPortPassivityController two_port;
   // The two-port damping limit of the force-driven stage, (b_s + B_s)/2 per axis (slave_side.h step 2c).
   const Eigen::Vector3d max_passivity_damping;
+  const bool wave_on;
+  const teleop::WaveVariableParams wave;
   teleop::SlaveSideTransport* transport;
   State state;
 };
@@ -113,6 +119,8 @@ SlaveSide::Impl::Impl(const SessionParams& params, teleop::SlaveSideTransport* s
       two_port_on(params.passivity_method == teleop::PassivityMethod::kTwoPort),
       two_port(MakeSessionTwoPortParams(params)),
       max_passivity_damping(0.5 * (Eigen::Vector3d::Constant(force_control.damping) + force_control.servo_damping)),
+      wave_on(params.passivity_method == teleop::PassivityMethod::kWaveVariables),
+      wave(MakeSessionWaveParams(params)),
       transport(slave_transport),
       state{.sensor = actuators::MakeCantileverSensorState(MakeSessionStream(params.seed, "sensor"))} {
   const Eigen::Vector3d& p0 = params.initial_p_ST;
@@ -129,6 +137,7 @@ SlaveSide::Impl::Impl(const SessionParams& params, teleop::SlaveSideTransport* s
   }
   state.reference = p0;
   state.admittance_p = p0;
+  state.wave_reference = p0;
   state.command.p_ST_command = teleop::ToWire(p0);
   state.p_ST = Eigen::Vector3d(p0.x(), p0.y(), surface_z + state.output.state.piezo_position);
   ReadSensorAndFill(0.0);
@@ -171,6 +180,7 @@ void SlaveSide::Impl::ReadSensorAndFill(double time) noexcept {
   feedback.f_T_S = teleop::ToWire(state.f_measured);
   feedback.status_flags = flags;
   if (two_port_on) feedback.energy_in_J = teleop::ToWire(state.two_port.input_J);
+  if (wave_on) feedback.wave = teleop::ToWire(state.wave_w);
 }
 
 // Slave tick step 2b (slave_side.h): per axis, F_sa = f_ff + K_s·(p_ref − p) + B_s·(v_ref − v) at the start of the
@@ -259,8 +269,17 @@ void SlaveSide::Impl::AdvancePlant(const Eigen::Vector3d& r, double h) noexcept 
 void SlaveSide::Impl::Tick() noexcept {
   const std::uint64_t tick = state.sequence;
   ++state.sequence;
-  if (transport->ReceiveLatestCommand(&state.command) && two_port_on) {
+  const bool fresh = transport->ReceiveLatestCommand(&state.command);
+  if (fresh && two_port_on) {
     teleop::TakePeerEnergy(state.command.sequence, teleop::AsEigen(state.command.energy_in_J), &state.two_port);
+  }
+  // Wave variables: the forward wave of a newer command, else zero (a missing wave carries no energy).
+  Eigen::Vector3d wave_u = Eigen::Vector3d::Zero();
+  if (wave_on && fresh && (!state.wave_taken || state.command.sequence > state.wave_sequence) &&
+      teleop::AsEigen(state.command.wave).allFinite()) {
+    wave_u = teleop::AsEigen(state.command.wave);
+    state.wave_taken = true;
+    state.wave_sequence = state.command.sequence;
   }
   state.flags = 0;
   state.events_last_tick = 0;
@@ -279,8 +298,14 @@ void SlaveSide::Impl::Tick() noexcept {
   } else {
     const Eigen::Vector3d previous_reference = state.reference;
     Eigen::Vector3d reference = teleop::AsEigen(state.command.p_ST_command) + state.drift;
+    if (wave_on) {
+      const teleop::SlaveWaveOutput motion = teleop::CalcSlaveWave(wave, wave_u, state.f_measured);
+      state.wave_w = motion.w;
+      reference = state.wave_reference + motion.v_ST_command * dt;
+    }
     if (!reference.allFinite()) reference = previous_reference;
     if (slave_workspace.Clamp(&reference) != 0) state.flags |= teleop::kSlaveStageSaturated;
+    state.wave_reference = reference;
     if (two_port_on) reference = CorrectReference(previous_reference, reference);
     state.reference = reference;
     for (int k = 1; k <= substeps && !state.failed; ++k) {

@@ -32,6 +32,12 @@
 ///      force −β_s·v_ST(n) held over the tick, β_s ≤ (b_s + B_s)/2 per axis: the stage settles within a sub-step
 ///      (m_s/(b_s + B_s) ≪ T), so the held damping is a one-tick feedback of gain β_s/(b_s + B_s), kept ≤ 1/2. The
 ///      slave's input energy goes out with the feedback of step 5;
+///   2d. with passivity_method wave_variables (teleop/wave_variables.h; position-commanded stage only): the
+///      reference is integrated from the wave command, p_ref(n) = p_ref(n − 1) + v_ST,command·T with
+///      v_ST,command = α_p·(√(2b)·u_s − F_s)/b from the forward wave of a newer command (zero when none arrived this
+///      tick) and the tip force measured at the end of the previous tick (F_s = −α_f·f_T_S); p_ST_command is not
+///      used (no position channel: the slave drifts from the master). The returning wave w_s = u_s − √(2/b)·F_s
+///      goes out with the feedback of step 5;
 ///   3. X, Y: ideal (p = reference at the end of the tick) or second-order closed-loop stage G(s) (exact ZOH per
 ///      sub-step, actuators/piezo_dynamics.h; default §12: 500 Hz, ζ = 0.7). Z: the SlaveModel — quasi-static
 ///      (ideal piezo, equilibrium with jumps) or dynamic (CVODE across each sub-step, 2 kHz second-order piezo inside

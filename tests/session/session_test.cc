@@ -321,7 +321,85 @@ TEST(SessionPassivityTest, TwoPortKeepsALongLossyStiffContactPassiveWhereTheObse
     }
     EXPECT_GT(two_port.commands_lost, 0u);
     EXPECT_GT(two_port.feedback_lost, 0u);
+    // Wave variables on the same link (force_reflecting): E_net never below −ε (measured min 0: the network only
+    // absorbed) and the motion bounded well inside the device's 3 N (measured max 0.35 N at 100 ms, 0.43 N at
+    // 200 ms), though the hold rings with the wave echo of the long round trip.
+    SessionSummary wave;
+    RunAndMeasureHold(StiffLossyPress(teleop::PassivityMethod::kWaveVariables, delay_s), &wave);
+    EXPECT_GE(wave.min_energy_network_J, -epsilon);
+    EXPECT_LT(wave.max_master_force_N, 1.0);
+    EXPECT_EQ(wave.device_saturated_ticks, 0u);
+    EXPECT_EQ(wave.dissipated_energy_J, 0.0);
   }
+}
+
+TEST(SessionWaveVariablesTest, AnotherArchitectureIsRefused) {
+  SessionParams params = MakeTouchSessionParams();
+  params.passivity_method = teleop::PassivityMethod::kWaveVariables;
+  params.controller.kind = teleop::ControllerKind::kFourChannel;
+  try {
+    Session session(params);
+    FAIL() << "wave variables with four_channel must be refused";
+  } catch (const common::ValidationError& error) {
+    EXPECT_STREQ(error.what(), "session.passivity_method (wave_variables) needs controller.kind = force_reflecting "
+                               "(position forward, force back), not four_channel");
+  }
+}
+
+// Least-squares slope of y over x.
+double Slope(const std::vector<double>& x, const std::vector<double>& y) {
+  double mx = 0.0, my = 0.0;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    mx += x[i];
+    my += y[i];
+  }
+  mx /= static_cast<double>(x.size());
+  my /= static_cast<double>(y.size());
+  double sxy = 0.0, sxx = 0.0;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    sxy += (x[i] - mx) * (y[i] - my);
+    sxx += (x[i] - mx) * (x[i] - mx);
+  }
+  return sxy / sxx;
+}
+
+TEST(SessionWaveVariablesTest, PerfectLinkFeelsTheWaveCoupledSpring) {
+  // The reference touch, zero delay, perfect link, a small wave impedance b = 0.05 N·s/m so that the channel's
+  // compliance shows: teleop/wave_variables.h gives, for a slow press on an environment of stiffness k (master
+  // scale), the felt stiffness k/(1 + k·τ/(2b)) with τ the round trip of the waves: one tick (the feedback of slave
+  // tick n reaches master tick n + 1) plus the half tick of the master's two-tap wave filter, τ = 1.5 T. k is measured
+  // in the same run as the slope of α_f·f_T_S over the stage position at master scale, the felt stiffness as the
+  // slope of the felt force over the handle position, both on the repulsive part of the press (1.7 … 2.3 s).
+  SessionParams params = MakeTouchSessionParams();
+  params.passivity_method = teleop::PassivityMethod::kWaveVariables;
+  params.wave_impedance = 0.05;
+  const double alpha_p = params.scaling.scale_factors.slave_meters_per_master_meter.z();
+  std::vector<double> p_master, f_felt, p_slave, f_slave;
+  double hold_felt = 0.0, hold_tip = 0.0;
+  Session session(params, nullptr, [&](const SessionSample& s) {
+    if (s.time_s > 1.7 && s.time_s < 2.3) {
+      p_master.push_back(s.p_MH[2]);
+      f_felt.push_back(s.f_H_M[2]);
+      p_slave.push_back(s.p_ST[2] / alpha_p);
+      f_slave.push_back(kAlphaF * s.f_T_S[2]);
+    }
+    if (s.time_s > 2.8 && s.time_s <= 3.0) {  // the press hold
+      hold_felt = s.f_H_M[2];
+      hold_tip = kAlphaF * s.f_T_S_measured[2];
+    }
+  });
+  session.Run();
+  const double k = -Slope(p_slave, f_slave);  // the force rises as the stage goes down
+  const double felt = -Slope(p_master, f_felt);
+  const double tau = 1.5 * kPeriod_s;
+  const double expected = k / (1.0 + k * tau / (2.0 * params.wave_impedance));
+  EXPECT_NEAR(k, 20.0, 1.0);  // α_f·α_p·k_c in series with the much stiffer contact
+  EXPECT_NEAR(felt, expected, 0.02 * expected);  // measured 15.45 against 15.37 N/m
+  EXPECT_LT(felt, 0.85 * k);  // the softening is resolved: 23 % predicted
+  // At rest the waves carry the force exactly: F_m = F_s (the measured tip force of the tick before), to the
+  // quantisation of the read-out and of the felt force (measured 0.14603 against 0.14618 N, one step 1.5e-4 N).
+  EXPECT_NEAR(hold_felt, hold_tip, 2e-4);
+  EXPECT_GE(session.summary().min_energy_network_J, -1e-4);
 }
 
 TEST(SessionPassivityTest, NetworkEnergyIsTheWorkOfBothPortsFromLocalValues) {
