@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "contact/contact_stiffness.h"
@@ -119,6 +120,37 @@ TEST(ForceDrivenSlaveTest, PositionPositionTouchRunsWithoutAllocationAndReflects
   const SessionSample& last = ring[ring.size() - 1];
   const double alpha_f = params.scaling.scale_factors.master_newtons_per_tip_newton.z();
   EXPECT_NEAR(last.f_H_M[2], alpha_f * last.f_T_S[2], 0.05 * std::abs(alpha_f * last.f_T_S[2]));
+}
+
+TEST(ForceDrivenSlaveTest, TwoPortDampsTheStageWhenNoInputEnergyArrived) {
+  // The press of the test above, stepped down 0.2 nm a tick (20 nm in 100 ticks, then held) with commands that
+  // carry no master input energy (energy_in_J = 0): every joule the stage puts into the contact is a deficit of the
+  // slave port (session/slave_side.h step 2c), so its PC adds damping to F_sa. Without it (observer) the stage does
+  // the same press with no correction. The added damping is at most (b_s + B_s)/2, so it slows the press but
+  // cannot stop it: a deficit remains, and the PC keeps dissipating while the stage moves (measured: 0.08 mJ
+  // dissipated, 1.66 mJ of deficit left; the stage 0.094 nm higher at the end of the ramp).
+  const auto press = [](teleop::PassivityMethod method) {
+    SessionParams params = ForceDrivenParams();
+    params.passivity_method = method;
+    teleop::InProcessLink link({});
+    SlaveSide slave(params, &link.slave_side());
+    teleop::MasterCommand command;
+    double deepest = 0.0;
+    for (std::uint64_t tick = 0; tick < 400; ++tick) {
+      command.sequence = tick;
+      command.p_ST_command = {0.0, 0.0, -0.2e-9 * static_cast<double>(std::min<std::uint64_t>(tick, 100))};
+      link.master_side().SendCommand(command);
+      slave.Tick();
+      if (tick == 100) deepest = slave.p_ST().z();
+    }
+    return std::pair{deepest, slave.two_port_state()};
+  };
+  const auto [free_z, free_state] = press(teleop::PassivityMethod::kObserver);
+  const auto [damped_z, damped_state] = press(teleop::PassivityMethod::kTwoPort);
+  EXPECT_EQ(free_state.dissipated_J.z(), 0.0);
+  EXPECT_GT(damped_state.dissipated_J.z(), 0.0);
+  EXPECT_GT(damped_state.output_J.z(), 0.0);  // the limited damping leaves a deficit
+  EXPECT_GT(damped_z, free_z);                 // the damped stage lags the command more at the end of the ramp
 }
 
 }  // namespace
