@@ -130,21 +130,37 @@ TEST(DelayRobustnessTest, TheShippedMapShowsWhatItsNoteStates) {
   const std::size_t environment = *log.Find("environment");
   const std::size_t method = *log.Find("method");
   const std::size_t status = *log.Find("status");
-  ASSERT_EQ(log.rows(), 216u);
+  ASSERT_EQ(log.rows(), 288u);
+  int unstable_waves = 0;
   for (std::size_t row = 0; row < log.rows(); ++row) {
     const std::string_view env = log.Text(environment, row);
     const std::string_view m = log.Text(method, row);
     const double delay = (*log.Numbers("delay_s"))[row];
-    SCOPED_TRACE(std::string(env) + " " + std::string(m) + " " + std::to_string(delay) + " s");
+    const double loss = (*log.Numbers("loss_probability"))[row];
+    SCOPED_TRACE(std::string(env) + " " + std::string(m) + " " + std::to_string(delay) + " s, loss " +
+                 std::to_string(loss));
+    if (m == "wave_variables" && env == "hard_contact") {
+      // Stable without delay and with the most loss at every delay; unstable at 25 ms without loss.
+      if (delay == 0.0 || loss == 0.2) {
+        EXPECT_EQ(log.Text(status, row), "stable");
+      }
+      if (delay == 0.025 && loss == 0.0) {
+        EXPECT_EQ(log.Text(status, row), "unstable");
+      }
+      unstable_waves += log.Text(status, row) == "unstable" ? 1 : 0;
+      continue;
+    }
     const bool unstable = env == "hard_contact" && (m == "observer"   ? delay > 0.0
                                                     : m == "one_port" ? delay > 0.2
                                                                       : false);
     EXPECT_EQ(log.Text(status, row), unstable ? "unstable" : "stable");
   }
+  EXPECT_EQ(unstable_waves, 12);
   const nlohmann::json summary = nlohmann::json::parse(run.summary_json);
   EXPECT_EQ(summary["unstable_without_control_cells"], 20);
   EXPECT_EQ(summary["bounded_with_control"], false);
-  EXPECT_EQ(summary["failures"].size(), 4u);  // one_port on the hard contact at 400 ms, every loss
+  // one_port on the hard contact at 400 ms (every loss) and the 12 wave cells
+  EXPECT_EQ(summary["failures"].size(), 16u);
   EXPECT_EQ(summary["methods"]["two_port"]["all_bounded"], true);
 }
 
