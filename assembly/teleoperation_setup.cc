@@ -7,6 +7,8 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <type_traits>
+#include <variant>
 #include <vector>
 #include <utility>
 
@@ -161,6 +163,33 @@ void ConfigureForceDrivenSlave(const config::Scenario& scenario, session::Sessio
       break;
   }
   force_control.enabled = true;
+}
+
+// controller.force_feedback and, with local_model, the controller.local_model.* keys (docs/models.md §10.7).
+void ConfigureForceFeedback(const config::Scenario& scenario, session::SessionParams* params) {
+  constexpr const char* kKey = "controller.force_feedback";
+  params->force_feedback = teleop::ParseForceFeedbackSource(scenario.GetChoice(kKey), kKey);
+  if (params->force_feedback != teleop::ForceFeedbackSource::kLocalModel) return;
+  if (params->controller.kind == teleop::ControllerKind::kPositionPosition) {
+    scenario.Fail(kKey, "needs a controller.architecture that reads the tip force (force_reflecting, four_channel, "
+                        "virtual_coupling); position_position reads none");
+  }
+  if (params->passivity_method == teleop::PassivityMethod::kWaveVariables) {
+    scenario.Fail(kKey, "is not used with passivity.method = wave_variables (the returning wave, not the tip force, "
+                        "sets the master force); use measured");
+  }
+  constexpr const char* kRateKey = "controller.local_model.rate";
+  const std::optional<double> rate = scenario.GetQuantityOrAuto(kRateKey);
+  if (rate) {
+    const double divider = params->loop_rate_hz / *rate;
+    if (*rate > params->loop_rate_hz || std::abs(divider - std::round(divider)) > 1e-9 * divider) {
+      scenario.Fail(kRateKey, "must be <= loop.rate (" + scenario.GetRawText("loop.rate") +
+                                  ") and divide it (loop.rate/rate an integer)");
+    }
+    params->local_model.rate_hz = *rate;
+  }
+  params->local_model.time_constant_s = scenario.GetQuantity("controller.local_model.time_constant");
+  params->local_model.min_position_spread_m = scenario.GetQuantity("controller.local_model.min_position_spread");
 }
 
 // An operator input file (docs/operator_input.md): its time column and either the hand force or the hand position,
@@ -360,7 +389,30 @@ session::SessionParams BuildClosedLoopParams(const config::Scenario& scenario, c
     params.link_seed = static_cast<std::uint64_t>(*seed);
   }
   ConfigureForceDrivenSlave(scenario, &params);
+  ConfigureForceFeedback(scenario, &params);
   return params;
+}
+
+std::vector<std::string> CalcForceFeedbackWarnings(const session::SessionParams& params) {
+  if (params.force_feedback != teleop::ForceFeedbackSource::kLocalModel) return {};
+  const teleop::LocalForceModelParams model = session::MakeSessionLocalModelParams(params);
+  const Eigen::Vector3d felt =
+      params.scaling.scale_factors.ImpedanceScale().cwiseProduct(model.max_gradient);
+  const double damping = std::visit(
+      [](const auto& device) {
+        if constexpr (std::is_same_v<std::decay_t<decltype(device)>, teleop::HapticDevice3Params>) {
+          return device.damping;
+        } else {
+          return device.cartesian.damping;
+        }
+      },
+      params.master.device);
+  const double bound = 2.0 * damping * params.loop_rate_hz;
+  if (felt.maxCoeff() <= bound) return {};
+  return {"controller.force_feedback = local_model: the rendered model stiffness can reach α_f·α_p·k_c = " +
+          common::FormatQuantity(felt.maxCoeff(), "N/m") + ", above the Colgate–Schenkel bound 2·b_m/T = " +
+          common::FormatQuantity(bound, "N/m") + " of master.damping at loop.rate (docs/models.md §10.2): the rendered "
+          "contact can be active; raise master.damping or loop.rate, or lower scaling.force or scaling.position"};
 }
 
 TeleoperationSetup BuildTeleoperationSetup(const config::Scenario& scenario) {

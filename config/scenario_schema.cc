@@ -415,6 +415,20 @@ std::vector<KeySpec> MakeSchema() {
                "Master position controller C_m stiffness (position_position, four_channel)."),
       Quantity("controller.master_pd_damping", d::kDamping, ValueRule::kNonNegative, "5 N*s/m",
                "Master position controller C_m damping."),
+      Choice("controller.force_feedback", {"measured", "local_model"},
+             "What the controller reads as the tip force: measured = the force the slave sends, as the link delivers "
+             "it; local_model = the slave's local linear force model f_0 + G·(p − p_0), fitted from its sensed force "
+             "and stage position and sent at controller.local_model.rate, evaluated by the master every tick at the "
+             "position it commands (docs/models.md §10.7; not with position_position, which reads no force)."),
+      Auto("controller.local_model.rate", d::kFrequency, ValueRule::kPositive,
+           "Rate at which the slave publishes its local force model (controller.force_feedback = local_model); "
+           "auto = loop.rate; must be <= loop.rate and divide it (loop.rate/rate an integer)."),
+      Quantity("controller.local_model.time_constant", d::kTime, ValueRule::kPositive, "20 ms",
+               "Time constant τ of the exponential forgetting of the local model's least-squares fit (samples of "
+               "age t weigh exp(−t/τ))."),
+      Quantity("controller.local_model.min_position_spread", d::kLength, ValueRule::kPositive, "0.01 nm",
+               "Weighted spread of the stage position below which the local model holds its gradient and anchors "
+               "at the newest sample (the stage does not move)."),
       // --- passivity on the delayed, lossy channel (docs/models.md §10.6) ---
       Choice("passivity.method", {"observer", "one_port", "two_port", "wave_variables"},
              "Passivity layer of the loop: observer = the one-port passivity observer only (the force untouched); "

@@ -123,7 +123,7 @@ RunResult Run(const config::Scenario& given, const RunOptions& options, bool fil
   summary["experiment_name"] = scenario.GetText("experiment.name");
   RunResult run = FindExperimentKind(scenario).run(scenario, options, summary);
 
-  run.warnings = key_warnings;
+  run.warnings.insert(run.warnings.begin(), key_warnings.begin(), key_warnings.end());
   if (run.max_gap_m) {
     for (std::string& warning :
          assembly::CalcInteractionWarnings(assembly::BuildInteractionSetup(scenario).params, *run.max_gap_m)) {

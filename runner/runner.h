@@ -63,8 +63,10 @@ struct RunResult {
   /// Largest tip–sample gap of the run, m (over its ticks or samples); nullopt for an experiment without a
   /// tip–sample interaction (piezo_tracking). RunExperiment turns it into `warnings`.
   std::optional<double> max_gap_m;
-  /// Model-validity warnings, decided once per run from its gap range (assembly::CalcInteractionWarnings: the
-  /// proximity electrostatic law beyond d = R/5); summary.json `warnings`, printed by `nanoteleop run`.
+  /// Warnings, summary.json `warnings`, printed by `nanoteleop run`: the unused keys (ValidateExperiment), the
+  /// kind's own (a session's force feedback beyond the master's sampled bound, assembly::CalcForceFeedbackWarnings)
+  /// and the model-validity warnings decided once per run from its gap range (assembly::CalcInteractionWarnings: the
+  /// proximity electrostatic law beyond d = R/5).
   std::vector<std::string> warnings;
   double wall_time_s = 0.0;
   double real_time_factor = 0.0;

@@ -16,6 +16,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "assembly/teleoperation_setup.h"
 #include "runner/log_writer.h"
 #include "runner/runner.h"
 #include "session/session.h"
@@ -73,6 +74,14 @@ inline void AddSessionPassivitySummary(const session::SessionParams& params, con
   out["dissipated_slave_J"] = summary.dissipated_slave_J;
 }
 
+/// The columns a session log carries after its kind's own, before the link columns, when the controller renders the
+/// slave's local force model (SessionParams::force_feedback = kLocalModel, docs/models.md §10.7; docs/run.md): the
+/// model force f̂_T_S.z the master rendered and its gradient G_z. Absent with the measured force feedback.
+inline constexpr LogColumn kLocalModelColumns[] = {
+    {"local_model_force_z_N", "N", LogColumnKind::kReal},
+    {"local_model_gradient_z_N_per_m", "N/m", LogColumnKind::kReal},
+};
+
 /// The link statistics of summary.json: per direction what the emulator counted (teleop::LinkDirectionStats).
 inline nlohmann::json SessionLinkSummary(const session::SessionSummary& summary) {
   nlohmann::json link;
@@ -109,14 +118,20 @@ inline nlohmann::json SessionTransparencySummary(const session::SessionSummary& 
 }
 
 /// `observe(sample)` sees every tick (for the kind's own statistics); `append(sample, row)` fills the log row of a
-/// logged tick (`row` = the next row of the RunLog of `columns` followed by kSessionLinkColumns and
-/// kSessionEnergyColumns, which the loop fills after `append`), which is written to log.csv in blocks of
-/// `block_rows` (runner/log_writer.h). Returns the RunResult with its log, without summary.
+/// logged tick (`row` = the next row of the RunLog of `columns` followed by kLocalModelColumns when the session
+/// renders the local force model, then kSessionLinkColumns and kSessionEnergyColumns, which the loop fills after
+/// `append`), which is written to log.csv in blocks of `block_rows` (runner/log_writer.h). Returns the RunResult
+/// with its log and the session's load-time warnings (assembly::CalcForceFeedbackWarnings), without summary.
 template <typename Observe, typename Append>
 RunResult RunSessionLoop(session::Session& session, const RunOptions& options, long every, long block_rows,
                          std::span<const LogColumn> columns, Observe&& observe, Append&& append) {
   RunResult run;
+  run.warnings = assembly::CalcForceFeedbackWarnings(session.params());
+  const bool local_model = session.params().force_feedback == teleop::ForceFeedbackSource::kLocalModel;
   std::vector<LogColumn> all_columns(columns.begin(), columns.end());
+  if (local_model) {
+    all_columns.insert(all_columns.end(), std::begin(kLocalModelColumns), std::end(kLocalModelColumns));
+  }
   all_columns.insert(all_columns.end(), std::begin(kSessionLinkColumns), std::end(kSessionLinkColumns));
   all_columns.insert(all_columns.end(), std::begin(kSessionEnergyColumns), std::end(kSessionEnergyColumns));
   run.log = RunLog(all_columns);
@@ -135,6 +150,7 @@ RunResult RunSessionLoop(session::Session& session, const RunOptions& options, l
     if (sample.sequence % static_cast<std::uint64_t>(every) == 0) {
       RunLog::RowAppender row = run.log.AppendRow();
       append(sample, row);
+      if (local_model) row.Real(sample.f_T_S_model[2]).Real(sample.model_gradient[2]);
       AppendSessionTailFields(sample, row);
       log.RowAppended();
     }

@@ -86,6 +86,8 @@ struct MasterSide::Impl {
     teleop::MasterDeviceStatus device_status{};
     teleop::FixtureForce fixture_force{};
     teleop::MasterControlState control{};
+    Eigen::Vector3d model_force = Eigen::Vector3d::Zero();     // f̂_T_S of the local model (step 4), N
+    Eigen::Vector3d model_gradient = Eigen::Vector3d::Zero();  // its G, N/m
   };
 
   Impl(const SessionParams& params, std::unique_ptr<teleop::MasterDevice> master_device,
@@ -108,6 +110,7 @@ struct MasterSide::Impl {
   const teleop::WaveVariableParams wave;
   const teleop::PathGuidanceFixture fixture;
   const teleop::MasterControlLaw control_law;
+  const bool local_model;  // force feedback from the slave's local force model (step 4)
   Eigen::Vector3d anchor_offset;                                   // o_0, the controller's p_ST_offset
   std::optional<const teleop::VirtualFixtureRenderer> fixture_renderer;  // with the fixture enabled
   std::unique_ptr<teleop::MasterDevice> device;
@@ -133,6 +136,7 @@ MasterSide::Impl::Impl(const SessionParams& params, std::unique_ptr<teleop::Mast
       wave(MakeSessionWaveParams(params)),
       fixture(params.master.path_fixture),
       control_law(ControlParams(params)),
+      local_model(params.force_feedback == teleop::ForceFeedbackSource::kLocalModel),
       device(std::move(master_device)),
       transport(master_transport) {
   if (device == nullptr) throw common::ValidationError("session.master.device (null) must be a device");
@@ -213,9 +217,19 @@ void MasterSide::Impl::Tick() noexcept {
   position.p_ST = s.scaling.last_p_ST;
   scaling.MapPosition(measurement.p_MH, measurement.v_MH, engage, &s.scaling, &position);
   const Eigen::Vector3d f_T_S_received = teleop::AsEigen(s.feedback.f_T_S);
+  Eigen::Vector3d f_T_S_input = f_T_S_received;
+  if (local_model) {
+    // The slave's local force model at the slave position commanded now (docs/models.md §10.7).
+    const teleop::LocalForceModel model{teleop::AsEigen(s.feedback.model_force_offset),
+                                        teleop::AsEigen(s.feedback.model_force_gradient),
+                                        teleop::AsEigen(s.feedback.model_anchor)};
+    s.model_force = model.Evaluate(position.p_ST);
+    s.model_gradient = model.gradient;
+    f_T_S_input = s.model_force;
+  }
   scaling::ForceCommand shaped;
-  shaped.f_H_M = scales.master_newtons_per_tip_newton.cwiseProduct(f_T_S_received);
-  scaling.MapForce(f_T_S_received, &shaped);
+  shaped.f_H_M = scales.master_newtons_per_tip_newton.cwiseProduct(f_T_S_input);
+  scaling.MapForce(f_T_S_input, &shaped);
 
   // 5. Controller in controller coordinates (offset shift of the clutch), on the shaped force.
   teleop::MasterMeasurement controller_measurement = measurement;
@@ -310,5 +324,7 @@ const teleop::SlaveFeedback& MasterSide::last_feedback() const noexcept { return
 double MasterSide::time_step() const noexcept { return impl_->dt; }
 const teleop::FixtureForce& MasterSide::fixture_force() const noexcept { return impl_->state.fixture_force; }
 const teleop::MasterDevice& MasterSide::device() const noexcept { return *impl_->device; }
+const Eigen::Vector3d& MasterSide::local_model_force() const noexcept { return impl_->state.model_force; }
+const Eigen::Vector3d& MasterSide::local_model_gradient() const noexcept { return impl_->state.model_gradient; }
 
 }  // namespace nanoteleop::session

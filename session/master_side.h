@@ -13,7 +13,13 @@
 ///      exactly. A replay (MasterSideParams::recorded_operator_drive_force) applies the logged drive force instead;
 ///   3. measurement (the device's measured p_MH and filtered v_MH, optional handle force sensor F_h);
 ///   4. ScalingMap: p_ST,c = clamp_S(o_S + α_p∘clamp_M(p_MH)) with the clutch schedule (indexing), and the force
-///      shaping f = shape(α_f∘f_T_S) (compression + saturation, scaling/force_shaping.h);
+///      shaping f = shape(α_f∘f_T_S) (compression + saturation, scaling/force_shaping.h). The f_T_S shaped is the
+///      received one, or with `SessionParams::force_feedback = kLocalModel` the slave's local force model of the
+///      newest feedback evaluated at this tick's command, f̂_T_S = f_0 + G∘(p_ST,c − p_0) (docs/models.md §10.7;
+///      AFM convention: f > 0 repulsive, z away from the sample, so a contact has G_z < 0 and pressing deeper,
+///      p_ST,c below p_0, raises f̂_z). It is rendered every master tick, however old or slow the model: over a
+///      delayed link the hand feels the model's stiffness at once, α_f·α_p·|G| at the handle (the
+///      Colgate–Schenkel bound of §10.2 applies to it, 2·b_m/T);
 ///   5. controller (any of the four laws) on the measurement in *controller coordinates*:
 ///      p̃_MH = p_MH + (o_S − o_0)⊘α_p (o_0 = the anchor offset the controller was built with; the shift follows the
 ///      clutch re-anchoring, so every law sees a consistent master–slave map) and on the feedback whose f_T_S is
@@ -25,7 +31,9 @@
 ///      feedback taken (step 1; a lost or late feedback adds none), the master's input energy sent in step 8.
 ///      With wave_variables (teleop/wave_variables.h; force_reflecting only) the force of step 5 is replaced by the
 ///      wave rendering f_A_M = √(2b)·w_m − b·v_MH of the returning wave of a newer feedback (zero when none arrived
-///      this tick), and the forward wave u_m = √(2b)·v_MH − w_m goes out in step 8 (both zero with the clutch open);
+///      this tick), and the forward wave u_m = √(2b)·v_MH − w_m goes out in step 8 (both zero with the clutch open).
+///      With the local model on, the observer and the passivity controllers keep the received, measured force (they
+///      watch the slave port's energy);
 ///   7. with `path_fixture_enabled` and the clutch engaged, the PathGuidanceFixture (teleop/virtual_fixture.h,
 ///      polyline in S) at the commanded tip p_S = α_p∘p_MH + o_S (measured p_MH, v_MH): f_A_M += α_f∘f_S, added
 ///      after the passivity controller (the observer watches the bilateral channel only; the fixture is a passive
@@ -95,6 +103,10 @@ class MasterSide {
   const teleop::FixtureForce& fixture_force() const noexcept;
   /// The device the side drives.
   const teleop::MasterDevice& device() const noexcept;
+  /// The local force model's f̂_T_S of the last tick (step 4) and its gradient G; zero with the option off.
+  const Eigen::Vector3d& local_model_force() const noexcept;    ///< N (S)
+  const Eigen::Vector3d& local_model_gradient() const noexcept;  ///< N/m
+
 
  private:
   struct Impl;

@@ -1,5 +1,6 @@
 #include "session/session_params.h"
 
+#include <cmath>
 #include <string>
 
 #include "common/validation.h"
@@ -40,6 +41,20 @@ teleop::WaveVariableParams MakeSessionWaveParams(const SessionParams& params) {
   p.scales = params.scaling.scale_factors;
   p.impedance = params.wave_impedance;
   return p;
+}
+
+teleop::LocalForceModelParams MakeSessionLocalModelParams(const SessionParams& params) {
+  teleop::LocalForceModelParams p;
+  p.update_period_s = 1.0 / params.loop_rate_hz;
+  p.time_constant_s = params.local_model.time_constant_s;
+  p.min_position_spread_m = params.local_model.min_position_spread_m;
+  p.max_gradient = Eigen::Vector3d(0.0, 0.0, params.slave.slave.cantilever.stiffness);
+  return p;
+}
+
+int LocalModelPublishDivider(const SessionParams& params) noexcept {
+  if (params.local_model.rate_hz <= 0.0) return 1;
+  return static_cast<int>(std::lround(params.loop_rate_hz / params.local_model.rate_hz));
 }
 
 void SessionParams::ValidateOrThrow() const {
@@ -117,6 +132,16 @@ void SessionParams::ValidateOrThrow() const {
       v.NonNegative(std::string("slave.force_control.servo_damping.") + kAxes[i], slave.force_control.servo_damping[i],
                     "N·s/m");
     }
+  }
+  if (force_feedback == teleop::ForceFeedbackSource::kLocalModel) {
+    if (local_model.rate_hz != 0.0) {
+      v.Require(local_model.rate_hz > 0.0 && local_model.rate_hz <= loop_rate_hz, "local_model.rate_hz",
+                local_model.rate_hz, "Hz", "0 (the loop rate) or in (0, loop_rate_hz]");
+      const double divider = loop_rate_hz / local_model.rate_hz;
+      v.Require(std::abs(divider - std::round(divider)) <= 1e-9 * divider, "local_model.rate_hz", local_model.rate_hz,
+                "Hz", "a divisor of loop_rate_hz (loop_rate_hz/rate_hz an integer)");
+    }
+    MakeSessionLocalModelParams(*this).ValidateOrThrow();
   }
   if (master.path_fixture_enabled) master.path_fixture.ValidateOrThrow();
   if (slave.use_force_sensor) slave.sensor.ValidateOrThrow();

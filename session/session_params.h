@@ -21,6 +21,7 @@
 #include "teleop/human_operator.h"
 #include "teleop/intention.h"
 #include "teleop/link_emulator.h"
+#include "teleop/local_force_model.h"
 #include "teleop/master_control.h"
 #include "teleop/master_device.h"
 #include "teleop/passivity.h"
@@ -103,6 +104,15 @@ struct SlaveSideParams {
   ForceControlParams force_control{};              ///< force-driven stage (default off: position source)
 };
 
+/// The local force model option (docs/models.md §10.7; teleop/local_force_model.h), used iff
+/// SessionParams::force_feedback = kLocalModel: the slave side refits the model every tick from its sensed force and
+/// stage position and publishes it every loop_rate_hz/rate_hz ticks; the master side renders it every tick.
+struct LocalModelParams {
+  double rate_hz = 0.0;              ///< publication rate, Hz; 0 = the loop rate; else in (0, loop_rate_hz], dividing it
+  double time_constant_s = 20e-3;    ///< τ of the fit's exponential forgetting, s, > 0
+  double min_position_spread_m = 1e-11;  ///< spread of p below which an axis holds G, m, > 0
+};
+
 /// Everything of one session, SI. Validated by Session's constructor (ValidateOrThrow).
 struct SessionParams {
   double loop_rate_hz = 1000.0;  ///< control loop rate, Hz, in (0, 10 kHz]
@@ -127,6 +137,10 @@ struct SessionParams {
   double passivity_tolerance_J = 1e-6;    ///< ε of "passive = min E_obs ≥ −ε", J (>= 0)
   /// Wave impedance b of kWaveVariables, N·s/m at master scale (> 0).
   double wave_impedance = 1.0;
+  /// What the controller reads as the tip force (session/master_side.h step 4): the received measurement (the
+  /// default) or the slave's local force model at the commanded position (docs/models.md §10.7).
+  teleop::ForceFeedbackSource force_feedback = teleop::ForceFeedbackSource::kMeasured;
+  LocalModelParams local_model{};         ///< read iff force_feedback = kLocalModel
 
   /// The link emulator per direction (teleop/link_emulator.h, docs/models.md §10.5): delay, jitter, loss, bursts,
   /// reordering, duplicates, outages, in the session's simulated time. The defaults are a perfect link. The seeds
@@ -147,6 +161,15 @@ teleop::PassivityParams MakeSessionPassivityParams(const SessionParams& params);
 /// The two-port passivity controller of both sides (kTwoPort): the session's scale factors, the loop period as ΔT
 /// and max_damping, min_velocity of `params.passivity`.
 teleop::TwoPortPassivityParams MakeSessionTwoPortParams(const SessionParams& params);
+/// The estimator the slave side runs with the local model on: update period 1/loop_rate_hz, `params.local_model`'s
+/// forgetting and spread, and the gradient bound of the lever in series with the sensed force (teleop/
+/// local_force_model.h "Bound"): z the cantilever's k_c (slave.slave.cantilever.stiffness), N/m; x and y 0, an
+/// offset only — the lateral tip force is not sensed through a lever here (x not at all, y's torsion reads no
+/// friction model, the particle's push reaction is sent ideally), so no series stiffness bounds its gradient.
+teleop::LocalForceModelParams MakeSessionLocalModelParams(const SessionParams& params);
+
+/// Slave ticks per published local model: loop_rate_hz/local_model.rate_hz (1 for rate_hz = 0), rounded.
+int LocalModelPublishDivider(const SessionParams& params) noexcept;
 
 /// The wave variables of both sides (kWaveVariables): the session's scale factors and `params.wave_impedance`.
 teleop::WaveVariableParams MakeSessionWaveParams(const SessionParams& params);

@@ -65,6 +65,10 @@ struct SessionSample {
   /// with the applied master force held over the tick, Δp the true displacement over it and f̄_T_S the mean of the
   /// true tip force at its start and end. Passive ⇔ E_net ≥ −ε.
   std::array<double, 3> energy_network_J{};
+  /// The local force model the master rendered this tick (session/master_side.h step 4, docs/models.md §10.7):
+  /// f̂_T_S = f_0 + G∘(p_ST,c − p_0) and its G; zero unless SessionParams::force_feedback = kLocalModel.
+  std::array<double, 3> f_T_S_model{};     ///< N (S), > 0 along z repulsive
+  std::array<double, 3> model_gradient{};  ///< N/m
 };
 static_assert(std::is_trivially_copyable_v<SessionSample>);
 

@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <utility>
 
@@ -58,6 +59,7 @@ struct SlaveSide::Impl {
     Eigen::Vector3d wave_w = Eigen::Vector3d::Zero();          ///< returning wave of the last tick, √W
     bool wave_taken = false;                                   ///< a forward wave has been taken
     std::uint64_t wave_sequence = 0;                           ///< the command sequence it came with
+    teleop::LocalForceModelState local_model{};              ///< the local force model's fit (step 6)
   };
 
   Impl(const SessionParams& params, teleop::SlaveSideTransport* slave_transport);
@@ -67,6 +69,7 @@ struct SlaveSide::Impl {
   void StepForceDriven(double h) noexcept;
   Eigen::Vector3d CorrectReference(const Eigen::Vector3d& previous, const Eigen::Vector3d& reference) noexcept;
   void AdvancePlant(const Eigen::Vector3d& r, double h) noexcept;
+  void PublishLocalModel(double time) noexcept;
 
   const double dt;
   const int substeps;
@@ -92,6 +95,8 @@ struct SlaveSide::Impl {
   const Eigen::Vector3d max_passivity_damping;
   const bool wave_on;
   const teleop::WaveVariableParams wave;
+  std::optional<const teleop::LocalForceModelEstimator> local_model;  // with the local force model on
+  const std::uint64_t local_model_divider;                            // slave ticks per published model
   teleop::SlaveSideTransport* transport;
   State state;
 };
@@ -121,6 +126,7 @@ SlaveSide::Impl::Impl(const SessionParams& params, teleop::SlaveSideTransport* s
       max_passivity_damping(0.5 * (Eigen::Vector3d::Constant(force_control.damping) + force_control.servo_damping)),
       wave_on(params.passivity_method == teleop::PassivityMethod::kWaveVariables),
       wave(MakeSessionWaveParams(params)),
+      local_model_divider(static_cast<std::uint64_t>(LocalModelPublishDivider(params))),
       transport(slave_transport),
       state{.sensor = actuators::MakeCantileverSensorState(MakeSessionStream(params.seed, "sensor"))} {
   const Eigen::Vector3d& p0 = params.initial_p_ST;
@@ -141,6 +147,21 @@ SlaveSide::Impl::Impl(const SessionParams& params, teleop::SlaveSideTransport* s
   state.command.p_ST_command = teleop::ToWire(p0);
   state.p_ST = Eigen::Vector3d(p0.x(), p0.y(), surface_z + state.output.state.piezo_position);
   ReadSensorAndFill(0.0);
+  if (params.force_feedback == teleop::ForceFeedbackSource::kLocalModel) {
+    local_model.emplace(MakeSessionLocalModelParams(params));
+    state.local_model = local_model->MakeState(state.p_ST, state.f_measured);
+    PublishLocalModel(0.0);
+  }
+}
+
+// Step 6: the fitted model into the feedback; between two publications the feedback carries the previous one.
+void SlaveSide::Impl::PublishLocalModel(double time) noexcept {
+  const teleop::LocalForceModel& model = state.local_model.model;
+  teleop::SlaveFeedback& feedback = state.feedback;
+  feedback.model_force_offset = teleop::ToWire(model.force_offset);
+  feedback.model_force_gradient = teleop::ToWire(model.gradient);
+  feedback.model_anchor = teleop::ToWire(model.anchor);
+  feedback.model_timestamp_s = time;
 }
 
 Eigen::Vector3d SlaveSide::Impl::CalcTrueTipForce() const noexcept {
@@ -317,7 +338,15 @@ void SlaveSide::Impl::Tick() noexcept {
   state.p_ST =
       Eigen::Vector3d(state.lateral[0].position, state.lateral[1].position, surface_z + s.piezo_position);
   state.v_ST = Eigen::Vector3d(state.lateral[0].velocity, state.lateral[1].velocity, s.piezo_velocity);
-  ReadSensorAndFill(static_cast<double>(tick + 1) * dt);
+  const double time = static_cast<double>(tick + 1) * dt;
+  ReadSensorAndFill(time);
+  if (local_model) {
+    // A clipped read-out or a failed plant is no sample of the force–position relation.
+    if ((state.feedback.status_flags & (teleop::kSlaveForceSaturated | teleop::kSlaveFault)) == 0u) {
+      local_model->Update(state.p_ST, state.f_measured, &state.local_model);
+    }
+    if ((tick + 1) % local_model_divider == 0) PublishLocalModel(time);
+  }
   transport->SendFeedback(state.feedback);
 }
 

@@ -47,9 +47,15 @@
 ///   4. read-out: normal force k·δ_r and lateral (torsion) force through the cantilever sensor model (optical lever
 ///      + optional detector noise + 16-bit ADC, actuators/cantilever_sensor.h) — or the ideal k_c·δ with
 ///      `use_force_sensor = false`;
-///   5. SlaveFeedback {sequence n, timestamp t_n + T, p_ST (stage), v_ST, f_T_S = (0, F_lat, F_n)} sent.
+///   5. SlaveFeedback {sequence n, timestamp t_n + T, p_ST (stage), v_ST, f_T_S = (0, F_lat, F_n)} (sent after 6).
 ///      f_T_S.x (along the beam axis) is not sensed by an optical lever and is 0; f_T_S.y is the torsion channel
-///      (with the particle plant on: f_T_S.x/y = the push reaction, sent ideally).
+///      (with the particle plant on: f_T_S.x/y = the push reaction, sent ideally);
+///   6. with the local force model on (SessionParams::force_feedback = kLocalModel, docs/models.md §10.7): the
+///      estimator of teleop/local_force_model.h adds the sample (p_ST, f_T_S) of step 5 — the slave's own sensed
+///      force and stage position, nothing of the plant's internals; a clipped read-out or a fault adds none — and
+///      every loop_rate/local_model.rate ticks the feedback carries the fitted (f_0, G, p_0) with the tick's end time
+///      (model_timestamp_s); in between it repeats the last published model. The initial feedback carries the
+///      model of the initial sample (G = 0, f_0 = f_T_S, p_0 = p_ST). Off, the model fields stay zero.
 ///
 /// Optional particle pushing (default off; issue 5 item 5.5): with `slave.particle.enabled` the slave side carries a
 /// lateral particle plant (contact/particle_pushing.h): per sub-step, with the tip axis at the stage's (x, y) and the

@@ -78,6 +78,13 @@ struct SlaveFeedback {
   WireVector3 energy_in_J{};
   /// Returning wave w_s per axis, √W (wave variables, teleop/wave_variables.h; 0 with another passivity method).
   WireVector3 wave{};
+  /// The slave's local force model f ≈ f_0 + G∘(p_ST − p_0) (teleop/local_force_model.h, docs/models.md §10.7),
+  /// refitted every slave tick and published at its own rate (held in between); all zero unless the session's
+  /// force feedback is the local model (session/session_params.h, ForceFeedbackSource::kLocalModel).
+  WireVector3 model_force_offset{};    ///< f_0, N, > 0 along z repulsive
+  WireVector3 model_force_gradient{};  ///< G = ∂f/∂p per axis, N/m (a repulsive contact: G_z < 0)
+  WireVector3 model_anchor{};          ///< p_0, m (S)
+  double model_timestamp_s = 0.0;      ///< slave clock of the sample the published model was fitted with, s
 };
 
 static_assert(std::is_trivially_copyable_v<MasterCommand>, "MasterCommand must be trivially copyable");

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <string>
 #include <variant>
@@ -265,6 +266,88 @@ TEST(TeleoperationSetup, WaveVariablesNeedTheForceReflectingArchitecture) {
   EXPECT_EQ(RefusalOf(Teleoperation({"passivity.method=wave_variables", "controller.architecture=four_channel"})),
             "--set: passivity.method: wave_variables: wave_variables needs controller.architecture = "
             "force_reflecting (position forward, force back), not four_channel");
+}
+
+TEST(TeleoperationSetup, ForceFeedbackIsMeasuredByDefaultAndTheLocalModelKeysReachTheSession) {
+  const session::SessionParams measured = BuildTeleoperationSetup(Teleoperation()).params;
+  EXPECT_EQ(measured.force_feedback, teleop::ForceFeedbackSource::kMeasured);
+  EXPECT_TRUE(CalcForceFeedbackWarnings(measured).empty());
+  const session::SessionParams model =
+      BuildTeleoperationSetup(Teleoperation({"controller.force_feedback=local_model", "controller.local_model.rate=250 Hz",
+                                             "controller.local_model.time_constant=50 ms",
+                                             "controller.local_model.min_position_spread=2 pm"}))
+          .params;
+  EXPECT_EQ(model.force_feedback, teleop::ForceFeedbackSource::kLocalModel);
+  EXPECT_DOUBLE_EQ(model.local_model.rate_hz, 250.0);
+  EXPECT_EQ(session::LocalModelPublishDivider(model), 4);
+  EXPECT_DOUBLE_EQ(model.local_model.time_constant_s, 0.050);
+  EXPECT_DOUBLE_EQ(model.local_model.min_position_spread_m, 2e-12);
+  // auto = the loop rate: a model every tick.
+  const session::SessionParams every_tick =
+      BuildTeleoperationSetup(Teleoperation({"controller.force_feedback=local_model"})).params;
+  EXPECT_EQ(every_tick.local_model.rate_hz, 0.0);
+  EXPECT_EQ(session::LocalModelPublishDivider(every_tick), 1);
+  // The gradient bound is the lever's k_c along z, an offset only along x and y.
+  EXPECT_EQ(session::MakeSessionLocalModelParams(every_tick).max_gradient,
+            Eigen::Vector3d(0.0, 0.0, every_tick.slave.slave.cantilever.stiffness));
+}
+
+TEST(TeleoperationSetup, LocalModelRefusalsNameTheKeyTheValueAndTheRule) {
+  try {
+    Teleoperation({"controller.force_feedback=model"});
+    ADD_FAILURE() << "accepted";
+  } catch (const config::ScenarioError& error) {  // a schema choice: refused as it is set
+    EXPECT_EQ(std::string(error.what()), "--set: controller.force_feedback: model: must be one of measured, local_model");
+  }
+  EXPECT_EQ(RefusalOf(Teleoperation({"controller.force_feedback=local_model", "controller.local_model.rate=2 kHz"})),
+            "--set: controller.local_model.rate: 2 kHz: must be <= loop.rate (1 kHz) and divide it (loop.rate/rate "
+            "an integer)");
+  EXPECT_EQ(RefusalOf(Teleoperation({"controller.force_feedback=local_model", "controller.local_model.rate=300 Hz"})),
+            "--set: controller.local_model.rate: 300 Hz: must be <= loop.rate (1 kHz) and divide it (loop.rate/rate "
+            "an integer)");
+  EXPECT_EQ(RefusalOf(Teleoperation({"controller.force_feedback=local_model", "controller.local_model.rate=1 kHz"})),
+            "");
+  EXPECT_EQ(RefusalOf(Teleoperation({"controller.force_feedback=local_model",
+                                     "controller.architecture=position_position"})),
+            "--set: controller.force_feedback: local_model: needs a controller.architecture that reads the tip force "
+            "(force_reflecting, four_channel, virtual_coupling); position_position reads none");
+  EXPECT_EQ(RefusalOf(Teleoperation({"controller.force_feedback=local_model", "passivity.method=wave_variables"})),
+            "--set: controller.force_feedback: local_model: is not used with passivity.method = wave_variables (the "
+            "returning wave, not the tip force, sets the master force); use measured");
+}
+
+TEST(TeleoperationSetup, LocalModelKeysAreReadOnlyWithTheLocalModel) {
+  const config::Scenario measured = Teleoperation({"controller.local_model.rate=100 Hz"});
+  measured.ForgetReads();
+  BuildTeleoperationSetup(measured);
+  const auto unread = [](const config::Scenario& scenario) {
+    const std::vector<std::string> keys = scenario.GivenKeysNotRead();
+    return std::find(keys.begin(), keys.end(), "controller.local_model.rate") != keys.end();
+  };
+  EXPECT_TRUE(unread(measured));  // the runner lists it as not used (runner/runner.h)
+  const config::Scenario model =
+      Teleoperation({"controller.force_feedback=local_model", "controller.local_model.rate=100 Hz"});
+  model.ForgetReads();
+  BuildTeleoperationSetup(model);
+  EXPECT_FALSE(unread(model));
+}
+
+TEST(TeleoperationSetup, LocalModelStiffnessBeyondTheColgateSchenkelBoundWarns) {
+  // α_f·α_p·k_c = 1e8·1e-6·0.2 N/m = 20 N/m against 2·b_m/T: b_m = 5 mN·s/m at 1 kHz gives 10 N/m (warned), the
+  // default master.damping gives far more (silent).
+  const session::SessionParams fine =
+      BuildTeleoperationSetup(Teleoperation({"controller.force_feedback=local_model"})).params;
+  EXPECT_TRUE(CalcForceFeedbackWarnings(fine).empty());
+  const session::SessionParams stiff =
+      BuildTeleoperationSetup(Teleoperation({"controller.force_feedback=local_model", "master.damping=5e-3 N*s/m"}))
+          .params;
+  const std::vector<std::string> warnings = CalcForceFeedbackWarnings(stiff);
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_EQ(warnings[0],
+            "controller.force_feedback = local_model: the rendered model stiffness can reach α_f·α_p·k_c = 20 N/m, "
+            "above the Colgate–Schenkel bound 2·b_m/T = 10 N/m of master.damping at loop.rate (docs/models.md "
+            "§10.2): the rendered contact can be active; raise master.damping or loop.rate, or lower scaling.force or "
+            "scaling.position");
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 #include <array>
 #include <cmath>
 #include <cstddef>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -55,6 +56,38 @@ TEST(TeleoperationLog, XYColumnsAreTheSessionSamplesXY) {
       }
     }
   }
+}
+
+// controller.force_feedback = local_model adds local_model_force_z_N and local_model_gradient_z_N_per_m after the
+// kind's columns, before the link columns, each the sample's f̂_T_S.z and G_z; with the default (measured) they
+// are absent, so a reference log keeps its columns.
+TEST(TeleoperationLog, LocalModelColumnsOnlyWithTheLocalModel) {
+  const RunResult measured = RunExperimentInMemory(Touch(0.5), RunOptions{});
+  ASSERT_TRUE(measured.ok) << measured.message;
+  EXPECT_FALSE(measured.log.Find("local_model_force_z_N").has_value());
+  EXPECT_FALSE(measured.log.Find("local_model_gradient_z_N_per_m").has_value());
+
+  config::Scenario scenario = Touch(2.0);
+  scenario.ApplySet("controller.force_feedback=local_model");
+  const RunResult run = RunExperimentInMemory(scenario, RunOptions{});
+  ASSERT_TRUE(run.ok) << run.message;
+  const std::optional<std::size_t> force = run.log.Find("local_model_force_z_N");
+  ASSERT_TRUE(force.has_value());
+  EXPECT_EQ(*force + 1, *run.log.Find("local_model_gradient_z_N_per_m"));
+  EXPECT_EQ(*force + 2, *run.log.Find("link_command_sent"));
+  EXPECT_EQ(*force, *measured.log.Find("link_command_sent"));
+  session::Session session(assembly::BuildTeleoperationSetup(scenario).params);
+  const auto forces = *run.log.Numbers("local_model_force_z_N");
+  const auto gradients = *run.log.Numbers("local_model_gradient_z_N_per_m");
+  ASSERT_EQ(run.log.rows(), 2000u);
+  bool gradient_seen = false;
+  for (std::size_t row = 0; row < run.log.rows(); ++row) {
+    const session::SessionSample& sample = session.Step();
+    ASSERT_EQ(forces[row], sample.f_T_S_model[2]) << "row " << row;
+    ASSERT_EQ(gradients[row], sample.model_gradient[2]) << "row " << row;
+    gradient_seen |= sample.model_gradient[2] != 0.0;
+  }
+  EXPECT_TRUE(gradient_seen);  // the approach and the jump-in give the fit a slope
 }
 
 // The touch script moves the intended hand 3 mm along x during the approach (0.2 s to 1 s) and holds it through

@@ -200,6 +200,20 @@ TEST(SessionRealTimeTest, NoHeapAllocationAcrossTicksDynamic) {
   EXPECT_EQ(session.summary().slave_failures, 0u);
 }
 
+TEST(SessionRealTimeTest, NoHeapAllocationAcrossTicksWithTheLocalForceModel) {
+  SessionParams params = MakeTouchSessionParams();
+  params.force_feedback = teleop::ForceFeedbackSource::kLocalModel;  // docs/models.md §10.7
+  params.local_model.rate_hz = 250.0;
+  params.link.command.delay_s = 100 * kPeriod_s;
+  params.link.feedback.delay_s = 100 * kPeriod_s;
+  Session session(params);
+  const long before = g_allocation_count.load();
+  session.Run();
+  EXPECT_EQ(g_allocation_count.load() - before, 0);
+  EXPECT_TRUE(session.summary().jump_in_detected);
+  EXPECT_EQ(session.summary().slave_failures, 0u);
+}
+
 // --- transport delay and passivity ------------------------------------------------------------------------------
 
 TEST(SessionDelayTest, DelayDegradesPositionTracking) {
