@@ -15,12 +15,14 @@ constexpr common::NameTable<DelayEnvironment, 3> kEnvironmentNames = {{
     {DelayEnvironment::kJumpToContact, "jump_to_contact"},
 }};
 
-// The passivity methods carry the names of passivity.method, which each cell sets.
-constexpr common::NameTable<DelayRobustnessMethod, 4> kMethodNames = {{
+// The passivity methods carry the names of passivity.method, which each cell sets; local_model that of
+// controller.force_feedback.
+constexpr common::NameTable<DelayRobustnessMethod, 5> kMethodNames = {{
     {DelayRobustnessMethod::kObserver, "observer"},
     {DelayRobustnessMethod::kOnePort, "one_port"},
     {DelayRobustnessMethod::kTwoPort, "two_port"},
     {DelayRobustnessMethod::kWaveVariables, "wave_variables"},
+    {DelayRobustnessMethod::kLocalModel, "local_model"},
 }};
 
 template <typename Enum, std::size_t N>
@@ -40,6 +42,10 @@ void CheckFixedKeys(const config::Scenario& scenario) {
   if (scenario.GetChoice("passivity.method") != "observer") {
     scenario.Fail("passivity.method", "must be observer (the default) for experiment.kind = delay_robustness "
                                       "(delay_robustness.methods sets each cell's)");
+  }
+  if (scenario.GetChoice("controller.force_feedback") != "measured") {
+    scenario.Fail("controller.force_feedback", "must be measured (the default) for experiment.kind = "
+                                               "delay_robustness (the method local_model sets it in its cells)");
   }
   if (scenario.GetText("operator.input") != "model") {
     scenario.Fail("operator.input", "must be model for experiment.kind = delay_robustness (each environment sets the "
@@ -137,7 +143,11 @@ session::SessionParams BuildDelayRobustnessCellParams(const config::Scenario& sc
   cell_scenario.ApplySet("operator.touch.press_hold=" + ExactNumberText(grid.cell_duration_s - kDelayRobustnessHoldStart_s) +
                          " s");
   cell_scenario.ApplySet("operator.touch.retract_strokes=0");
-  cell_scenario.ApplySet("passivity.method=" + std::string(DelayRobustnessMethodName(cell.method)));
+  if (cell.method == DelayRobustnessMethod::kLocalModel) {
+    cell_scenario.ApplySet("controller.force_feedback=local_model");  // with the observer only
+  } else {
+    cell_scenario.ApplySet("passivity.method=" + std::string(DelayRobustnessMethodName(cell.method)));
+  }
   if (cell.environment == DelayEnvironment::kHardContact) {
     cell_scenario.ApplySet("cantilever.stiffness=" + ExactNumberText(grid.hard_contact_stiffness) + " N/m");
   }

@@ -22,7 +22,10 @@
 ///   one_port        the observer with the one-port passivity controller on the master, which dissipates the
 ///                   deficit it observes (with the slave values as received) as added damping;
 ///   two_port        the two-port time-domain passivity approach on the delayed channel;
-///   wave_variables  scaled wave variables (controller.architecture = force_reflecting).
+///   wave_variables  scaled wave variables (controller.architecture = force_reflecting);
+///   local_model     controller.force_feedback = local_model with the observer only: the master renders the slave's
+///                   local force model at the position it commands (docs/models.md §10.7) instead of the delayed
+///                   measured force (the scenario's own controller.force_feedback must stay measured).
 /// Grid order: environment, method, delay, loss (fastest).
 
 #include <string>
@@ -40,12 +43,12 @@ std::string_view DelayEnvironmentName(DelayEnvironment environment) noexcept;
 /// Throws common::ValidationError naming "delay_robustness environment" and the names allowed.
 DelayEnvironment ParseDelayEnvironment(std::string_view name);
 
-enum class DelayRobustnessMethod { kObserver, kOnePort, kTwoPort, kWaveVariables };
-/// "observer", "one_port", "two_port", "wave_variables" (the passivity.method names).
+enum class DelayRobustnessMethod { kObserver, kOnePort, kTwoPort, kWaveVariables, kLocalModel };
+/// "observer", "one_port", "two_port", "wave_variables" (the passivity.method names), "local_model".
 std::string_view DelayRobustnessMethodName(DelayRobustnessMethod method) noexcept;
 /// Throws common::ValidationError naming "delay_robustness method" and the names allowed.
 DelayRobustnessMethod ParseDelayRobustnessMethod(std::string_view name);
-/// True for every method that controls the energy (all but the observer alone).
+/// True for every method that acts against the delay (all but the observer alone).
 bool IsControlled(DelayRobustnessMethod method) noexcept;
 
 /// When the final hold of every environment's script starts, s (hold 0.2 + approach 0.8 + press or return 1.5).

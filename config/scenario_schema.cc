@@ -156,10 +156,11 @@ std::vector<KeySpec> MakeSchema() {
       Text("delay_robustness.environments", "free_space, hard_contact, jump_to_contact",
            "Comma-separated environments of the map: free_space (the hand moves, the tip far from the sample), "
            "hard_contact (a press on a stiff lever), jump_to_contact (the soft lever snaps in and is held)."),
-      Text("delay_robustness.methods", "observer, one_port, two_port, wave_variables",
+      Text("delay_robustness.methods", "observer, one_port, two_port, wave_variables, local_model",
            "Comma-separated passivity.method values of the map: observer (no control), one_port (the passivity "
            "controller on the master), two_port (the two-port passivity approach on the delayed channel), "
-           "wave_variables (scaled wave variables; controller.architecture = force_reflecting)."),
+           "wave_variables (scaled wave variables; controller.architecture = force_reflecting); local_model "
+           "(controller.force_feedback = local_model with the observer only)."),
       Quantity("delay_robustness.duration", d::kTime, ValueRule::kPositive, "10 s",
                "Simulated time per cell: the environment's script (2.5 s) and the final hold, which carries the "
                "early and the late window (>= 2.5 s + 2·window)."),

@@ -1,7 +1,7 @@
 # Robustness of the scaled teleoperated touch to the network: one-way delay 0–400 ms × bursty loss 0–20 % ×
 # environment (free space, a stiff press, a soft lever's jump-to-contact) × passivity method (the observer alone, the
-# one-port passivity controller, the two-port passivity approach, scaled wave variables), each cell judged by its
-# network energy and by the hand's oscillation in the final hold. See experiments/delay_robustness.md. Run: nanoteleop run experiments/delay_robustness.yaml
+# one-port passivity controller, the two-port passivity approach, scaled wave variables, the slave's local force
+# model), each cell judged by its network energy and by the hand's oscillation in the final hold. See experiments/delay_robustness.md. Run: nanoteleop run experiments/delay_robustness.yaml
 experiment:
   kind: delay_robustness
   name: delay_robustness
@@ -29,7 +29,7 @@ delay_robustness:
   loss_probabilities: 0, 0.05, 0.1, 0.2
   loss_burst_length: 5
   environments: free_space, hard_contact, jump_to_contact
-  methods: observer, one_port, two_port, wave_variables
+  methods: observer, one_port, two_port, wave_variables, local_model
   duration: 10 s
   window: 2 s
   energy_tolerance: 2e-3 J

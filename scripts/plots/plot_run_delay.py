@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
-"""Plot the log.csv of a `nanoteleop run` delay_robustness experiment: one map per environment (rows) × passivity
-method (columns), one-way delay on the x axis and loss probability on the y axis, each cell coloured by its status
+"""Plot the log.csv of a `nanoteleop run` delay_robustness experiment: one map per passivity method (rows) ×
+environment (columns), one-way delay on the x axis and loss probability on the y axis, each cell coloured by its status
 (stable, saturated, no contact, unstable, diverged) and annotated with its minimum network energy in mJ.
 
 Usage: plot_run_delay.py LOG.csv OUT.png
@@ -39,10 +39,11 @@ def main() -> int:
     methods = ordered(r["method"] for r in rows)
     delays = sorted({float(r["delay_s"]) for r in rows})
     losses = sorted({float(r["loss_probability"]) for r in rows})
-    fig, axes = plt.subplots(len(environments), len(methods), dpi=110, squeeze=False,
-                             figsize=(1.0 + 0.75 * len(delays) * len(methods), 0.9 + 0.62 * len(losses) * len(environments)))
-    for i, environment in enumerate(environments):
-        for j, method in enumerate(methods):
+    # One row per method, one column per environment.
+    fig, axes = plt.subplots(len(methods), len(environments), dpi=110, squeeze=False,
+                             figsize=(1.0 + 0.75 * len(delays) * len(environments), 0.9 + 0.62 * len(losses) * len(methods)))
+    for i, method in enumerate(methods):
+        for j, environment in enumerate(environments):
             ax = axes[i][j]
             cells = [r for r in rows if r["environment"] == environment and r["method"] == method]
             for r in cells:
@@ -61,10 +62,10 @@ def main() -> int:
             ax.set_xticklabels([f"{d * 1e3:g}" for d in delays], fontsize=8)
             ax.set_yticks(range(len(losses)))
             ax.set_yticklabels([f"{p:g}" for p in losses], fontsize=8)
-            if i == len(environments) - 1:
+            if i == len(methods) - 1:
                 ax.set_xlabel("one-way delay (ms)", fontsize=8)
             if j == 0:
-                ax.set_ylabel(f"{environment}\nloss probability", fontsize=8)
+                ax.set_ylabel(f"{method}\nloss probability", fontsize=8)
             controlled = cells and cells[0]["controlled"] == "1"
             ax.set_title(f"{environment} · {method}" + ("" if controlled else " (no control)"), fontsize=9)
             ax.tick_params(length=0)

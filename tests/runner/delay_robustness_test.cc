@@ -130,7 +130,7 @@ TEST(DelayRobustnessTest, TheShippedMapShowsWhatItsNoteStates) {
   const std::size_t environment = *log.Find("environment");
   const std::size_t method = *log.Find("method");
   const std::size_t status = *log.Find("status");
-  ASSERT_EQ(log.rows(), 288u);
+  ASSERT_EQ(log.rows(), 360u);
   int unstable_waves = 0;
   for (std::size_t row = 0; row < log.rows(); ++row) {
     const std::string_view env = log.Text(environment, row);
@@ -150,17 +150,17 @@ TEST(DelayRobustnessTest, TheShippedMapShowsWhatItsNoteStates) {
       unstable_waves += log.Text(status, row) == "unstable" ? 1 : 0;
       continue;
     }
-    const bool unstable = env == "hard_contact" && (m == "observer"   ? delay > 0.0
-                                                    : m == "one_port" ? delay > 0.2
-                                                                      : false);
+    const bool unstable = env == "hard_contact" && (m == "observer" || m == "local_model" ? delay > 0.0
+                                                    : m == "one_port"                     ? delay > 0.2
+                                                                                          : false);
     EXPECT_EQ(log.Text(status, row), unstable ? "unstable" : "stable");
   }
   EXPECT_EQ(unstable_waves, 12);
   const nlohmann::json summary = nlohmann::json::parse(run.summary_json);
   EXPECT_EQ(summary["unstable_without_control_cells"], 20);
   EXPECT_EQ(summary["bounded_with_control"], false);
-  // one_port on the hard contact at 400 ms (every loss) and the 12 wave cells
-  EXPECT_EQ(summary["failures"].size(), 16u);
+  // On the hard contact: one_port at 400 ms (every loss), the 12 wave cells and local_model at every delay.
+  EXPECT_EQ(summary["failures"].size(), 36u);
   EXPECT_EQ(summary["methods"]["two_port"]["all_bounded"], true);
 }
 
@@ -304,6 +304,9 @@ INSTANTIATE_TEST_SUITE_P(
         Refusal{"passivity.method=one_port",
                 "passivity.method: one_port: must be observer (the default) for experiment.kind = delay_robustness "
                 "(delay_robustness.methods sets each cell's)"},
+        Refusal{"controller.force_feedback=local_model",
+                "controller.force_feedback: local_model: must be measured (the default) for experiment.kind = "
+                "delay_robustness (the method local_model sets it in its cells)"},
         Refusal{"run.duration=5 s", "run.duration: 5 s: must be auto for experiment.kind = delay_robustness"},
         Refusal{"link.feedback.delay=10 ms",
                 "link.feedback.delay: 10 ms: must be auto for experiment.kind = delay_robustness (the grid sets "
