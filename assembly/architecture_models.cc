@@ -24,9 +24,17 @@ teleop::ControllerTwoPortParams BuildControllerTwoPortParams(const config::Scena
       p.virtual_damping = scenario.GetQuantity("controller.virtual_damping");
       break;
     case teleop::ControllerKind::kPositionPosition:
+      p.master_pd_stiffness = scenario.GetQuantity("controller.master_pd_stiffness");
+      p.master_pd_damping = scenario.GetQuantity("controller.master_pd_damping");
+      break;
     case teleop::ControllerKind::kFourChannel:
       p.master_pd_stiffness = scenario.GetQuantity("controller.master_pd_stiffness");
       p.master_pd_damping = scenario.GetQuantity("controller.master_pd_damping");
+      p.acceleration_estimate =
+          teleop::ParseAccelerationEstimate(scenario.GetChoice("controller.acceleration_estimate"));
+      if (p.acceleration_estimate == teleop::AccelerationEstimate::kObserver) {
+        p.observer_bandwidth_hz = scenario.GetQuantity("controller.observer_bandwidth");
+      }
       break;
     case teleop::ControllerKind::kVirtualCoupling:
       p.coupling_stiffness = scenario.GetQuantity("controller.coupling_stiffness");

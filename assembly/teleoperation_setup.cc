@@ -126,7 +126,8 @@ teleop::LinkDirectionParams BuildLinkDirection(const config::Scenario& scenario,
 // admittance from slave.force_control.*, and the servo gains K_s, B_s the slave closes. Position–position and
 // virtual coupling take them from their master-side coupling at the session's scales, K_s = K/(α_f·α_p),
 // B_s = B/(α_f·α_p), so that the coupling is one spring–damper seen at both scales (force scale α_f, controller.h
-// (b), (d)); four-channel likewise sets its C_s from C_m, and models Ẑ_s as this stage (m_s, b_s).
+// (b), (d)); four-channel likewise sets its C_s from C_m, and models Ẑ_s as this stage (m_s, b_s); with
+// controller.acceleration_estimate = observer the stage's disturbance observer runs at controller.observer_bandwidth.
 void ConfigureForceDrivenSlave(const config::Scenario& scenario, session::SessionParams* params) {
   session::ForceControlParams& force_control = params->slave.force_control;
   force_control.damping = scenario.GetQuantity("slave.force_control.damping");
@@ -156,6 +157,10 @@ void ConfigureForceDrivenSlave(const config::Scenario& scenario, session::Sessio
       servo_from_coupling(four.master_pd_stiffness, four.master_pd_damping);
       four.slave_pd_stiffness = force_control.servo_stiffness;
       four.slave_pd_damping = force_control.servo_damping;
+      four.acceleration_estimate = teleop::ParseAccelerationEstimate(scenario.GetChoice("controller.acceleration_estimate"));
+      if (four.acceleration_estimate == teleop::AccelerationEstimate::kObserver) {
+        force_control.observer_bandwidth_hz = scenario.GetQuantity("controller.observer_bandwidth");
+      }
       break;
     }
     case teleop::ControllerKind::kVirtualCoupling:

@@ -430,6 +430,14 @@ std::vector<KeySpec> MakeSchema() {
       Quantity("controller.local_model.min_position_spread", d::kLength, ValueRule::kPositive, "0.01 nm",
                "Weighted spread of the stage position below which the local model holds its gradient and anchors "
                "at the newest sample (the stage does not move)."),
+      Choice("controller.acceleration_estimate", {"observer", "differentiator"},
+             "Acceleration/force estimate of the four_channel law (teleop/controller.h (c)): observer = the slave "
+             "stage's disturbance observer removes the external force (local force feedback, no acceleration "
+             "differentiated); differentiator = the model masses on backward-difference accelerations (100 Hz "
+             "low-pass)."),
+      Quantity("controller.observer_bandwidth", d::kFrequency, ValueRule::kPositive, "200 Hz",
+               "Bandwidth f_o of the slave's disturbance observer Q = ω_o/(s + ω_o) (four_channel with "
+               "controller.acceleration_estimate = observer; below the slave's sub-step rate)."),
       // --- passivity on the delayed, lossy channel (docs/models.md §10.6) ---
       Choice("passivity.method", {"observer", "one_port", "two_port", "wave_variables"},
              "Passivity layer of the loop: observer = the one-port passivity observer only (the force untouched); "

@@ -126,6 +126,7 @@ void SessionParams::ValidateOrThrow() const {
     v.Positive("slave.force_control.damping", slave.force_control.damping, "N·s/m");
     v.Positive("slave.force_control.bandwidth_hz", slave.force_control.bandwidth_hz, "Hz");
     v.Positive("slave.force_control.max_force", slave.force_control.max_force, "N");
+    v.NonNegative("slave.force_control.observer_bandwidth_hz", slave.force_control.observer_bandwidth_hz, "Hz");
     for (int i = 0; i < 3; ++i) {
       v.Positive(std::string("slave.force_control.servo_stiffness.") + kAxes[i], slave.force_control.servo_stiffness[i],
                  "N/m");

@@ -87,6 +87,9 @@ struct ForceControlParams {
   double max_force = 1e-6;       ///< per-axis clamp of F_sa, N, > 0
   Eigen::Vector3d servo_stiffness = Eigen::Vector3d::Constant(2.0);   ///< K_s, N/m, > 0
   Eigen::Vector3d servo_damping = Eigen::Vector3d::Constant(2e-5);    ///< B_s, N·s/m, >= 0
+  /// f_o of the stage's disturbance observer (session/slave_side.h step 2b), Hz, >= 0; 0 = off (four_channel with
+  /// acceleration_estimate = observer sets it).
+  double observer_bandwidth_hz = 0.0;
 };
 
 struct SlaveSideParams {

@@ -60,6 +60,7 @@ struct SlaveSide::Impl {
     bool wave_taken = false;                                   ///< a forward wave has been taken
     std::uint64_t wave_sequence = 0;                           ///< the command sequence it came with
     teleop::LocalForceModelState local_model{};              ///< the local force model's fit (step 6)
+    Eigen::Vector3d external_force_estimate = Eigen::Vector3d::Zero();  ///< f̂_ext of the observer, N (S)
   };
 
   Impl(const SessionParams& params, teleop::SlaveSideTransport* slave_transport);
@@ -68,6 +69,9 @@ struct SlaveSide::Impl {
   void Tick() noexcept;
   void StepForceDriven(double h) noexcept;
   Eigen::Vector3d CorrectReference(const Eigen::Vector3d& previous, const Eigen::Vector3d& reference) noexcept;
+  void UpdateDisturbanceObserver(double h, const Eigen::Vector3d& p0, const Eigen::Vector3d& v0,
+                                 const Eigen::Vector3d& mean_actuator, const std::array<bool, 3>& servo_closed,
+                                 const std::array<bool, 3>& clamped) noexcept;
   void AdvancePlant(const Eigen::Vector3d& r, double h) noexcept;
   void PublishLocalModel(double time) noexcept;
 
@@ -87,6 +91,8 @@ struct SlaveSide::Impl {
   const ForceControlParams force_control;
   const double stage_time_constant;  // m_s/b_s = 1/(2π·f_s), s
   const double stage_decay;          // exp(−h·b_s/m_s) over one sub-step
+  const double stage_mass;           // m_s = b_s/(2π·f_s), kg
+  const double observer_gain;        // β = 1 − exp(−2π·f_o·h) of the disturbance observer; 0 = off
   // Per axis, the stage with its servo closed, m_s·p̈ + (b_s + B_s)·ṗ + K_s·p = K_s·u: exact ZOH over a sub-step.
   const std::array<actuators::SecondOrderStepper, 3> servo_steppers;
   const bool two_port_on;
@@ -118,6 +124,8 @@ SlaveSide::Impl::Impl(const SessionParams& params, teleop::SlaveSideTransport* s
       force_control(params.slave.force_control),
       stage_time_constant(1.0 / (2.0 * common::kPi * force_control.bandwidth_hz)),
       stage_decay(std::exp(-dt / params.slave.substeps / stage_time_constant)),
+      stage_mass(force_control.damping * stage_time_constant),
+      observer_gain(-std::expm1(-2.0 * common::kPi * force_control.observer_bandwidth_hz * dt / params.slave.substeps)),
       servo_steppers{MakeServoStepper(force_control, 0, dt / params.slave.substeps),
                      MakeServoStepper(force_control, 1, dt / params.slave.substeps),
                      MakeServoStepper(force_control, 2, dt / params.slave.substeps)},
@@ -204,16 +212,21 @@ void SlaveSide::Impl::ReadSensorAndFill(double time) noexcept {
   if (wave_on) feedback.wave = teleop::ToWire(state.wave_w);
 }
 
-// Slave tick step 2b (slave_side.h): per axis, F_sa = f_ff + K_s·(p_ref − p) + B_s·(v_ref − v) at the start of the
-// sub-step. Within ±max_force the servo is closed exactly, m_s·p̈ + (b_s + B_s)·ṗ + K_s·p = K_s·u with
-// u = p_ref + (B_s·v_ref + f_ff + f_T_S)/K_s held over the sub-step; beyond it the stage is the open admittance
-// m_s·v̇ + b_s·v = ±max_force + f_T_S (exact ZOH). The result is clamped to the slave workspace.
+// Slave tick step 2b (slave_side.h): per axis, F_sa = f_ff − f̂_ext + K_s·(p_ref − p) + B_s·(v_ref − v) at the start of
+// the sub-step. Within ±max_force the servo is closed exactly, m_s·p̈ + (b_s + B_s)·ṗ + K_s·p = K_s·u with
+// u = p_ref + (B_s·v_ref + f_ff − f̂_ext + f_T_S)/K_s held over the sub-step; beyond it the stage is the open
+// admittance m_s·v̇ + b_s·v = ±max_force + f_T_S (exact ZOH). The result is clamped to the slave workspace. Then the
+// disturbance observer (on when observer_gain > 0) updates f̂_ext from the sub-step's mean external force.
 void SlaveSide::Impl::StepForceDriven(double h) noexcept {
   const Eigen::Vector3d p_ref = teleop::AsEigen(state.command.p_ST_command);
   const Eigen::Vector3d v_ref = teleop::AsEigen(state.command.v_ST_command);
   const Eigen::Vector3d f_ff = teleop::AsEigen(state.command.f_S_command);
   const Eigen::Vector3d f_tip = CalcTrueTipForce();
   const bool command_valid = p_ref.allFinite() && v_ref.allFinite() && f_ff.allFinite();
+  const Eigen::Vector3d p_start = state.admittance_p;
+  const Eigen::Vector3d v_start = state.admittance_v;
+  Eigen::Vector3d mean_actuator = Eigen::Vector3d::Zero();  // F̄_sa over the sub-step, N (but the mean-p term)
+  std::array<bool, 3> servo_closed{};
   for (int axis = 0; axis < 3; ++axis) {
     const double k_s = force_control.servo_stiffness[axis];
     const double b_servo = force_control.servo_damping[axis];
@@ -222,9 +235,12 @@ void SlaveSide::Impl::StepForceDriven(double h) noexcept {
     // An invalid command holds the stage where it is (the servo on its own position, no feed-forward).
     const double target = command_valid ? p_ref[axis] : p;
     const double target_rate = command_valid ? v_ref[axis] : 0.0;
-    const double feedforward = (command_valid ? f_ff[axis] : 0.0) + state.f_passivity[axis];
+    const double feedforward =
+        (command_valid ? f_ff[axis] : 0.0) + state.f_passivity[axis] - state.external_force_estimate[axis];
     const double actuator = feedforward + k_s * (target - p) + b_servo * (target_rate - v);
-    if (std::abs(actuator) <= force_control.max_force) {
+    servo_closed[static_cast<std::size_t>(axis)] = std::abs(actuator) <= force_control.max_force;
+    if (servo_closed[static_cast<std::size_t>(axis)]) {
+      mean_actuator[axis] = feedforward + k_s * target + b_servo * target_rate;
       actuators::SecondOrderState servo{p, v};
       servo_steppers[static_cast<std::size_t>(axis)].Step(
           target + (b_servo * target_rate + feedforward + f_tip[axis]) / k_s, &servo);
@@ -232,17 +248,45 @@ void SlaveSide::Impl::StepForceDriven(double h) noexcept {
       v = servo.velocity;
     } else {
       state.flags |= teleop::kSlaveStageSaturated;
-      const double v_inf = (std::copysign(force_control.max_force, actuator) + f_tip[axis]) / force_control.damping;
+      mean_actuator[axis] = std::copysign(force_control.max_force, actuator);
+      const double v_inf = (mean_actuator[axis] + f_tip[axis]) / force_control.damping;
       p += v_inf * h + (v - v_inf) * stage_time_constant * (1.0 - stage_decay);
       v = v_inf + (v - v_inf) * stage_decay;
     }
   }
   const Eigen::Vector3d unclamped = state.admittance_p;
+  std::array<bool, 3> clamped{};
   if (slave_workspace.Clamp(&state.admittance_p) != 0) {
     state.flags |= teleop::kSlaveStageSaturated;
     for (int axis = 0; axis < 3; ++axis) {
-      if (state.admittance_p[axis] != unclamped[axis]) state.admittance_v[axis] = 0.0;
+      clamped[static_cast<std::size_t>(axis)] = state.admittance_p[axis] != unclamped[axis];
+      if (clamped[static_cast<std::size_t>(axis)]) state.admittance_v[axis] = 0.0;
     }
+  }
+  if (observer_gain > 0.0) UpdateDisturbanceObserver(h, p_start, v_start, mean_actuator, servo_closed, clamped);
+}
+
+// The disturbance observer of step 2b (Ohnishi, Shibata & Murakami 1996) in its sampled form: the mean external
+// force of the sub-step the stage model needs, r = [m_s·(v₁ − v₀) + b_s·(p₁ − p₀)]/h − F̄_sa (exact: ∫v dt = p₁ − p₀),
+// with the servo's mean F̄_sa = c − K_s·(p₀ + p₁)/2 − B_s·(p₁ − p₀)/h (trapezoidal mean position, error K_s·h²·|p̈|/12),
+// or ±max_force when saturated; then f̂_ext ← f̂_ext + β·(r − f̂_ext), β = 1 − exp(−ω_o·h) (Q = ω_o/(s + ω_o)). An
+// axis the workspace clamped keeps its estimate (the clamp's force is not in the model).
+void SlaveSide::Impl::UpdateDisturbanceObserver(double h, const Eigen::Vector3d& p0, const Eigen::Vector3d& v0,
+                                                const Eigen::Vector3d& mean_actuator,
+                                                const std::array<bool, 3>& servo_closed,
+                                                const std::array<bool, 3>& clamped) noexcept {
+  for (int axis = 0; axis < 3; ++axis) {
+    const auto i = static_cast<std::size_t>(axis);
+    if (clamped[i]) continue;
+    const double p1 = state.admittance_p[axis];
+    const double v1 = state.admittance_v[axis];
+    double actuator = mean_actuator[axis];
+    if (servo_closed[i]) {
+      actuator -= force_control.servo_stiffness[axis] * 0.5 * (p0[axis] + p1) +
+                  force_control.servo_damping[axis] * (p1 - p0[axis]) / h;
+    }
+    const double external = (stage_mass * (v1 - v0[axis]) + force_control.damping * (p1 - p0[axis])) / h - actuator;
+    state.external_force_estimate[axis] += observer_gain * (external - state.external_force_estimate[axis]);
   }
 }
 
@@ -372,5 +416,8 @@ bool SlaveSide::particle_enabled() const noexcept { return impl_->particle_enabl
 const contact::ParticlePushState& SlaveSide::particle_state() const noexcept { return impl_->state.particle; }
 const contact::ParticlePushStep& SlaveSide::last_push() const noexcept { return impl_->state.push; }
 const teleop::TwoPortState& SlaveSide::two_port_state() const noexcept { return impl_->state.two_port; }
+const Eigen::Vector3d& SlaveSide::external_force_estimate() const noexcept {
+  return impl_->state.external_force_estimate;
+}
 
 }  // namespace nanoteleop::session

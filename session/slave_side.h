@@ -23,6 +23,14 @@
 ///      the piezo reference of step 3 (X, Y: the stage position itself). Validity: linear stage, the lever's own
 ///      dynamics left to the slave model; the explicit hold of f_T_S over a sub-step needs
 ///      h·k_e/(b_s + B_s) < 1 (k_e ≤ k_c; ≤ 0.2 for k_c = 0.2 N/m and the default b_s at 1 kHz, one sub-step);
+///      Disturbance observer (on with force_control.observer_bandwidth_hz = f_o > 0: four_channel with
+///      controller.acceleration_estimate = observer; Ohnishi, Shibata & Murakami 1996, docs/models.md §9.3(c)): the
+///      external force on the stage is estimated from the stage's own applied actuator force and motion,
+///      f̂_ext = Q(s)·[m_s·s·v + b_s·v − F_sa], Q = ω_o/(s + ω_o), sampled per sub-step h from the exact mean
+///      velocity (p₁ − p₀)/h, the velocity change and the servo's mean force (trapezoidal mean position, error
+///      K_s·h²·|p̈|/12), f̂ ← f̂ + (1 − e^{−ω_o·h})·(r − f̂), and subtracted from F_sa from the next sub-step on
+///      (local force feedback C5 = −Q: the stage holds its reference against the tip force at rest). An axis the
+///      workspace clamped keeps its estimate. Sign: f̂_ext along +axes of S, ≈ f_T_S; N;
 ///   2c. with passivity_method two_port, the slave port of the two-port passivity controller
 ///      (teleop/two_port_passivity.h, docs/models.md §10.6) against the master's input energy of the newest command
 ///      taken (step 1; a lost or late command adds none), on the tip force the slave measured at the end of the
@@ -113,6 +121,8 @@ class SlaveSide {
   const contact::ParticlePushStep& last_push() const noexcept;
   /// The slave port's energies (passivity_method two_port; zero otherwise).
   const teleop::TwoPortState& two_port_state() const noexcept;
+  /// f̂_ext of the stage's disturbance observer (step 2b), N (S); zero while it is off.
+  const Eigen::Vector3d& external_force_estimate() const noexcept;
 
  private:
   struct Impl;

@@ -71,6 +71,13 @@ FourChannelGains CalcScaledTransparentGains(const FourChannelModel& m, Complex s
 }
 
 FourChannelGains CalcRealisedFourChannelGains(const FourChannelModel& m, Complex s) {
+  if (m.slave_force_observer_rad_s > 0.0) {
+    const Complex c_m = Pd(m.master_pd_stiffness, m.master_pd_damping, s);
+    const Complex c_s = Pd(m.slave_pd_stiffness, m.slave_pd_damping, s);
+    const Complex h_f = FirstOrderLag(m.force_lag_s, s);
+    const Complex q = m.slave_force_observer_rad_s / (s + m.slave_force_observer_rad_s);
+    return FourChannelGains{m.alpha_p * (c_s + m.slave_damping), m.alpha_f * h_f, 0.0, -c_m / m.alpha_p, -q, 0.0};
+  }
   const Complex differentiator =
       m.acceleration_filter_rad_s > 0.0 ? s / (s / m.acceleration_filter_rad_s + 1.0) : s;  // s·F_a(s)
   const double scale = 1.0 + m.mass_error;
@@ -123,7 +130,8 @@ PoleCondition CalcPoleCondition(const PositionPositionModel& m) {
   return FromBool(SlaveLoopHurwitz(m.slave_mass, m.slave_damping, m.slave_pd_stiffness, m.slave_pd_damping));
 }
 PoleCondition CalcPoleCondition(const FourChannelModel& m) {
-  const bool exact = m.mass_error == 0.0 && m.acceleration_filter_rad_s == 0.0 && m.force_lag_s == 0.0;
+  const bool exact = m.mass_error == 0.0 && m.acceleration_filter_rad_s == 0.0 && m.force_lag_s == 0.0 &&
+                     m.slave_force_observer_rad_s == 0.0;
   return exact ? PoleCondition::kVerifiedByStructure : PoleCondition::kAssumed;  // exact: h11 = h22 ≡ 0
 }
 PoleCondition CalcPoleCondition(const VirtualCouplingModel& m) {

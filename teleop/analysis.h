@@ -19,6 +19,10 @@
 ///      H = [[0, α_f], [−α_p, 0]]. The realisable channels (teleop/controller.h (c)) use model impedances
 ///      Ẑ = m̂·s·F_a(s) + b̂ with the filtered differentiator F_a = 1/(s/ω_a + 1) and m̂ = (1 + mass_error)·m, and the
 ///      force filter H_f on C2 and C3: C1 = α_p(C_s + Ẑ_s), C2 = α_f·H_f, C3 = H_f/α_f, C4 = −(C_m + Ẑ_m)/α_p.
+///      With the slave's disturbance observer (acceleration_estimate = observer, teleop/controller.h (c)) the stage
+///      removes Q·F_e, Q = ω_o/(s + ω_o), and no acceleration is differentiated: C1 = α_p(C_s + b̂_s), C2 = α_f·H_f,
+///      C3 = 0, C4 = −C_m/α_p, C5 = −Q, C6 = 0. Then at low frequency h11 → Z_m (the device's own impedance is
+///      felt), h12 → α_f, h21 → −α_p, h22 → 0 (the slave is stiff against the environment).
 ///  (d) virtual coupling: master Z_m·v_m = F_h − C_vc(v_m − v_s/α_p) − γ_ff·α_f·H_f·F_e, slave as (a)
 ///        h11 = Z_m + C_vc·Z_s/(Z_s + C_s),  h12 = γ_ff·α_f·H_f + C_vc/(α_p·(Z_s + C_s)),
 ///        h21 = −α_p·C_s/(Z_s + C_s),  h22 = 1/(Z_s + C_s).
@@ -88,6 +92,7 @@ struct FourChannelModel {
   double slave_pd_stiffness = 0.4, slave_pd_damping = 1e-3;    ///< C_s
   double mass_error = 0.0;                 ///< m̂ = (1 + mass_error)·m in both model impedances
   double acceleration_filter_rad_s = 0.0;  ///< ω_a of F_a; 0: exact differentiation
+  double slave_force_observer_rad_s = 0.0; ///< ω_o of the slave's disturbance observer; 0: none (the model masses)
   double force_lag_s = 0.0;                ///< τ_f of H_f on C2, C3; 0: none
 };
 

@@ -94,6 +94,11 @@ constexpr common::NameTable<ControllerKind, 4> kControllerKindNames = {{
     {ControllerKind::kVirtualCoupling, "virtual_coupling"},
 }};
 
+constexpr common::NameTable<AccelerationEstimate, 2> kAccelerationEstimateNames = {{
+    {AccelerationEstimate::kDifferentiator, "differentiator"},
+    {AccelerationEstimate::kObserver, "observer"},
+}};
+
 LowPassParams AccelerationFilterParams(const FourChannelParams& p) {
   p.ValidateOrThrow();
   return LowPassParams{p.acceleration_filter_hz, p.sample_period_s, /*prime_with_first_sample=*/true};
@@ -108,6 +113,14 @@ ControllerKind ParseControllerKind(std::string_view name) {
 }
 
 std::string_view ControllerKindName(ControllerKind kind) noexcept { return common::NameOf(kControllerKindNames, kind); }
+
+AccelerationEstimate ParseAccelerationEstimate(std::string_view name) {
+  return common::ParseName(kAccelerationEstimateNames, "four_channel.acceleration_estimate", name);
+}
+
+std::string_view AccelerationEstimateName(AccelerationEstimate estimate) noexcept {
+  return common::NameOf(kAccelerationEstimateNames, estimate);
+}
 
 MasterCommand MakeMasterCommand(std::uint64_t sequence, const MasterMeasurement& master,
                                 const ControllerOutput& output) noexcept {
@@ -215,15 +228,10 @@ ControllerOutput PositionPositionController::Update(const MasterMeasurement& mas
 FourChannelController::FourChannelController(const FourChannelParams& params)
     : params_(Validated(params)), filter_(params.force_filter), acceleration_filter_(AccelerationFilterParams(params)) {}
 
-ControllerOutput FourChannelController::Update(const MasterMeasurement& master, const SlaveFeedback& slave, double dt,
-                                               State* state) const noexcept {
-  ControllerOutput out;
-  if (!BeginTick(params_.common, master, slave, dt, &out)) return out;
-  const Eigen::Vector3d& alpha_p = params_.common.scales.slave_meters_per_master_meter;
-  const Eigen::Vector3d& alpha_f = params_.common.scales.master_newtons_per_tip_newton;
+void FourChannelController::UpdateAccelerations(const MasterMeasurement& master, const SlaveFeedback& slave, double dt,
+                                                State* state, Eigen::Vector3d* a_m_out,
+                                                Eigen::Vector3d* a_s_out) const noexcept {
   const Eigen::Vector3d v_s = AsEigen(slave.v_ST);
-
-  // Accelerations: backward differences, then the first-order low-pass (continuous equivalent s/(s/ω_a + 1)).
   const Eigen::Vector3d raw_a_m =
       state->has_previous_master ? Eigen::Vector3d((master.v_MH - state->previous_v_MH) / dt) : Eigen::Vector3d::Zero();
   state->previous_v_MH = master.v_MH;
@@ -242,13 +250,34 @@ ControllerOutput FourChannelController::Update(const MasterMeasurement& master, 
     state->previous_slave_sequence = slave.sequence;
     state->has_previous_slave = true;
   }
+  *a_m_out = a_m;
+  *a_s_out = a_s;
+}
+
+ControllerOutput FourChannelController::Update(const MasterMeasurement& master, const SlaveFeedback& slave, double dt,
+                                               State* state) const noexcept {
+  ControllerOutput out;
+  if (!BeginTick(params_.common, master, slave, dt, &out)) return out;
+  const Eigen::Vector3d& alpha_p = params_.common.scales.slave_meters_per_master_meter;
+  const Eigen::Vector3d& alpha_f = params_.common.scales.master_newtons_per_tip_newton;
+  const Eigen::Vector3d v_s = AsEigen(slave.v_ST);
+
+  // Accelerations (kDifferentiator only): backward differences, then the first-order low-pass (continuous equivalent
+  // s/(s/ω_a + 1)). The observer leaves both model masses out (the slave removes the external force itself).
+  const bool differentiate = params_.acceleration_estimate == AccelerationEstimate::kDifferentiator;
+  Eigen::Vector3d a_m = Eigen::Vector3d::Zero();
+  Eigen::Vector3d a_s = Eigen::Vector3d::Zero();
+  if (differentiate) UpdateAccelerations(master, slave, dt, state, &a_m, &a_s);
 
   const Eigen::Vector3d f_tip = filter_.Update(AsEigen(slave.f_T_S), &state->tip_force_filter);
   // Master: F_a = C_m(v_s/α_p − v_m) + Ẑ_m[v_s]/α_p + α_f·f_T_S  (channels C4 and C2).
   const Eigen::Vector3d e_m = SlaveAtMasterScale(params_.common, slave.p_ST) - master.p_MH;
   const Eigen::Vector3d de_m = v_s.cwiseQuotient(alpha_p) - master.v_MH;
   const Eigen::Vector3d z_m_of_v_s =
-      (params_.master_mass.cwiseProduct(a_s) + params_.master_damping.cwiseProduct(v_s)).cwiseQuotient(alpha_p);
+      differentiate
+          ? Eigen::Vector3d(
+                (params_.master_mass.cwiseProduct(a_s) + params_.master_damping.cwiseProduct(v_s)).cwiseQuotient(alpha_p))
+          : Eigen::Vector3d::Zero();
   out.f_A_M = params_.master_pd_stiffness.cwiseProduct(e_m) + params_.master_pd_damping.cwiseProduct(de_m) +
               z_m_of_v_s + alpha_f.cwiseProduct(f_tip);
 
@@ -257,11 +286,13 @@ ControllerOutput FourChannelController::Update(const MasterMeasurement& master, 
   const Eigen::Vector3d de_s = out.slave.v_ST_reference - v_s;
   const Eigen::Vector3d z_s_of_v_m =
       alpha_p.cwiseProduct(params_.slave_mass.cwiseProduct(a_m) + params_.slave_damping.cwiseProduct(master.v_MH));
+  // (kObserver: a_m = 0, so this is C1's α_p·b̂_s·v_m, and C3 = 1 + C5 = 0: with the slave removing the external
+  // force, a hand-force channel would push it unopposed.)
   out.slave.f_S_feedforward = z_s_of_v_m;
-  if (master.has_handle_force) {
+  if (differentiate && master.has_handle_force) {
     const Eigen::Vector3d f_hand = filter_.Update(master.f_H_M, &state->hand_force_filter);
     out.slave.f_S_feedforward += f_hand.cwiseQuotient(alpha_f);
-  } else {
+  } else if (differentiate) {
     out.status = Worse(out.status, ControllerStatus::kMissingHandleForce);
   }
   out.slave.f_S_actuator = params_.slave_pd_stiffness.cwiseProduct(e_s) + params_.slave_pd_damping.cwiseProduct(de_s) +

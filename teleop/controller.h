@@ -33,6 +33,24 @@
 ///      s/(s/ω_a + 1) (analysis.h models it). Forces f_T_S and f_H_M go through the same H_f.
 ///      F_h needs a handle force sensor (MasterMeasurement::has_handle_force); without one the C3 channel is
 ///      dropped (3-channel, status kMissingHandleForce).
+///      Acceleration estimate (FourChannelParams::acceleration_estimate):
+///       - kDifferentiator: as above (docs/models.md §9.3(c)). With an encoder of resolution Δ every count is a
+///         velocity step Δ/T, so a_m and the slave's a_s (its stage follows the quantised reference) carry spikes of
+///         ~Δ·ω_v·ω_a·T (ω_v the device's velocity filter): 7 m/s² for Δ = 55 µm at 1 kHz, which C4's m̂_m·a_s/α_p
+///         turns into 0.7 N pushes along the motion — energy the network gives the hand (stability_map.md).
+///       - kObserver: the slave's disturbance observer (session/slave_side.h step 2b; Ohnishi, Shibata & Murakami
+///         1996) estimates the external force on the stage, f̂_ext = Q(s)·[m̂_s·s·v_s + b̂_s·v_s − F_sa] with
+///         Q = ω_o/(s + ω_o), from its own actuator force and velocity, and removes it (F_sa − f̂_ext): local force
+///         feedback C5 = −Q (Hashtrudi-Zaad & Salcudean 2001), so the stage tracks α_p·p_MH through C_s whatever
+///         the tip force, and the hand feels α_f·f_T_S through C2. No acceleration is differentiated: the model
+///         terms keep only the slave's damping, C1 = α_p(C_s + b̂_s), C4 = −C_m/α_p (the device's own m_m, b_m are
+///         felt, as in (a)). Master law
+///           F_a  = C_m(v_s/α_p − v_m) + α_f·H_f[f_T_S],
+///           F_sa = C_s(α_p·v_m − v_s) + α_p·b̂_s·v_m                 (the slave subtracts f̂_ext itself),
+///         and no C3: transparency with local force feedback needs C3 = 1 + C5 (Hashtrudi-Zaad & Salcudean 2001),
+///         which is 0 below ω_o — a hand force sent to a slave that cancels the tip force would push it unopposed —
+///         so F_h is not used and no kMissingHandleForce is reported. Validity: ω_o below the slave's sub-step rate;
+///         the stage model (m_s, b_s) the observer inverts is the force-driven stage's own (assembly).
 ///  (d) virtual_coupling: f_A_M = −F_vc + γ_ff·α_f∘H_f[f_T_S],
 ///                        F_vc = K_vc∘(p_MH − (p_ST − offset)/α_p) + B_vc∘(v_MH − v_ST/α_p)   (N, at the master);
 ///                        f_S  = F_vc/α_f   (the coupling's reaction on the slave, N; slave reference as (a)).
@@ -62,6 +80,13 @@
 namespace nanoteleop::teleop {
 
 enum class ControllerKind { kForceReflecting, kPositionPosition, kFourChannel, kVirtualCoupling };
+
+/// How the four-channel law gets its acceleration terms (law (c) above).
+enum class AccelerationEstimate { kDifferentiator, kObserver };
+
+/// "differentiator" | "observer" (the controller.acceleration_estimate values); throws common::ValidationError.
+AccelerationEstimate ParseAccelerationEstimate(std::string_view name);
+std::string_view AccelerationEstimateName(AccelerationEstimate estimate) noexcept;
 
 /// "force_reflecting" | "position_position" | "four_channel" | "virtual_coupling"; throws common::ValidationError.
 ControllerKind ParseControllerKind(std::string_view name);
@@ -132,6 +157,9 @@ struct FourChannelParams {
   Eigen::Vector3d master_pd_damping = Eigen::Vector3d::Constant(2.0);      ///< B_m of C_m, N·s/m
   Eigen::Vector3d slave_pd_stiffness = Eigen::Vector3d::Constant(1.0);     ///< K_s of C_s, N/m
   Eigen::Vector3d slave_pd_damping = Eigen::Vector3d::Constant(1e-5);      ///< B_s of C_s, N·s/m
+  /// kDifferentiator: backward differences + the low-pass below; kObserver: the slave's disturbance observer
+  /// (law (c) above), no acceleration term on either side.
+  AccelerationEstimate acceleration_estimate = AccelerationEstimate::kDifferentiator;
   double acceleration_filter_hz = 100.0;  ///< f_a of the acceleration estimate, Hz, > 0
   double sample_period_s = 1e-3;          ///< T of the acceleration filter, s
   ForceFilterParams force_filter{};        ///< H_f on f_T_S and f_H_M
@@ -196,6 +224,9 @@ class FourChannelController {
   const FourChannelParams& params() const noexcept { return params_; }
 
  private:
+  /// The backward-difference accelerations a_m, a_s of kDifferentiator (a_s held until new feedback arrives).
+  void UpdateAccelerations(const MasterMeasurement& master, const SlaveFeedback& slave, double dt, State* state,
+                           Eigen::Vector3d* a_m, Eigen::Vector3d* a_s) const noexcept;
   const FourChannelParams params_;
   const ForceFilter filter_;
   const FirstOrderLowPass acceleration_filter_;

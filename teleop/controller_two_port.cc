@@ -1,5 +1,7 @@
 #include "teleop/controller_two_port.h"
 
+#include "common/physical_constants.h"
+
 namespace nanoteleop::teleop {
 
 namespace {
@@ -50,6 +52,12 @@ ControllerTwoPort MakeControllerTwoPort(const ControllerTwoPortParams& p) {
       model.master_pd_stiffness = p.master_pd_stiffness;
       model.master_pd_damping = p.master_pd_damping;
       model.force_lag_s = p.force_lag_s;
+      if (p.acceleration_estimate == AccelerationEstimate::kObserver) {
+        model.slave_force_observer_rad_s = 2.0 * common::kPi * p.observer_bandwidth_hz;
+        ControllerTwoPort two_port = AsTwoPort(model, model.master_pd_damping);
+        two_port.loop_damping = 0.0;
+        return two_port;
+      }
       return AsTwoPort(model, model.master_pd_damping);
     }
     case ControllerKind::kVirtualCoupling:

@@ -9,6 +9,10 @@
 ///   coupled stability of scheme (a): −k_h < K < b/τ + b²/m + k_h·b·τ/m with m = m_h + m_m,
 ///     b = b_h + b_m + the controller's loop damping, τ = τ_f + T (force filter lag + one tick) (V18).
 /// The coupled bound is derived for scheme (a); for the other controllers it is evaluated with their loop damping.
+/// Loop damping: b_v (force_reflecting), B_m (position_position; four_channel with the differentiator), B_vc
+/// (virtual_coupling); four_channel with the slave's disturbance observer adds none: the slave tracks α_p·p_MH
+/// stiffly, so C_m acts only on the vanishing tracking error and the hand, device, lag and α_f·f_T_S form the loop
+/// of scheme (a) with b_v = 0.
 ///
 /// Felt stiffness in contact (static, per axis), K' = α_f·α_p·k_e the scaled environment stiffness:
 ///   force_reflecting, four_channel: K = K';
@@ -38,6 +42,9 @@ struct ControllerTwoPortParams {
   double coupling_damping = 0.0;        ///< virtual_coupling, N·s/m
   double force_lag_s = 0.0;             ///< force filter lag τ_f, s
   double position_lag_s = 0.0;          ///< slave position lag τ_p, s (force_reflecting)
+  /// four_channel: kObserver models the slave's disturbance observer at observer_bandwidth_hz (analysis.h (c)).
+  AccelerationEstimate acceleration_estimate = AccelerationEstimate::kDifferentiator;
+  double observer_bandwidth_hz = 0.0;   ///< f_o, Hz (kObserver)
 };
 
 struct ControllerTwoPort {

@@ -62,6 +62,19 @@ std::string ReadFile(const fs::path& path) {
   return buffer.str();
 }
 
+// The shipped map cut to `controller` at α_p = 1e-5 and α_f = 1e7 … 10^9.5 in half decades (6 cells).
+config::Scenario HalfDecadesAtTheLargestPositionScale(const std::string& controller) {
+  config::Scenario scenario = ShippedMap();
+  scenario.ApplySet("stability_map.controllers=" + controller);
+  scenario.ApplySet("stability_map.position_scale_min=1e-5");
+  scenario.ApplySet("stability_map.position_scale_max=1e-5");
+  scenario.ApplySet("stability_map.position_scale_count=1");
+  scenario.ApplySet("stability_map.force_scale_min=1e7");
+  scenario.ApplySet("stability_map.force_scale_max=3.1622776601683795e9");
+  scenario.ApplySet("stability_map.force_scale_count=6");
+  return scenario;
+}
+
 class StabilityMapTest : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -83,14 +96,7 @@ class StabilityMapTest : public ::testing::Test {
 // Force-reflecting servo at α_p = 1e-5 and α_f = 1e7 … 10^9.5 in half decades: felt stiffness 20 N/m … 6.3 kN/m
 // against the coupled bound ≈ 1.55 kN/m of the shipped scenario.
 TEST_F(StabilityMapTest, ForceReflectingPassiveBelowAndNotPassiveBeyondTheCoupledBound) {
-  config::Scenario scenario = ShippedMap();
-  scenario.ApplySet("stability_map.controllers=force_reflecting");
-  scenario.ApplySet("stability_map.position_scale_min=1e-5");
-  scenario.ApplySet("stability_map.position_scale_max=1e-5");
-  scenario.ApplySet("stability_map.position_scale_count=1");
-  scenario.ApplySet("stability_map.force_scale_min=1e7");
-  scenario.ApplySet("stability_map.force_scale_max=3.1622776601683795e9");
-  scenario.ApplySet("stability_map.force_scale_count=6");
+  config::Scenario scenario = HalfDecadesAtTheLargestPositionScale("force_reflecting");
   const RunResult result = Run(scenario, "fr");
   ASSERT_TRUE(result.ok) << result.message;
   ASSERT_EQ(result.rows, 6);
@@ -146,6 +152,49 @@ TEST_F(StabilityMapTest, ForceReflectingPassiveBelowAndNotPassiveBeyondTheCouple
   EXPECT_NEAR(fr.at("colgate_schenkel_max_stiffness_N_per_m").get<double>(), 600.0, 1e-9);  // 2(0.5 − 0.2)/1 ms
   EXPECT_LE(fr.at("max_stable_impedance_scale").get<double>(), 1e4 * (1 + 1e-12));
   EXPECT_GE(fr.at("min_unstable_impedance_scale").get<double>(), 1e4 * (1 - 1e-12));
+}
+
+// Four-channel with the slave's disturbance observer (controller.acceleration_estimate = observer, the default;
+// teleop/controller.h (c)) at α_p = 1e-5, α_f = 1e7 … 10^9.5: the slave tracks α_p·p_MH stiffly, the hand feels
+// α_f·f_T_S, so the coupled bound is scheme (a)'s with no loop damping, b = b_h + b_m (teleop/controller_two_port.h).
+// Cells below half of it are passive, the one beyond twice it is not; with the differentiator every cell loses energy
+// from the approach on (the quantised encoder's acceleration spikes through C4), the map's old 0.09.
+TEST_F(StabilityMapTest, FourChannelWithTheObserverFollowsItsCoupledBound) {
+  config::Scenario scenario = HalfDecadesAtTheLargestPositionScale("four_channel");
+  const RunResult result = Run(scenario, "fc");
+  ASSERT_TRUE(result.ok) << result.message;
+  const double m = scenario.GetQuantity("operator.mass") + scenario.GetQuantity("master.mass");
+  const double b = scenario.GetQuantity("operator.damping") + scenario.GetQuantity("master.damping");
+  const double k_h = scenario.GetQuantity("operator.stiffness");
+  const double tau = 1.0 / (2 * kPi * scenario.GetQuantity("controller.force_filter_cutoff")) +
+                     1.0 / scenario.GetQuantity("loop.rate");
+  const double bound = b / tau + b * b / m + k_h * b * tau / m;
+  EXPECT_NEAR(bound, 1430.14, 0.01);  // experiments/stability_map.md's printed value
+  int below = 0, beyond = 0;
+  for (const Row& row : ReadLog(root_ / "fc" / "log.csv")) {
+    EXPECT_NEAR(std::stod(row.at("coupled_max_felt_stiffness_N_per_m")), bound, 1e-9 * bound);
+    const double felt = std::stod(row.at("felt_stiffness_N_per_m"));
+    EXPECT_EQ(row.at("contact"), "1");
+    if (felt < 0.5 * bound) {
+      ++below;
+      EXPECT_EQ(row.at("passive"), "1") << "K = " << felt;
+      EXPECT_EQ(row.at("predicted_stable"), "1");
+    } else if (felt > 2.0 * bound) {
+      ++beyond;
+      EXPECT_EQ(row.at("passive"), "0") << "K = " << felt;
+      EXPECT_EQ(row.at("predicted_stable"), "0");
+    }
+  }
+  EXPECT_EQ(below, 4);   // K = 20, 63, 200, 632 N/m
+  EXPECT_EQ(beyond, 1);  // K = 6.3 kN/m
+
+  scenario.ApplySet("controller.acceleration_estimate=differentiator");
+  scenario.ApplySet("stability_map.force_scale_count=2");
+  ASSERT_TRUE(Run(scenario, "fc_differentiator").ok);
+  for (const Row& row : ReadLog(root_ / "fc_differentiator" / "log.csv")) {
+    EXPECT_EQ(row.at("passive"), "0");
+    EXPECT_LT(std::stod(row.at("first_deficit_time_s")), std::stod(row.at("jump_in_time_s")));
+  }
 }
 
 // Position–position and virtual coupling drive the slave's force (session/slave_side.h step 2b) through the same

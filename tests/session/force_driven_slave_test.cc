@@ -77,6 +77,45 @@ TEST(ForceDrivenSlaveTest, PressSettlesOnTheServoBalanceAndFeelsTheSeriesStiffne
   EXPECT_LT(felt, 0.75 * k_e);  // softer than the position-source press (k_e): the servo is in the loop
 }
 
+// The stage's disturbance observer (step 2b, Ohnishi, Shibata & Murakami 1996) at f_o = 200 Hz, one sub-step per
+// tick: the sampled estimate of the external force follows f̂(k) = (1 − β)·f̂(k − 1) + β·f_T_S(k), β = 1 − e^{−ω_o·h},
+// the tip force held over the sub-step — the first-order Q = ω_o/(s + ω_o) on the true tip force (the observer's
+// stage model is the plant's). Tolerance: the trapezoidal mean position in the servo's mean force, K_s·h²·|p̈|/12
+// per step: large only while the stage leaves rest for the 20 nm step (h = 1 ms is 6 stage time constants; 2.6 % of
+// the press force measured in the first ticks, 5 % allowed), below 1e-6 of it once the stage has settled (50 ticks,
+// |v| < 1e-12 m/s). At rest the estimate equals the tip force and the stage holds its reference
+// exactly against the contact (local force feedback C5 = −1 at DC), where without the observer it yields f_T_S/K_s.
+TEST(ForceDrivenSlaveTest, DisturbanceObserverEstimatesTheTipForceAndTheStageHoldsItsReference) {
+  SessionParams params = ForceDrivenParams();
+  params.slave.force_control.observer_bandwidth_hz = 200.0;
+  teleop::InProcessLink link({});
+  SlaveSide slave(params, &link.slave_side());
+  const double h = 1.0 / params.loop_rate_hz;
+  const double beta = 1.0 - std::exp(-2.0 * 3.14159265358979323846 * 200.0 * h);
+  teleop::MasterCommand command;
+  const double z_ref = -20e-9;
+  command.p_ST_command = {0.0, 0.0, z_ref};
+  double expected = 0.0, largest = 0.0, worst_transient = 0.0, worst_settled = 0.0;
+  for (std::uint64_t tick = 0; tick < 2000; ++tick) {
+    command.sequence = tick;
+    link.master_side().SendCommand(command);
+    const double f_tip = slave.CalcTrueTipForce().z();
+    slave.Tick();
+    expected += beta * (f_tip - expected);
+    largest = std::max(largest, std::abs(f_tip));
+    double& worst = tick < 50 ? worst_transient : worst_settled;
+    worst = std::max(worst, std::abs(slave.external_force_estimate().z() - expected));
+  }
+  ASSERT_TRUE(slave.state().in_contact);
+  EXPECT_GT(largest, 1e-9);
+  EXPECT_LT(worst_transient, 0.05 * largest);
+  EXPECT_LT(worst_settled, 1e-6 * largest);
+  const double f_rest = slave.CalcTrueTipForce().z();
+  EXPECT_NEAR(slave.external_force_estimate().z(), f_rest, 1e-9 * std::abs(f_rest));
+  EXPECT_NEAR(slave.p_ST().z(), z_ref, 1e-6 * std::abs(f_rest) / kServoStiffness);
+  EXPECT_GT(std::abs(f_rest) / kServoStiffness, 1e-9);  // the offset the observer removes is ≥ 1 nm
+}
+
 TEST(ForceDrivenSlaveTest, ActuatorForceBeyondTheLimitIsClampedAndFlagged) {
   SessionParams params = ForceDrivenParams();
   params.slave.force_control.max_force = 1e-9;  // N: far below K_s × 20 nm

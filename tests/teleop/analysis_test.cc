@@ -6,6 +6,7 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <numbers>
 
 namespace nanoteleop::teleop {
 namespace {
@@ -155,6 +156,23 @@ TEST(FourChannel, ExactTransparencyGainsGiveTheScaledIdeal) {
   }
   const auto grid = LogFrequencyGrid(0.1, 1e4, 200);
   EXPECT_LT(CalcTransparencyError(AsHybridFunction(model), AfmEnvironments(), 1e-6, 1e8, grid).max_error, 1e-9);
+}
+
+TEST(FourChannel, SlaveObserverGivesDeviceImpedanceAndScaledForceAtLowFrequency) {
+  // C1 = α_p(C_s + b_s), C2 = α_f·H_f, C3 = 0, C4 = −C_m/α_p, C5 = −Q (analysis.h (c)). At ω = 1e-3 rad/s, far
+  // below every corner (Q, H_f, the servo's K_s/B_s), h12 → α_f, h21 → −α_p, h22 → 0, h11 → Z_m: tolerances 1e-4
+  // relative (the first-order terms ω/ω_corner ≤ 1e-4) and h22 against 1/(Z_s + C_s) of the plain servo.
+  FourChannelModel model;
+  model.slave_force_observer_rad_s = 2 * std::numbers::pi * 200.0;
+  model.force_lag_s = 1.0 / (2 * std::numbers::pi * 200.0);
+  const Complex s(0.0, 1e-3);
+  const HybridParameters h = CalcFourChannelH(model, s);
+  EXPECT_NEAR(std::abs(h.h12 / model.alpha_f - 1.0), 0.0, 1e-4);
+  EXPECT_NEAR(std::abs(h.h21 / model.alpha_p + 1.0), 0.0, 1e-4);
+  const Complex servo = model.slave_mass * s + model.slave_damping + model.slave_pd_damping + model.slave_pd_stiffness / s;
+  EXPECT_LT(std::abs(h.h22), 1e-4 * std::abs(1.0 / servo));
+  EXPECT_NEAR(h.h11.real(), model.master_damping, 1e-4 * model.master_damping);
+  EXPECT_EQ(CalcPoleCondition(model), PoleCondition::kAssumed);
 }
 
 TEST(FourChannel, RealisedTransparencyWithinFivePercentBelowSlaveBandwidth) {

@@ -156,6 +156,36 @@ TEST(FourChannelController, AccelerationFeedforwardUsesModelMass) {
   EXPECT_NEAR(out.slave.f_S_actuator.z(), expected, 1e-12 * expected);
 }
 
+TEST(FourChannelController, ObserverModeDropsTheAccelerationTermsAndTheHandForce) {
+  // acceleration_estimate = observer (controller.h (c)): F_a = K_m·e_m + B_m·ė_m + α_f·f_T_S,
+  // F_sa = K_s·e_s + B_s·ė_s + α_p·b̂_s·v_m, whatever the accelerations and the hand force.
+  FourChannelParams p;
+  p.common.scales = Esrf();
+  p.acceleration_estimate = AccelerationEstimate::kObserver;
+  FourChannelController law(p);
+  FourChannelController::State state;
+  const double alpha_p = 1e-6, alpha_f = 1e8, v = 1e-3, x_m = 2e-3, x_s = 1.5e-9, v_s = 0.4e-9, f = 3e-9;
+  auto master = Master(Eigen::Vector3d(0, 0, x_m), Eigen::Vector3d::Zero());
+  master.has_handle_force = true;
+  master.f_H_M = Eigen::Vector3d(0, 0, -0.3);
+  const auto fb = Feedback(Eigen::Vector3d(0, 0, x_s), Eigen::Vector3d(0, 0, v_s), Eigen::Vector3d(0, 0, f), 1, 0.0);
+  law.Update(master, fb, kDt, &state);
+  master.v_MH = Eigen::Vector3d(0, 0, v);  // a jump of v in one tick: 1 m/s², which the differentiator would use
+  const auto out = law.Update(master, fb, kDt, &state);
+  EXPECT_EQ(out.status, ControllerStatus::kOk);  // F_h is not used: no kMissingHandleForce either way
+  const double f_a = p.master_pd_stiffness.z() * (x_s / alpha_p - x_m) + p.master_pd_damping.z() * (v_s / alpha_p - v) +
+                     alpha_f * f;  // the first H_f sample is primed: f passes unchanged
+  EXPECT_NEAR(out.f_A_M.z(), f_a, 1e-12 * std::abs(f_a));
+  const double f_ff = alpha_p * p.slave_damping.z() * v;
+  EXPECT_NEAR(out.slave.f_S_feedforward.z(), f_ff, 1e-12 * f_ff);
+  const double f_sa = p.slave_pd_stiffness.z() * (alpha_p * x_m - x_s) + p.slave_pd_damping.z() * (alpha_p * v - v_s) +
+                      f_ff;
+  EXPECT_NEAR(out.slave.f_S_actuator.z(), f_sa, 1e-12 * std::abs(f_sa));
+  EXPECT_EQ(ParseAccelerationEstimate("observer"), AccelerationEstimate::kObserver);
+  EXPECT_EQ(AccelerationEstimateName(AccelerationEstimate::kDifferentiator), "differentiator");
+  EXPECT_THROW(ParseAccelerationEstimate("kalman"), common::ValidationError);
+}
+
 TEST(VirtualCouplingController, ReducesToForceReflectionWithoutCoupling) {
   VirtualCouplingParams vp;
   vp.common.scales = Esrf();
