@@ -54,9 +54,7 @@ ControllerTwoPort MakeControllerTwoPort(const ControllerTwoPortParams& p) {
       model.force_lag_s = p.force_lag_s;
       if (p.acceleration_estimate == AccelerationEstimate::kObserver) {
         model.slave_force_observer_rad_s = 2.0 * common::kPi * p.observer_bandwidth_hz;
-        ControllerTwoPort two_port = AsTwoPort(model, model.master_pd_damping);
-        two_port.loop_damping = 0.0;
-        return two_port;
+        return AsTwoPort(model, 0.0);
       }
       return AsTwoPort(model, model.master_pd_damping);
     }

@@ -9,10 +9,10 @@
 ///   coupled stability of scheme (a): −k_h < K < b/τ + b²/m + k_h·b·τ/m with m = m_h + m_m,
 ///     b = b_h + b_m + the controller's loop damping, τ = τ_f + T (force filter lag + one tick) (V18).
 /// The coupled bound is derived for scheme (a); for the other controllers it is evaluated with their loop damping.
-/// Loop damping: b_v (force_reflecting), B_m (position_position; four_channel with the differentiator), B_vc
-/// (virtual_coupling); four_channel with the slave's disturbance observer adds none: the slave tracks α_p·p_MH
-/// stiffly, so C_m acts only on the vanishing tracking error and the hand, device, lag and α_f·f_T_S form the loop
-/// of scheme (a) with b_v = 0.
+/// Loop and rendered damping: b_v (force_reflecting), B_m (position_position; four_channel with the
+/// differentiator), B_vc (virtual_coupling); four_channel with the slave's disturbance observer adds none: the slave
+/// tracks α_p·p_MH stiffly, so C_m acts only on the vanishing tracking error and the hand, device, lag and
+/// α_f·f_T_S form the loop of scheme (a) with b_v = 0 (both bounds: coupled with b = b_h + b_m, C–S 2·b_m/T).
 ///
 /// Felt stiffness in contact (static, per axis), K' = α_f·α_p·k_e the scaled environment stiffness:
 ///   force_reflecting, four_channel: K = K';

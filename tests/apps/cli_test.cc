@@ -282,11 +282,18 @@ TEST(CliTest, AnalyzeContactStiffnessForEveryContactModel) {
   EXPECT_THAT(zero.err, HasSubstr("must be above the pull-off force of interaction.contact.model = hertz"));
 }
 
+// The linear four-channel with its model masses (differentiator) cancels the device impedance; with the slave's
+// disturbance observer (the default) the device is felt as in force reflection (docs/analyze.md: 183 against 178).
 TEST(CliTest, AnalyzeFourChannelIsMoreTransparentThanForceReflection) {
   const Result fr = RunCli("analyze --json");
-  const Result fc = RunCli("analyze --json --set controller.architecture=four_channel");
+  const Result fc = RunCli("analyze --json --set controller.architecture=four_channel "
+                           "--set controller.acceleration_estimate=differentiator");
   ASSERT_EQ(fc.exit_code, 0) << fc.err;
   EXPECT_LT(JsonNumber(fc.out, "transparency_error_max"), 0.1 * JsonNumber(fr.out, "transparency_error_max"));
+  const Result observer = RunCli("analyze --json --set controller.architecture=four_channel");
+  ASSERT_EQ(observer.exit_code, 0) << observer.err;
+  EXPECT_NEAR(JsonNumber(observer.out, "transparency_error_max") / JsonNumber(fr.out, "transparency_error_max"), 1.0,
+              0.05);
 }
 
 // --frequency-response: the header names every quantity with its unit; 300 rows from analysis.band_min to the

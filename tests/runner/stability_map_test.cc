@@ -187,6 +187,11 @@ TEST_F(StabilityMapTest, FourChannelWithTheObserverFollowsItsCoupledBound) {
   }
   EXPECT_EQ(below, 4);   // K = 20, 63, 200, 632 N/m
   EXPECT_EQ(beyond, 1);  // K = 6.3 kN/m
+  std::ifstream in(root_ / "fc" / "summary.json");
+  const nlohmann::json summary = nlohmann::json::parse(in);
+  const nlohmann::json& fc = summary.at("controllers").at("four_channel");
+  // No rendered damping either: Colgate–Schenkel 2·b_m/T = 2·0.5/1 ms.
+  EXPECT_NEAR(fc.at("colgate_schenkel_max_stiffness_N_per_m").get<double>(), 1000.0, 1e-9);
 
   scenario.ApplySet("controller.acceleration_estimate=differentiator");
   scenario.ApplySet("stability_map.force_scale_count=2");
