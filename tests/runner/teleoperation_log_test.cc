@@ -145,5 +145,30 @@ TEST(TeleoperationLog, TransparencyOfTheSummaryIsTheLogsForEveryController) {
   }
 }
 
+
+// issue 13 item 7 in numbers: the four-channel touch's own transparency (3 s: approach, jump-in, press, hold). With
+// the slave's disturbance observer the hand gets α_f·f_T_S (gain 1: measured 1.0007, r 0.945) and the run is
+// passive; with the differentiator and no handle sensor the C_m spring and C2 each carry α_f·f_T_S at rest (gain 2:
+// measured 1.999, r 0.53) and the encoder's acceleration spikes give energy away. Tolerances: 2 % on the gains
+// (the tracking error's C_m force and the filter lag during the press), r on the side of 0.9 / 0.7.
+TEST(TeleoperationLog, FourChannelObserverIsTransparentWhereTheDifferentiatorFeelsTwice) {
+  const auto summary_of = [](const std::string& estimate) {
+    config::Scenario scenario = Touch(3.0);
+    scenario.ApplySet("controller.architecture=four_channel");
+    scenario.ApplySet("controller.acceleration_estimate=" + estimate);
+    const RunResult run = RunExperimentInMemory(scenario, RunOptions{});
+    EXPECT_TRUE(run.ok) << run.message;
+    return nlohmann::json::parse(run.summary_json);
+  };
+  const nlohmann::json with = summary_of("observer");
+  EXPECT_NEAR(with["transparency"]["z"]["gain"].get<double>(), 1.0, 0.02);
+  EXPECT_GT(with["transparency"]["z"]["correlation"].get<double>(), 0.9);
+  EXPECT_TRUE(with["passive"].get<bool>());
+  const nlohmann::json without = summary_of("differentiator");
+  EXPECT_NEAR(without["transparency"]["z"]["gain"].get<double>(), 2.0, 0.04);
+  EXPECT_LT(without["transparency"]["z"]["correlation"].get<double>(), 0.7);
+  EXPECT_FALSE(without["passive"].get<bool>());
+}
+
 }  // namespace
 }  // namespace nanoteleop::runner
