@@ -80,7 +80,33 @@ DelayRobustnessMethod ParseDelayRobustnessMethod(std::string_view name) {
   return common::ParseName(kMethodNames, "delay_robustness method", name);
 }
 
-bool IsControlled(DelayRobustnessMethod method) noexcept { return method != DelayRobustnessMethod::kObserver; }
+DelayMethodRole RoleOf(DelayRobustnessMethod method) noexcept {
+  switch (method) {
+    case DelayRobustnessMethod::kOnePort:
+      return DelayMethodRole::kOnePort;
+    case DelayRobustnessMethod::kTwoPort:
+    case DelayRobustnessMethod::kWaveVariables:
+      return DelayMethodRole::kDelayedChannel;
+    case DelayRobustnessMethod::kObserver:
+    case DelayRobustnessMethod::kLocalModel:
+      break;
+  }
+  return DelayMethodRole::kNone;
+}
+
+std::string_view DelayMethodRoleName(DelayMethodRole role) noexcept {
+  switch (role) {
+    case DelayMethodRole::kOnePort:
+      return "one_port_baseline";
+    case DelayMethodRole::kDelayedChannel:
+      return "delayed_channel";
+    case DelayMethodRole::kNone:
+      break;
+  }
+  return "none";
+}
+
+bool IsControlled(DelayRobustnessMethod method) noexcept { return RoleOf(method) != DelayMethodRole::kNone; }
 
 DelayRobustnessGrid BuildDelayRobustnessGrid(const config::Scenario& scenario) {
   CheckFixedKeys(scenario);

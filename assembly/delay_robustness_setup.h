@@ -23,7 +23,8 @@
 ///                   deficit it observes (with the slave values as received) as added damping;
 ///   two_port        the two-port time-domain passivity approach on the delayed channel;
 ///   wave_variables  scaled wave variables (controller.architecture = force_reflecting);
-///   local_model     controller.force_feedback = local_model with the observer only: the master renders the slave's
+///   local_model     controller.force_feedback = local_model with the observer only (no passivity control): the
+///                   master renders the slave's
 ///                   local force model at the position it commands (docs/models.md §10.7) instead of the delayed
 ///                   measured force (the scenario's own controller.force_feedback must stay measured).
 /// Grid order: environment, method, delay, loss (fastest).
@@ -48,7 +49,18 @@ enum class DelayRobustnessMethod { kObserver, kOnePort, kTwoPort, kWaveVariables
 std::string_view DelayRobustnessMethodName(DelayRobustnessMethod method) noexcept;
 /// Throws common::ValidationError naming "delay_robustness method" and the names allowed.
 DelayRobustnessMethod ParseDelayRobustnessMethod(std::string_view name);
-/// True for every method that acts against the delay (all but the observer alone).
+/// A method's part in the experiment's claim (runner/delay_robustness.h):
+///   kNone            no passivity controller acts: observer, and local_model (it changes the rendered force, not
+///                    the energy): the cells "without control";
+///   kOnePort         the one-port controller, whose observer sees the slave's power only as it arrives: the
+///                    undelayed design, mapped as a baseline;
+///   kDelayedChannel  passivity on the delayed channel itself (two_port, wave_variables): the claim "bounded in every
+///                    cell" is about these.
+enum class DelayMethodRole { kNone, kOnePort, kDelayedChannel };
+DelayMethodRole RoleOf(DelayRobustnessMethod method) noexcept;
+/// "none", "one_port_baseline", "delayed_channel".
+std::string_view DelayMethodRoleName(DelayMethodRole role) noexcept;
+/// True when a passivity controller acts (role kOnePort or kDelayedChannel).
 bool IsControlled(DelayRobustnessMethod method) noexcept;
 
 /// When the final hold of every environment's script starts, s (hold 0.2 + approach 0.8 + press or return 1.5).

@@ -248,6 +248,20 @@ RunResult RunDelayRobustnessExperiment(const config::Scenario& scenario, const R
   }
   log.Finish();
 
+  // The claim is judged on the delayed-channel methods of the grid; a grid without any judges its one-port cells.
+  const bool has_delayed_channel =
+      std::any_of(grid.methods.begin(), grid.methods.end(), [](assembly::DelayRobustnessMethod m) {
+        return assembly::RoleOf(m) == assembly::DelayMethodRole::kDelayedChannel;
+      });
+  const auto judged = [&](assembly::DelayRobustnessMethod m) {
+    const assembly::DelayMethodRole role = assembly::RoleOf(m);
+    return has_delayed_channel ? role == assembly::DelayMethodRole::kDelayedChannel
+                               : role == assembly::DelayMethodRole::kOnePort;
+  };
+  nlohmann::json judged_methods = nlohmann::json::array();
+  for (const assembly::DelayRobustnessMethod m : grid.methods) {
+    if (judged(m)) judged_methods.push_back(std::string(assembly::DelayRobustnessMethodName(m)));
+  }
   long bounded = 0;
   long unstable_without_control = 0;
   bool bounded_with_control = true;
@@ -260,7 +274,7 @@ RunResult RunDelayRobustnessExperiment(const config::Scenario& scenario, const R
       unstable_without_control +=
           c.status == DelayCellStatus::kUnstable || c.status == DelayCellStatus::kDiverged ? 1 : 0;
     } else if (!c.bounded()) {
-      bounded_with_control = false;
+      if (judged(c.cell.method)) bounded_with_control = false;
       failures.push_back({{"environment", assembly::DelayEnvironmentName(c.cell.environment)},
                           {"method", assembly::DelayRobustnessMethodName(c.cell.method)},
                           {"delay_s", c.cell.delay_s},
@@ -270,7 +284,8 @@ RunResult RunDelayRobustnessExperiment(const config::Scenario& scenario, const R
   }
   nlohmann::json methods = nlohmann::json::object();
   for (const assembly::DelayRobustnessMethod method : grid.methods) {
-    nlohmann::json entry = {{"controlled", assembly::IsControlled(method)}};
+    nlohmann::json entry = {{"controlled", assembly::IsControlled(method)},
+                            {"role", std::string(assembly::DelayMethodRoleName(assembly::RoleOf(method)))}};
     long cells_of_method = 0;
     for (const auto& [status, name] : kStatusNames) {
       const long n = counts[method][status];
@@ -291,6 +306,7 @@ RunResult RunDelayRobustnessExperiment(const config::Scenario& scenario, const R
   summary["cells"] = results.size();
   summary["bounded_cells"] = bounded;
   summary["bounded_with_control"] = bounded_with_control;
+  summary["bounded_with_control_methods"] = judged_methods;
   summary["unstable_without_control_cells"] = unstable_without_control;
   summary["failures"] = failures;
   summary["methods"] = methods;

@@ -33,9 +33,12 @@
 ///   hand_amplitude_late_m,slave_amplitude_early_m,slave_amplitude_late_m,amplitude_growth_ratio,
 ///   device_saturated_ticks,contact,jump_in_time_s,commands_lost,feedback_lost,status,simulated_time_s
 /// (felt_stiffness = α_f·α_p·k_c of the cell's lever, empty in free space; booleans 0/1; an empty field = absent).
-/// summary.json: cells, bounded_cells, bounded_with_control (every cell of every controlled method bounded),
-/// unstable_without_control_cells (observer cells unstable or diverged), failures (the controlled cells not bounded:
-/// environment, method, delay_s, loss_probability, status), methods.<name> (cells, controlled, all_bounded, and <status>_cells
+/// summary.json: cells, bounded_cells, bounded_with_control (every cell of every delayed-channel method of the grid
+/// bounded — two_port, wave_variables; a grid with neither judges one_port), bounded_with_control_methods (the
+/// methods it judged), unstable_without_control_cells (cells without passivity control — observer, local_model —
+/// unstable or diverged), failures (the cells of every controlled method not bounded, one_port included:
+/// environment, method, delay_s, loss_probability, status), methods.<name> (cells, controlled, role: none |
+/// one_port_baseline | delayed_channel (assembly::DelayMethodRole), all_bounded, and <status>_cells
 /// for each status), delays_s, loss_probabilities, loss_burst_length, environments, energy_tolerance_J, window_s,
 /// max_growth_ratio, amplitude_floor_m, cell_duration_s, energy_source ("energy_network"), simulated_time_s.
 

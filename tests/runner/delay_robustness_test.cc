@@ -84,7 +84,24 @@ TEST(DelayRobustnessTest, UncontrolledHardContactGoesUnstableBehindTheDelayAndTh
   EXPECT_EQ(summary["methods"]["observer"]["all_bounded"], false);
   EXPECT_EQ(summary["methods"]["one_port"]["stable_cells"], 4);
   EXPECT_EQ(summary["methods"]["one_port"]["controlled"], true);
+  EXPECT_EQ(summary["bounded_with_control_methods"], nlohmann::json::array({"one_port"}));  // no delayed-channel one
   EXPECT_EQ(summary["energy_source"], "energy_network");
+}
+
+// With a delayed-channel method in the grid the claim is judged on it alone: the one-port controller failing at
+// 400 ms is listed in failures but does not make bounded_with_control false while two_port holds.
+TEST(DelayRobustnessTest, BoundedWithControlIsJudgedOnTheDelayedChannelMethods) {
+  config::Scenario scenario = HardContactGrid("observer, one_port, two_port", "400 ms");
+  scenario.ApplySet("delay_robustness.loss_probabilities=0");
+  const RunResult run = RunExperimentInMemory(scenario, {});
+  ASSERT_TRUE(run.ok) << run.message;
+  const nlohmann::json summary = nlohmann::json::parse(run.summary_json);
+  EXPECT_EQ(summary["bounded_with_control"], true);
+  EXPECT_EQ(summary["bounded_with_control_methods"], nlohmann::json::array({"two_port"}));
+  EXPECT_EQ(summary["unstable_without_control_cells"], 1);
+  ASSERT_EQ(summary["failures"].size(), 1u);
+  EXPECT_EQ(summary["failures"][0]["method"], "one_port");
+  EXPECT_EQ(summary["methods"]["two_port"]["all_bounded"], true);
 }
 
 // 400 ms one way: the one-port controller on the master, which sees the slave's power 400 ms late, lets the hard
@@ -157,11 +174,17 @@ TEST(DelayRobustnessTest, TheShippedMapShowsWhatItsNoteStates) {
   }
   EXPECT_EQ(unstable_waves, 12);
   const nlohmann::json summary = nlohmann::json::parse(run.summary_json);
-  EXPECT_EQ(summary["unstable_without_control_cells"], 20);
-  EXPECT_EQ(summary["bounded_with_control"], false);
-  // On the hard contact: one_port at 400 ms (every loss), the 12 wave cells and local_model at every delay.
-  EXPECT_EQ(summary["failures"].size(), 36u);
+  // Without passivity control: the observer's and the local model's hard contact at every delay (20 each).
+  EXPECT_EQ(summary["unstable_without_control_cells"], 40);
+  EXPECT_EQ(summary["bounded_with_control"], false);  // judged on two_port and wave_variables: the 12 wave cells
+  EXPECT_EQ(summary["bounded_with_control_methods"], nlohmann::json::array({"two_port", "wave_variables"}));
+  // The controlled cells not bounded, on the hard contact: one_port at 400 ms (every loss) and the 12 wave cells.
+  EXPECT_EQ(summary["failures"].size(), 16u);
   EXPECT_EQ(summary["methods"]["two_port"]["all_bounded"], true);
+  EXPECT_EQ(summary["methods"]["two_port"]["role"], "delayed_channel");
+  EXPECT_EQ(summary["methods"]["one_port"]["role"], "one_port_baseline");
+  EXPECT_EQ(summary["methods"]["local_model"]["role"], "none");
+  EXPECT_EQ(summary["methods"]["local_model"]["controlled"], false);
 }
 
 TEST(DelayRobustnessTest, TheSameScenarioGivesTheSameLog) {
