@@ -40,6 +40,7 @@ teleop::WaveVariableParams MakeSessionWaveParams(const SessionParams& params) {
   teleop::WaveVariableParams p;
   p.scales = params.scaling.scale_factors;
   p.impedance = params.wave_impedance;
+  p.period_s = 1.0 / params.loop_rate_hz;
   return p;
 }
 

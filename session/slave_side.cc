@@ -59,6 +59,7 @@ struct SlaveSide::Impl {
     Eigen::Vector3d wave_w = Eigen::Vector3d::Zero();          ///< returning wave of the last tick, √W
     bool wave_taken = false;                                   ///< a forward wave has been taken
     std::uint64_t wave_sequence = 0;                           ///< the command sequence it came with
+    teleop::SlaveWaveReservoir wave_reservoir{};               ///< the slave port's wave energy reservoir
     teleop::LocalForceModelState local_model{};              ///< the local force model's fit (step 6)
     Eigen::Vector3d external_force_estimate = Eigen::Vector3d::Zero();  ///< f̂_ext of the observer, N (S)
   };
@@ -364,7 +365,8 @@ void SlaveSide::Impl::Tick() noexcept {
     const Eigen::Vector3d previous_reference = state.reference;
     Eigen::Vector3d reference = teleop::AsEigen(state.command.p_ST_command) + state.drift;
     if (wave_on) {
-      const teleop::SlaveWaveOutput motion = teleop::CalcSlaveWave(wave, wave_u, state.f_measured);
+      teleop::SlaveWaveOutput motion = teleop::CalcSlaveWave(wave, wave_u, state.f_measured);
+      teleop::LimitSlaveWave(wave, wave_u, state.f_measured, state.p_ST, &state.wave_reservoir, &motion);
       state.wave_w = motion.w;
       reference = state.wave_reference + motion.v_ST_command * dt;
     }

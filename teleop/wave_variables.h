@@ -27,6 +27,18 @@
 /// Without delay the coupling is transparent (F_m = F_s, ẋ_sd = v_m); a round-trip delay τ adds the series
 /// compliance τ/(2b): on an environment of stiffness k (master scale, k = α_f·α_p·k_e) the felt stiffness of a slow
 /// press is k/(1 + k·τ/(2b)), and the slave drifts from the master's position (no position channel).
+/// Sampled slave port (LimitSlaveWave): the slave takes F_s measured at the start of the tick while the commanded
+/// motion Δx acts over it, so the environment takes (F_s(n) + F_s(n+1))/2·Δx where the waves account F_s(n)·Δx;
+/// on a spring k that is k·Δx²/2 more per tick, an active sampled spring (negative damping k·ΔT/2) that made a
+/// stiff delayed contact produce energy. The slave therefore keeps a wave-domain energy reservoir (the
+/// time-domain passivity idea in the wave domain: Ryu, Preusche, Hannaford & Hirzinger, "Time domain passivity
+/// control with reference energy following", IEEE T. Control Systems Technology 13 (2005) 737–742; Artigas, Ryu,
+/// Preusche & Hirzinger 2011): E = Σ (u_s² − w_s²)/2·ΔT − Σ ½(F_s(k) + F_s(k+1))·Δx(k), the port's work booked
+/// one tick late with the measured force at both ends, and caps the returning wave, |w_s| ≤ √(u_s² + 2E/ΔT)
+/// (w_s = 0 if that is negative), so that E ≥ 0 after every tick: the slave never sends back more wave energy
+/// than it received minus what it delivered. Lowering |w_s| only withholds energy, so the correction is passive
+/// itself; it is inactive whenever the sampled port is (free space) and costs no position drift (the motion
+/// command is untouched). What remains is the one tick not yet booked, bounded by one tick's work.
 /// Validity: the slave's force is the last measured one and its reference is integrated explicitly, which is stable
 /// for b > k·ΔT/2; large b gives a stiff coupling but more drag b·(v_m − ẋ_s) in motion.
 /// Units: forces N, velocities m/s, b N·s/m (master scale), waves √W, energies J at master scale.
@@ -40,6 +52,7 @@ namespace nanoteleop::teleop {
 struct WaveVariableParams {
   scaling::ScaleFactors scales{};
   double impedance = 1.0;  ///< b, N·s/m at master scale (> 0)
+  double period_s = 1e-3;  ///< ΔT, the loop period, s (> 0)
   void ValidateOrThrow() const;
 };
 
@@ -62,5 +75,20 @@ Eigen::Vector3d FilterWave(const Eigen::Vector3d& w, const Eigen::Vector3d& w_pr
 /// The slave's side from the forward wave `u` of this tick (zero if none) and its measured tip force. noexcept.
 SlaveWaveOutput CalcSlaveWave(const WaveVariableParams& params, const Eigen::Vector3d& u,
                               const Eigen::Vector3d& f_T_S) noexcept;
+
+/// The slave port's wave-domain energy reservoir, per axis at master scale.
+struct SlaveWaveReservoir {
+  Eigen::Vector3d energy_J = Eigen::Vector3d::Zero();    ///< Σ (u_s² − w_s²)/2·ΔT − Σ port work, J
+  Eigen::Vector3d force_N = Eigen::Vector3d::Zero();     ///< F_s at the start of the last tick, N (master scale)
+  Eigen::Vector3d position_m = Eigen::Vector3d::Zero();  ///< stage position at the start of the last tick, m (S)
+  bool started = false;                                  ///< a tick has been booked
+};
+
+/// Books the last tick's port work ΔT·F_s·ẋ_s with the measured force at its start and end (trapezoid) against
+/// the reservoir, then limits the returning wave `out->w` of this tick so that the reservoir stays ≥ 0 after
+/// its wave energy is booked: |w_s| ≤ √(u_s² + 2·E/ΔT), w_s = 0 if that is negative. `f_T_S` and `p_ST` are the
+/// measured tip force and stage position at the start of this tick. noexcept.
+void LimitSlaveWave(const WaveVariableParams& params, const Eigen::Vector3d& u, const Eigen::Vector3d& f_T_S,
+                    const Eigen::Vector3d& p_ST, SlaveWaveReservoir* reservoir, SlaveWaveOutput* out) noexcept;
 
 }  // namespace nanoteleop::teleop

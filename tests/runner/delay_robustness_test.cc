@@ -148,7 +148,6 @@ TEST(DelayRobustnessTest, TheShippedMapShowsWhatItsNoteStates) {
   const std::size_t method = *log.Find("method");
   const std::size_t status = *log.Find("status");
   ASSERT_EQ(log.rows(), 360u);
-  int unstable_waves = 0;
   for (std::size_t row = 0; row < log.rows(); ++row) {
     const std::string_view env = log.Text(environment, row);
     const std::string_view m = log.Text(method, row);
@@ -156,31 +155,24 @@ TEST(DelayRobustnessTest, TheShippedMapShowsWhatItsNoteStates) {
     const double loss = (*log.Numbers("loss_probability"))[row];
     SCOPED_TRACE(std::string(env) + " " + std::string(m) + " " + std::to_string(delay) + " s, loss " +
                  std::to_string(loss));
-    if (m == "wave_variables" && env == "hard_contact") {
-      // Stable without delay and with the most loss at every delay; unstable at 25 ms without loss.
-      if (delay == 0.0 || loss == 0.2) {
-        EXPECT_EQ(log.Text(status, row), "stable");
-      }
-      if (delay == 0.025 && loss == 0.0) {
-        EXPECT_EQ(log.Text(status, row), "unstable");
-      }
-      unstable_waves += log.Text(status, row) == "unstable" ? 1 : 0;
-      continue;
-    }
     const bool unstable = env == "hard_contact" && (m == "observer" || m == "local_model" ? delay > 0.0
                                                     : m == "one_port"                     ? delay > 0.2
                                                                                           : false);
     EXPECT_EQ(log.Text(status, row), unstable ? "unstable" : "stable");
+    if (m == "wave_variables") {
+      // The slave's wave energy reservoir keeps every wave cell passive (measured min E_net ≥ −4.6e-6 J).
+      EXPECT_GE((*log.Numbers("min_energy_network_J"))[row], -1e-5);
+    }
   }
-  EXPECT_EQ(unstable_waves, 12);
   const nlohmann::json summary = nlohmann::json::parse(run.summary_json);
   // Without passivity control: the observer's and the local model's hard contact at every delay (20 each).
   EXPECT_EQ(summary["unstable_without_control_cells"], 40);
-  EXPECT_EQ(summary["bounded_with_control"], false);  // judged on two_port and wave_variables: the 12 wave cells
+  EXPECT_EQ(summary["bounded_with_control"], true);  // judged on two_port and wave_variables
   EXPECT_EQ(summary["bounded_with_control_methods"], nlohmann::json::array({"two_port", "wave_variables"}));
-  // The controlled cells not bounded, on the hard contact: one_port at 400 ms (every loss) and the 12 wave cells.
-  EXPECT_EQ(summary["failures"].size(), 16u);
+  // The controlled cells not bounded, on the hard contact: one_port at 400 ms (every loss).
+  EXPECT_EQ(summary["failures"].size(), 4u);
   EXPECT_EQ(summary["methods"]["two_port"]["all_bounded"], true);
+  EXPECT_EQ(summary["methods"]["wave_variables"]["all_bounded"], true);
   EXPECT_EQ(summary["methods"]["two_port"]["role"], "delayed_channel");
   EXPECT_EQ(summary["methods"]["one_port"]["role"], "one_port_baseline");
   EXPECT_EQ(summary["methods"]["local_model"]["role"], "none");

@@ -416,6 +416,28 @@ TEST(SessionWaveVariablesTest, PerfectLinkFeelsTheWaveCoupledSpring) {
   EXPECT_GE(session.summary().min_energy_network_J, -1e-4);
 }
 
+TEST(SessionWaveVariablesTest, AStiffDelayedPressStaysPassive) {
+  // The hard contact of experiments/delay_robustness.md: a 5 N/m lever (felt α_f·α_p·k_c = 500 N/m) pressed over
+  // 100 ms each way without loss. The sampled slave port takes its force at the start of the tick while the
+  // commanded motion acts over it, so on a spring it hands the environment k·Δx²/2 per tick more than its waves
+  // account for (negative damping k·ΔT/2); without the slave's wave energy reservoir (teleop/wave_variables.h) the
+  // network produced energy (measured min E_net −0.29 J) and the device clipped at 3 N for 586 ticks. With it E_net
+  // stays above −ε (measured −1.6e-5 J) and the press well inside the device (measured max 0.42 N).
+  TouchScenarioOptions options;
+  options.cantilever_stiffness = 5.0;
+  options.retract_strokes = 0;
+  options.press_hold_s = 3.0;
+  SessionParams p = MakeTouchSessionParams(options);
+  p.link.command.delay_s = 0.1;
+  p.link.feedback.delay_s = 0.1;
+  p.passivity_method = teleop::PassivityMethod::kWaveVariables;
+  SessionSummary summary;
+  RunAndMeasureHold(p, &summary);
+  EXPECT_GE(summary.min_energy_network_J, -1e-4);
+  EXPECT_LT(summary.max_master_force_N, 1.0);
+  EXPECT_EQ(summary.device_saturated_ticks, 0u);
+}
+
 TEST(SessionPassivityTest, NetworkEnergyIsTheWorkOfBothPortsFromLocalValues) {
   // E_net(n) − E_net(n−1) = −f_A_M·Δp_MH + (α_f/α_p)·f̄_T_S·Δp_ST per axis (session_sample.h), recomputed from the
   // samples of a delayed, lossy touch; the sum of a few products, so a few ulps of the largest term per tick.

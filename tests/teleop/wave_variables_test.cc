@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "common/error.h"
@@ -93,6 +94,46 @@ TEST(WaveVariables, TheMastersWaveFilterNeverPutsOutMoreEnergyThanItReceived) {
     ASSERT_TRUE((energy_out.array() <= energy_in.array() + 1e-12).all()) << "tick " << n;
   }
   EXPECT_EQ(FilterWave(Eigen::Vector3d::Constant(-1.0), Eigen::Vector3d::Constant(1.0)), Eigen::Vector3d::Zero());
+}
+
+// The slave port alone on a stiff spring F_s = k·x (master scale, k = 500 N/m, b·2/ΔT = 1600 N/m so the explicit
+// law is stable), driven by a seeded random forward wave; the stage follows its command exactly. Per axis,
+// E(n) = Σ_{k<n} (u² − w²)/2·ΔT − k·x(n)²/2 is the energy the slave took from the channel and did not store in the
+// spring. The law alone drives it ever lower (the force of the tick's start against the motion over it: k·Δx²/2
+// produced per tick); the reservoir books a tick's work one tick late, so E(n) stays above minus the largest work
+// of one tick, returned in `tick_work`.
+double SlaveOnASpringMinimumEnergy(bool limited, double* tick_work) {
+  const WaveVariableParams p = Params();
+  const double k = 500.0;
+  common::RandomGenerator random(7);
+  SlaveWaveReservoir reservoir;
+  Eigen::Vector3d p_ST = Eigen::Vector3d::Zero();
+  Eigen::Vector3d waves = Eigen::Vector3d::Zero();
+  double minimum = 0.0;
+  for (int n = 0; n < 5000; ++n) {
+    const Eigen::Vector3d x = p_ST.cwiseQuotient(p.scales.slave_meters_per_master_meter);
+    const Eigen::Vector3d f_T_S = -(k * x).cwiseQuotient(p.scales.master_newtons_per_tip_newton);
+    Eigen::Vector3d u;
+    for (int i = 0; i < 3; ++i) u[i] = random.Uniform() < 0.1 ? 0.0 : 2.0 * random.Uniform() - 1.0;
+    SlaveWaveOutput out = CalcSlaveWave(p, u, f_T_S);
+    if (limited) LimitSlaveWave(p, u, f_T_S, p_ST, &reservoir, &out);
+    for (int i = 0; i < 3; ++i) minimum = std::min(minimum, waves[i] - 0.5 * k * x[i] * x[i]);
+    waves += 0.5 * (u.cwiseAbs2() - out.w.cwiseAbs2()) * p.period_s;
+    const Eigen::Vector3d step = out.v_ST_command * p.period_s;
+    const Eigen::Vector3d dx = step.cwiseQuotient(p.scales.slave_meters_per_master_meter);
+    *tick_work = std::max(*tick_work, (k * (x + 0.5 * dx)).cwiseProduct(dx).cwiseAbs().maxCoeff());
+    p_ST += step;
+  }
+  return minimum;
+}
+
+TEST(WaveVariables, TheSlavesReservoirKeepsASampledSpringPassive) {
+  double tick_work = 0.0;
+  const double unlimited = SlaveOnASpringMinimumEnergy(false, &tick_work);
+  EXPECT_LT(unlimited, -100.0 * tick_work);  // measured −1.38 J against a largest tick of 1.3 mJ
+  tick_work = 0.0;
+  const double limited = SlaveOnASpringMinimumEnergy(true, &tick_work);
+  EXPECT_GE(limited, -tick_work);  // measured −0.59 mJ
 }
 
 TEST(WaveVariables, ImpedanceIsValidated) {
