@@ -336,8 +336,9 @@ TEST(SessionPassivityTest, TwoPortKeepsALongLossyStiffContactPassiveWhereTheObse
     EXPECT_GT(two_port.commands_lost, 0u);
     EXPECT_GT(two_port.feedback_lost, 0u);
     // Wave variables on the same link (force_reflecting): E_net never below −ε (measured min 0: the network only
-    // absorbed) and the motion bounded well inside the device's 3 N (measured max 0.35 N at 100 ms, 0.43 N at
-    // 200 ms), though the hold rings with the wave echo of the long round trip.
+    // absorbed) and the motion bounded well inside the device's 3 N (measured max 0.17 N at 100 ms, 0.35 N at
+    // 200 ms, with the slave's wave energy reservoir), though the hold rings with the wave echo of the long round
+    // trip (±0.05 N at 100 ms, −0.08 … 0.13 N at 200 ms).
     SessionSummary wave;
     RunAndMeasureHold(StiffLossyPress(teleop::PassivityMethod::kWaveVariables, delay_s), &wave);
     EXPECT_GE(wave.min_energy_network_J, -epsilon);
