@@ -197,6 +197,7 @@ session::SessionParams BuildDelayRobustnessCellParams(const config::Scenario& sc
   } catch (const common::ValidationError& error) {
     throw config::ScenarioError(DescribeDelayRobustnessCell(cell) + ": " + error.what());
   }
+  scenario.AdoptReadsOf(cell_scenario);
   return params;
 }
 

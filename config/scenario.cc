@@ -280,6 +280,14 @@ std::vector<std::string> Scenario::ReadKeys() const {
   return keys;
 }
 
+void Scenario::AdoptReadsOf(const Scenario& copy) const noexcept {
+  for (const auto& [key, entry] : entries_) {
+    const auto other = copy.entries_.find(key);
+    if (other == copy.entries_.end() || !other->second.read) continue;
+    if (other->second.text == entry.text && other->second.source.origin == entry.source.origin) entry.read = true;
+  }
+}
+
 std::vector<std::string> Scenario::GivenKeysNotRead() const {
   std::vector<std::string> keys;
   for (const KeySpec& spec : *schema_) {

@@ -110,6 +110,11 @@ class Scenario {
   std::vector<std::string> GivenKeysNotRead() const;
   /// The keys a typed getter has read since construction or ForgetReads, in schema order.
   std::vector<std::string> ReadKeys() const;
+  /// Marks as read every key that `copy` (a copy of this scenario, e.g. one cell of a grid) has read and still holds
+  /// with this scenario's text and source: an experiment that builds its runs from copies uses the keys it reads
+  /// there. A key the copy was given another value for (the cell's own controller, scale, duration) stays unread
+  /// here, so a value given for it still counts as unused.
+  void AdoptReadsOf(const Scenario& copy) const noexcept;
 
  private:
   struct Entry {

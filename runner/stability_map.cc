@@ -191,6 +191,7 @@ void ValidateStabilityMap(const config::Scenario& scenario) {
         const config::Scenario cell =
             assembly::MakeStabilityMapCellScenario(scenario, controller, alpha_f, alpha_p, grid.cell_duration_s);
         const session::SessionParams params = assembly::BuildStabilityMapCellParams(cell, grid);
+        scenario.AdoptReadsOf(cell);
         try {
           session::Session probe(params);
         } catch (const common::ValidationError& error) {

@@ -318,6 +318,25 @@ TEST(RunnerUnusedKeys, StabilityMapDoesNotUseLoggingEvery) {
   EXPECT_THAT(warnings[0], HasSubstr(": logging.every"));
 }
 
+// The grid kinds build each cell from a copy of the scenario; the keys the cells read are used by the run, so they
+// are not listed (master.max_force, master.damping reach every cell's device), while a key every cell overrides
+// (the map's own controller.architecture per cell) still counts as unused.
+TEST(RunnerUnusedKeys, GridKindsCountTheKeysTheirCellsRead) {
+  const std::string device = "master:\n  max_force: 2.5 N\n  damping: 0.6 N*s/m\n";
+  EXPECT_TRUE(WarningsOf("experiment:\n  kind: stability_map\n" + device +
+                         "stability_map:\n  position_scale_count: 1\n  force_scale_count: 1\n")
+                  .empty());
+  EXPECT_TRUE(WarningsOf("experiment:\n  kind: delay_robustness\n" + device +
+                         "delay_robustness:\n  delays: 0 ms\n  loss_probabilities: 0\n")
+                  .empty());
+  const std::vector<std::string> warnings =
+      WarningsOf("experiment:\n  kind: stability_map\n" + device +
+                 "controller:\n  architecture: four_channel\nstability_map:\n  controllers: force_reflecting\n"
+                 "  position_scale_count: 1\n  force_scale_count: 1\n");
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_THAT(warnings[0], HasSubstr("options that are off): controller.architecture"));
+}
+
 // What makes the check sound: every key a kind's run reads is read by its validation or listed in run_keys, so a
 // key the check lets through is one the run uses. Each kind runs in memory (no out_dir) on its defaults, shortened
 // where the default is long.
