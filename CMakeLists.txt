@@ -22,7 +22,7 @@ include(NanoteleopDependencies)
 include(NanoteleopHelpers)
 
 # Modules in dependency order (see docs/architecture.md; tests/dependency_rules_test enforces it).
-foreach(module common nanophysics contact actuators scaling teleop simulation session teleop_dds identification config assembly runner calibration distributed apps)
+foreach(module common nanophysics contact actuators scaling teleop simulation devices session teleop_dds identification config assembly runner calibration distributed live liveview apps)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})
   endif()

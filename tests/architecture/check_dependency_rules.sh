@@ -7,8 +7,8 @@ set -euo pipefail
 root=${1:?usage: check_dependency_rules.sh <source-root>}
 cd "$root"
 
-modules=(common nanophysics contact actuators scaling teleop teleop_dds simulation session identification config
-         assembly runner distributed calibration apps)
+modules=(common nanophysics contact actuators scaling teleop devices teleop_dds simulation session identification config
+         assembly runner distributed calibration live liveview apps)
 
 # module -> the modules it may use (besides itself).
 declare -A allowed=(
@@ -18,6 +18,7 @@ declare -A allowed=(
   [actuators]="common"
   [scaling]="common"
   [teleop]="scaling common"
+  [devices]="teleop scaling common"
   [teleop_dds]="session teleop scaling common"
   [simulation]="contact actuators nanophysics common"
   [session]="teleop simulation contact actuators nanophysics scaling common"
@@ -27,7 +28,9 @@ declare -A allowed=(
   [runner]="assembly config session simulation teleop contact actuators nanophysics scaling common"
   [distributed]="runner teleop_dds assembly config session simulation teleop contact actuators nanophysics scaling common"
   [calibration]="runner identification assembly config simulation contact actuators nanophysics common"
-  [apps]="calibration distributed runner teleop_dds assembly config identification session simulation teleop contact actuators nanophysics scaling common"
+  [live]="distributed runner teleop_dds assembly config session simulation teleop contact actuators nanophysics scaling common"
+  [liveview]="live runner assembly config session teleop scaling common"
+  [apps]="liveview live devices calibration distributed runner teleop_dds assembly config identification session simulation teleop contact actuators nanophysics scaling common"
 )
 
 sundials='(cvode|cvodes|arkode|ida|idas|kinsol|sundials|nvector|sunmatrix|sunlinsol|sunnonlinsol)/'
@@ -40,8 +43,9 @@ declare -A third_party=(
   [calibration]="ceres/|nlohmann/"
   [apps]="CLI/|nlohmann/"
   [teleop_dds]="dds/"
+  [liveview]="civetweb\.h|nlohmann/"
 )
-heavy="ceres/|dds/|yaml-cpp/|nlohmann/|CLI/|zip\.h|${sundials}"
+heavy="ceres/|dds/|yaml-cpp/|nlohmann/|CLI/|zip\.h|civetweb\.h|${sundials}"
 
 status=0
 violation() {

@@ -1,0 +1,48 @@
+#pragma once
+/// What a live session (docs/live.md) shows of itself: one plain record per haptic tick, published through
+/// live::LatestValue (live/latest_value.h) for the terminal dashboard and the browser view, which read it at their
+/// own rates (≥ 10 Hz and ≥ 30 frames/s) and never block the loop. SI throughout; frames as in
+/// session/session_sample.h.
+
+#include <cstdint>
+#include <type_traits>
+
+#include "session/session_sample.h"
+
+namespace nanoteleop::live {
+
+/// The tip's state as the dashboard names it.
+enum class ContactState : std::int32_t {
+  kFree = 0,        ///< out of the attractive range: |tip force| below the attraction threshold
+  kAttractive = 1,  ///< not in contact, pulled towards the sample (f_T_S.z < −threshold)
+  kContact = 2,     ///< in repulsive contact or on a capillary neck
+  kJumped = 3,      ///< the tip has just snapped into contact (jump-to-contact), held for the dashboard to show
+};
+
+/// The loop's own timing, counted since the session started.
+struct LiveLoopTiming {
+  double period_s = 0.0;             ///< s, the loop's nominal period
+  std::uint64_t ticks = 0;           ///< ticks run
+  std::uint64_t overruns = 0;        ///< ticks whose work ended after their period's end
+  std::uint64_t deadline_misses = 0; ///< ticks that started more than one period late
+  double last_tick_work_s = 0.0;     ///< s, wall time of the last tick's work
+  double max_lateness_s = 0.0;       ///< s, worst start lateness
+};
+
+/// One frame of a live session.
+struct LiveFrame {
+  session::SessionSample sample{};   ///< the tick's record, as logged
+  LiveLoopTiming timing{};
+  ContactState contact = ContactState::kFree;
+  std::array<double, 3> p_intent_M{};  ///< m, the hand position the operator (model) is steered to, in M
+  double force_scale = 0.0;            ///< α_f, N at the hand per N at the tip, as currently set
+  double position_scale = 0.0;         ///< α_p, m at the tip per m at the hand, as currently set
+  bool emergency_stop = false;         ///< latched E-stop: no force until the operator clears it
+  bool dead_man_released = false;     ///< the dead-man switch is released: no force
+  bool clutch_open = false;            ///< indexing: the hand moves without moving the tip
+  bool link_up = true;                 ///< the link to the slave (always true in process)
+  bool finished = false;               ///< the session has ended (the last frame)
+};
+static_assert(std::is_trivially_copyable_v<LiveFrame>);
+
+}  // namespace nanoteleop::live

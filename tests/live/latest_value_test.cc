@@ -1,0 +1,92 @@
+#include "live/latest_value.h"
+
+#include <array>
+#include <atomic>
+#include <cstdint>
+#include <thread>
+
+#include <gtest/gtest.h>
+
+#include "live/live_frame.h"
+
+namespace nanoteleop::live {
+namespace {
+
+// A record whose fields all hold the same counter: a torn read (half of one write, half of another) shows as two
+// different fields. 13 words, so a write spans several cache lines.
+struct Stamped {
+  std::array<std::uint64_t, 13> fields{};
+};
+
+TEST(LatestValueTest, StartsAtTheDefaultValueWithVersionZero) {
+  LatestValue<Stamped> value;
+  std::uint64_t version = 99;
+  const Stamped loaded = value.Load(&version);
+  EXPECT_EQ(version, 0u);
+  for (std::uint64_t field : loaded.fields) EXPECT_EQ(field, 0u);
+}
+
+TEST(LatestValueTest, VersionCountsStores) {
+  LatestValue<Stamped> value;
+  Stamped stamped;
+  for (std::uint64_t i = 1; i <= 5; ++i) {
+    stamped.fields.fill(i);
+    value.Store(stamped);
+  }
+  std::uint64_t version = 0;
+  EXPECT_EQ(value.Load(&version).fields[7], 5u);
+  EXPECT_EQ(version, 5u);
+}
+
+// One writer storing as fast as it can, two readers loading as fast as they can: every value read is whole, and
+// the values a reader sees never go backwards.
+TEST(LatestValueTest, ReadersNeverSeeATornOrOlderValue) {
+  LatestValue<Stamped> value;
+  constexpr std::uint64_t kWrites = 200000;
+  std::atomic<bool> done{false};
+  std::atomic<std::uint64_t> torn{0};
+  std::atomic<std::uint64_t> backwards{0};
+  std::atomic<std::uint64_t> reads{0};
+  auto reader = [&] {
+    std::uint64_t last = 0;
+    while (!done.load(std::memory_order_acquire)) {
+      const Stamped loaded = value.Load();
+      for (std::uint64_t field : loaded.fields) {
+        if (field != loaded.fields[0]) torn.fetch_add(1);
+      }
+      if (loaded.fields[0] < last) backwards.fetch_add(1);
+      last = loaded.fields[0];
+      reads.fetch_add(1, std::memory_order_relaxed);
+    }
+  };
+  std::thread first(reader);
+  std::thread second(reader);
+  Stamped stamped;
+  for (std::uint64_t i = 1; i <= kWrites; ++i) {
+    stamped.fields.fill(i);
+    value.Store(stamped);
+  }
+  done.store(true, std::memory_order_release);
+  first.join();
+  second.join();
+  EXPECT_EQ(torn.load(), 0u);
+  EXPECT_EQ(backwards.load(), 0u);
+  EXPECT_GT(reads.load(), 0u);
+  EXPECT_EQ(value.Load().fields[12], kWrites);
+}
+
+TEST(LatestValueTest, HoldsALiveFrame) {
+  LatestValue<LiveFrame> value;
+  LiveFrame frame;
+  frame.sample.gap_m = 3.5e-9;
+  frame.contact = ContactState::kAttractive;
+  frame.emergency_stop = true;
+  value.Store(frame);
+  const LiveFrame loaded = value.Load();
+  EXPECT_EQ(loaded.sample.gap_m, 3.5e-9);
+  EXPECT_EQ(loaded.contact, ContactState::kAttractive);
+  EXPECT_TRUE(loaded.emergency_stop);
+}
+
+}  // namespace
+}  // namespace nanoteleop::live
