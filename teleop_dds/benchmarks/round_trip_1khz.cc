@@ -35,6 +35,9 @@
 #include <csignal>
 #include <cstdint>
 #include <cstdio>
+#include <pthread.h>
+#include <sched.h>
+#include <cstdlib>
 #include <cstdlib>
 #include <exception>
 #include <string>
@@ -134,6 +137,12 @@ DdsParams RoundTripParams(std::uint32_t domain_id, std::string partition) {
 
 template <typename Endpoint>
 void FindPeer(Endpoint& endpoint, std::string_view who) {
+  if (std::getenv("RT_FIFO") != nullptr) {
+    sched_param param{};
+    param.sched_priority = std::atoi(std::getenv("RT_FIFO"));
+    const int rc = pthread_setschedparam(pthread_self(), SCHED_FIFO, &param);
+    std::fprintf(stderr, "%s: fifo %d rc %d\n", std::string(who).c_str(), param.sched_priority, rc);
+  }
   endpoint.Announce(Announcement{});
   Announcement peer;
   if (endpoint.WaitForPeer(kPeerTimeout_s, &peer) != WaitStatus::kReceived) {
@@ -153,7 +162,17 @@ struct SlaveReport {
 
 // The slave: answers every command with the feedback of its tick until the last tick or kSlaveIdleTimeout_s of
 // silence.
+void PinFromEnv(const char* name) {
+  if (std::getenv(name) == nullptr) return;
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  CPU_SET(std::atoi(std::getenv(name)), &set);
+  const int rc = sched_setaffinity(0, sizeof set, &set);
+  std::fprintf(stderr, "%s rc %d\n", name, rc);
+}
+
 int RunSlave(std::uint32_t domain_id, const std::string& partition, std::uint64_t ticks) {
+  PinFromEnv("PIN_SLAVE");
   SlaveEndpoint slave(RoundTripParams(domain_id, partition));
   FindPeer(slave, "slave");
   CommandFrame command;
@@ -256,6 +275,7 @@ int RunMaster(double duration_s) {
   const auto domain_id = static_cast<std::uint32_t>(1 + ::getpid() % 230);
   const std::string partition = "nanoteleop-round-trip-" + std::to_string(::getpid());
   SlaveProcess slave_process(domain_id, partition, ticks + kWarmupTicks);
+  PinFromEnv("PIN_MASTER");
   MasterEndpoint master(RoundTripParams(domain_id, partition));
   FindPeer(master, "master");
 

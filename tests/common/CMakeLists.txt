@@ -7,3 +7,4 @@ nanoteleop_add_test(common_error_test SOURCES error_test.cc LIBS nanoteleop::com
 nanoteleop_add_test(common_csv_table_test SOURCES csv_table_test.cc LIBS nanoteleop::common LABELS common)
 nanoteleop_add_test(common_unit_suffix_test SOURCES unit_suffix_test.cc LIBS nanoteleop::common LABELS common)
 nanoteleop_add_test(common_enum_names_test SOURCES enum_names_test.cc LIBS nanoteleop::common LABELS common)
+nanoteleop_add_test(common_latest_value_test SOURCES latest_value_test.cc LIBS nanoteleop::common LABELS common)

@@ -1,4 +1,4 @@
-#include "live/latest_value.h"
+#include "common/latest_value.h"
 
 #include <array>
 #include <atomic>
@@ -7,9 +7,8 @@
 
 #include <gtest/gtest.h>
 
-#include "live/live_frame.h"
 
-namespace nanoteleop::live {
+namespace nanoteleop::common {
 namespace {
 
 // A record whose fields all hold the same counter: a torn read (half of one write, half of another) shows as two
@@ -75,18 +74,5 @@ TEST(LatestValueTest, ReadersNeverSeeATornOrOlderValue) {
   EXPECT_EQ(value.Load().fields[12], kWrites);
 }
 
-TEST(LatestValueTest, HoldsALiveFrame) {
-  LatestValue<LiveFrame> value;
-  LiveFrame frame;
-  frame.sample.gap_m = 3.5e-9;
-  frame.contact = ContactState::kAttractive;
-  frame.emergency_stop = true;
-  value.Store(frame);
-  const LiveFrame loaded = value.Load();
-  EXPECT_EQ(loaded.sample.gap_m, 3.5e-9);
-  EXPECT_EQ(loaded.contact, ContactState::kAttractive);
-  EXPECT_TRUE(loaded.emergency_stop);
-}
-
 }  // namespace
-}  // namespace nanoteleop::live
+}  // namespace nanoteleop::common
