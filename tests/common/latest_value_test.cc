@@ -3,6 +3,7 @@
 #include <array>
 #include <atomic>
 #include <cstdint>
+#include <functional>
 #include <thread>
 
 #include <gtest/gtest.h>
@@ -38,31 +39,34 @@ TEST(LatestValueTest, VersionCountsStores) {
 }
 
 // One writer storing as fast as it can, two readers loading as fast as they can: every value read is whole, and
-// the values a reader sees never go backwards.
+// the values a reader sees never go backwards. The writer goes on until each reader has loaded many times while
+// it was writing, so the two really overlap even on a loaded machine.
 TEST(LatestValueTest, ReadersNeverSeeATornOrOlderValue) {
   LatestValue<Stamped> value;
-  constexpr std::uint64_t kWrites = 200000;
+  constexpr std::uint64_t kMinWrites = 200000;
+  constexpr std::uint64_t kMinReadsEach = 20000;
   std::atomic<bool> done{false};
   std::atomic<std::uint64_t> torn{0};
   std::atomic<std::uint64_t> backwards{0};
-  std::atomic<std::uint64_t> reads{0};
-  auto reader = [&] {
+  std::array<std::atomic<std::uint64_t>, 2> reads{};
+  auto reader = [&](std::atomic<std::uint64_t>& count) {
     std::uint64_t last = 0;
-    while (!done.load(std::memory_order_acquire)) {
+    do {
       const Stamped loaded = value.Load();
       for (std::uint64_t field : loaded.fields) {
         if (field != loaded.fields[0]) torn.fetch_add(1);
       }
       if (loaded.fields[0] < last) backwards.fetch_add(1);
       last = loaded.fields[0];
-      reads.fetch_add(1, std::memory_order_relaxed);
-    }
+      count.fetch_add(1, std::memory_order_relaxed);
+    } while (!done.load(std::memory_order_acquire));
   };
-  std::thread first(reader);
-  std::thread second(reader);
+  std::thread first(reader, std::ref(reads[0]));
+  std::thread second(reader, std::ref(reads[1]));
   Stamped stamped;
-  for (std::uint64_t i = 1; i <= kWrites; ++i) {
-    stamped.fields.fill(i);
+  std::uint64_t written = 0;
+  while (written < kMinWrites || reads[0].load() < kMinReadsEach || reads[1].load() < kMinReadsEach) {
+    stamped.fields.fill(++written);
     value.Store(stamped);
   }
   done.store(true, std::memory_order_release);
@@ -70,8 +74,7 @@ TEST(LatestValueTest, ReadersNeverSeeATornOrOlderValue) {
   second.join();
   EXPECT_EQ(torn.load(), 0u);
   EXPECT_EQ(backwards.load(), 0u);
-  EXPECT_GT(reads.load(), 0u);
-  EXPECT_EQ(value.Load().fields[12], kWrites);
+  EXPECT_EQ(value.Load().fields[12], written);
 }
 
 }  // namespace
