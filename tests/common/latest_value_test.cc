@@ -13,9 +13,9 @@ namespace nanoteleop::common {
 namespace {
 
 // A record whose fields all hold the same counter: a torn read (half of one write, half of another) shows as two
-// different fields. 13 words, so a write spans several cache lines.
+// different fields. 96 words (768 bytes, the size of a FeedbackFrame), so a write spans many cache lines.
 struct Stamped {
-  std::array<std::uint64_t, 13> fields{};
+  std::array<std::uint64_t, 96> fields{};
 };
 
 TEST(LatestValueTest, StartsAtTheDefaultValueWithVersionZero) {
@@ -43,8 +43,8 @@ TEST(LatestValueTest, VersionCountsStores) {
 // it was writing, so the two really overlap even on a loaded machine.
 TEST(LatestValueTest, ReadersNeverSeeATornOrOlderValue) {
   LatestValue<Stamped> value;
-  constexpr std::uint64_t kMinWrites = 200000;
-  constexpr std::uint64_t kMinReadsEach = 20000;
+  constexpr std::uint64_t kMinWrites = 2000000;
+  constexpr std::uint64_t kMinReadsEach = 200000;
   std::atomic<bool> done{false};
   std::atomic<std::uint64_t> torn{0};
   std::atomic<std::uint64_t> backwards{0};
@@ -74,7 +74,7 @@ TEST(LatestValueTest, ReadersNeverSeeATornOrOlderValue) {
   second.join();
   EXPECT_EQ(torn.load(), 0u);
   EXPECT_EQ(backwards.load(), 0u);
-  EXPECT_EQ(value.Load().fields[12], written);
+  EXPECT_EQ(value.Load().fields[95], written);
 }
 
 }  // namespace
