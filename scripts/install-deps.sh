@@ -11,6 +11,9 @@ packages=(
   cyclonedds-dev cyclonedds-tools   # Cyclone DDS 0.10 C API + idlc — only the transport module
   libgtest-dev libgmock-dev libbenchmark-dev
   libcli11-dev libyaml-cpp-dev nlohmann-json3-dev
+  libcivetweb-dev          # CivetWeb 1.15: the browser view's HTTP/WebSocket server (liveview/ only)
+  libjs-three              # three.js r111, served by the browser view from /usr/share/javascript/three
+  chromium                 # headless browser of the browser view's test (tests/liveview, skipped without it)
   libzip-dev               # JPK .jpk-force files are ZIP archives (identification/ only)
   python3 python3-matplotlib       # plots; optional at run time (a warning if missing)
 )
@@ -22,7 +25,23 @@ for p in "${packages[@]}"; do
   fi
 done
 
+# The browser view's test drives Chromium with puppeteer-core (npm), installed into tests/liveview/node_modules
+# (ignored by git) from tests/liveview/package.json. Debian's npm comes with Debian's nodejs; a machine whose
+# nodejs already brings npm keeps it.
+if ! command -v npm >/dev/null 2>&1 && ! command -v node >/dev/null 2>&1; then
+  missing+=(npm)
+fi
+install_puppeteer() {
+  local dir
+  dir="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)/tests/liveview"
+  if [[ ! -f "$dir/node_modules/puppeteer-core/package.json" ]] && command -v npm >/dev/null 2>&1; then
+    echo "install-deps: installing puppeteer-core into $dir/node_modules" >&2
+    PUPPETEER_SKIP_DOWNLOAD=1 npm install --prefix "$dir" --no-audit --no-fund --loglevel=error >&2
+  fi
+}
+
 if ((${#missing[@]} == 0)); then
+  install_puppeteer
   exit 0
 fi
 
@@ -34,3 +53,4 @@ fi
 export DEBIAN_FRONTEND=noninteractive
 "${sudo_cmd[@]}" apt-get update -qq
 "${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}" >&2
+install_puppeteer
