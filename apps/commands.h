@@ -126,6 +126,22 @@ struct SweepCommandOptions {
 CLI::App* AddSweepCommand(CLI::App& app, SweepCommandOptions& options);
 int RunSweepCommand(const SweepCommandOptions& options);
 
+// --- nanoteleop view (liveview/, docs/live.md "Browser view") ---
+struct ViewServerCommandOptions {
+  int port = 8765;
+  std::string bind = "127.0.0.1";
+};
+/// --port and --bind of the commands that serve the browser view.
+void AddViewServerOptions(CLI::App* command, ViewServerCommandOptions& options);
+
+struct ViewCommandOptions {
+  std::string dir;
+  ViewServerCommandOptions server;
+  double duration_s = 0.0;  ///< 0 = until SIGINT
+};
+CLI::App* AddViewCommand(CLI::App& app, ViewCommandOptions& options);
+int RunViewCommand(const ViewCommandOptions& options);
+
 // --- nanoteleop identify (identification/, docs/identify.md) ---
 struct IdentifyCommandOptions {
   std::string model;

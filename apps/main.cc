@@ -31,6 +31,7 @@ int main(int argc, char** argv) {
   ReplayCommandOptions replay_options;
   SweepCommandOptions sweep_options;
   IdentifyCommandOptions identify_options;
+  ViewCommandOptions view_options;
   CLI::App* forces = AddForcesCommand(app, forces_options);
   CLI::App* keys = AddKeysCommand(app, keys_options);
   CLI::App* materials = AddMaterialsCommand(app, materials_options);
@@ -42,6 +43,7 @@ int main(int argc, char** argv) {
   CLI::App* replay = AddReplayCommand(app, replay_options);
   CLI::App* sweep = AddSweepCommand(app, sweep_options);
   CLI::App* identify = AddIdentifyCommand(app, identify_options);
+  CLI::App* view = AddViewCommand(app, view_options);
 
   try {
     app.parse(argc, argv);
@@ -68,6 +70,7 @@ int main(int argc, char** argv) {
     if (replay->parsed()) return RunReplayCommand(replay_options);
     if (sweep->parsed()) return RunSweepCommand(sweep_options);
     if (identify->parsed()) return RunIdentifyCommand(identify_options);
+    if (view->parsed()) return RunViewCommand(view_options);
   } catch (const nanoteleop::common::Error& error) {
     std::cerr << "nanoteleop: error: " << error.what() << "\n";
     return 2;

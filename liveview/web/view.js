@@ -81,6 +81,28 @@ function connect() {
   };
 }
 
+// Scrub mode (a finished run): the slider seeks, the button plays and pauses this page's cursor on the server.
+function setUpScrub(hello) {
+  const bar = document.getElementById('scrub');
+  bar.hidden = hello.mode !== 'scrub';
+  if (hello.mode !== 'scrub') return;
+  const slider = document.getElementById('slider');
+  slider.max = String(hello.run.frames - 1);
+  slider.oninput = () => view.send({type: 'seek', index: Number(slider.value)});
+  document.getElementById('play').onclick = () => {
+    view.send({type: view.frame && view.frame.playing ? 'pause' : 'play'});
+  };
+}
+view.onHello.push(setUpScrub);
+view.onDraw.push((f) => {
+  if (!view.hello || view.hello.mode !== 'scrub') return;
+  const slider = document.getElementById('slider');
+  if (document.activeElement !== slider || f.playing) slider.value = String(f.index);
+  setText('play', f.playing ? 'pause' : 'play');
+  setText('scrub-time', formatSi(f.time_s, 's') + ' of ' + formatSi(view.hello.run.end_time_s, 's') +
+      ' (frame ' + (f.index + 1) + ' of ' + view.hello.run.frames + ')');
+});
+
 // Sends a message to the server when connected (the scrub bar, the browser device).
 view.send = (message) => {
   if (view.socket && view.socket.readyState === WebSocket.OPEN) view.socket.send(JSON.stringify(message));

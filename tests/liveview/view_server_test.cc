@@ -169,6 +169,58 @@ TEST(ViewServerTest, StreamsTheNewestFramesAtTheFrameRate) {
   EXPECT_EQ(server.frames_sent(), messages.size() - 1);
 }
 
+RecordedFrames RecordedRun(std::size_t frames) {
+  RecordedFrames recorded;
+  recorded.source = "runs/test";
+  for (std::size_t n = 0; n < frames; ++n) recorded.frames.push_back(FrameAt(n));
+  return recorded;
+}
+
+// The newest frame message of `page` (waiting up to 1 s for one after `after` messages).
+nlohmann::json NewestFrame(WebSocketClient& page, std::size_t after) {
+  page.WaitFor(after + 1, milliseconds(1000));
+  return nlohmann::json::parse(page.messages().back());
+}
+
+// Scrub mode: the page's seek, play and pause move its own cursor through the run.
+TEST(ViewServerTest, ScrubModeSeeksPlaysAndPausesThePagesCursor) {
+  ViewServer server(AnyFreePort(), RecordedRun(5000), TestScene());  // 5 s of frames at 1 ms
+  WebSocketClient page(server.port(), "/ws");
+  ASSERT_TRUE(page.connected());
+  ASSERT_GE(page.WaitFor(2, milliseconds(2000)), 2u);
+  const nlohmann::json hello = nlohmann::json::parse(page.messages()[0]);
+  EXPECT_EQ(hello["mode"], "scrub");
+  EXPECT_EQ(hello["run"]["frames"], 5000);
+  EXPECT_EQ(hello["run"]["source"], "runs/test");
+  EXPECT_EQ(hello["run"]["series"]["time_s"].size(), 2000u);  // downsampled for the whole-run plots
+  EXPECT_DOUBLE_EQ(hello["run"]["series"]["time_s"].back().get<double>(), 5.0);
+  EXPECT_EQ(NewestFrame(page, 1)["index"], 0);  // paused at the start
+
+  page.Send(R"({"type":"seek","index":1234})");
+  std::this_thread::sleep_for(milliseconds(200));
+  nlohmann::json frame = NewestFrame(page, page.messages().size());
+  EXPECT_EQ(frame["index"], 1234);
+  EXPECT_EQ(frame["sequence"], 1234);
+  EXPECT_FALSE(frame["playing"].get<bool>());
+
+  page.Send(R"({"type":"play"})");
+  std::this_thread::sleep_for(milliseconds(300));
+  frame = NewestFrame(page, page.messages().size());
+  EXPECT_TRUE(frame["playing"].get<bool>());
+  EXPECT_GT(frame["index"].get<int>(), 1234 + 100);  // real time: ~300 frames of 1 ms in 0.3 s
+
+  page.Send(R"({"type":"pause"})");
+  std::this_thread::sleep_for(milliseconds(200));
+  const int paused = NewestFrame(page, page.messages().size())["index"].get<int>();
+  std::this_thread::sleep_for(milliseconds(200));
+  EXPECT_EQ(NewestFrame(page, page.messages().size())["index"].get<int>(), paused);
+
+  page.Send(R"({"type":"seek","index":99999})");  // clamped to the last frame
+  page.Send(R"({"type":"nonsense"})");           // ignored
+  std::this_thread::sleep_for(milliseconds(200));
+  EXPECT_EQ(NewestFrame(page, page.messages().size())["index"], 4999);
+}
+
 // A socket that completes the WebSocket handshake and then never reads: the absent page of a stuck browser tab.
 int ConnectWithoutReading(int port) {
   const int fd = socket(AF_INET, SOCK_STREAM, 0);
