@@ -166,7 +166,7 @@ TEST(ViewServerTest, StreamsTheNewestFramesAtTheFrameRate) {
     previous = sequence;
   }
   EXPECT_GT(previous, written.load() - 200);  // the last frame sent is recent, not a stale one
-  EXPECT_EQ(server.frames_sent(), messages.size() - 1);
+  EXPECT_GE(server.frames_sent(), messages.size() - 1);  // counted when sent; more may have gone since
 }
 
 RecordedFrames RecordedRun(std::size_t frames) {
