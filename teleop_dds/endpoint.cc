@@ -7,12 +7,14 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <ctime>
 #include <optional>
 #include <random>
 #include <string>
 #include <type_traits>
 
 #include "common/enum_names.h"
+#include "common/latest_value.h"
 #include "common/error.h"
 #include "teleop_dds/internal/dds_entity.h"
 #include "teleop_dds/internal/domain_reference.h"
@@ -121,6 +123,13 @@ class Deadline {
   std::chrono::steady_clock::time_point end_;
 };
 
+// CLOCK_MONOTONIC, ns: the clock of a frame's receipt time (endpoint.h, TakeNewest).
+std::int64_t MonotonicNs() noexcept {
+  timespec now{};
+  clock_gettime(CLOCK_MONOTONIC, &now);
+  return static_cast<std::int64_t>(now.tv_sec) * 1000000000 + now.tv_nsec;
+}
+
 bool SameGuid(const dds_guid_t& a, const dds_guid_t& b) noexcept { return std::memcmp(a.v, b.v, sizeof a.v) == 0; }
 
 // True when one of the endpoints matched with `entity` belongs to `participant`.
@@ -177,8 +186,14 @@ class EndpointCore {
     stream_writer_ = Created(dds_create_writer(publisher_.get(), (master ? command_topic_ : feedback_topic_).get(),
                                                stream.get(), nullptr),
                              "dds_create_writer(stream)", params_);
+    realtime_ = params_.clock == DdsParams::Clock::kRealtime;
+    ListenerPtr listener(realtime_ ? dds_create_listener(this) : nullptr);
+    if (realtime_) {
+      dds_lset_data_available(listener.get(), master ? &EndpointCore::OnStreamData<nanoteleop_wire_FeedbackFrame>
+                                                     : &EndpointCore::OnStreamData<nanoteleop_wire_CommandFrame>);
+    }
     stream_reader_ = Created(dds_create_reader(subscriber_.get(), (master ? feedback_topic_ : command_topic_).get(),
-                                               stream.get(), nullptr),
+                                               stream.get(), listener.get()),
                              "dds_create_reader(stream)", params_);
     announcement_writer_ = Created(
         dds_create_writer(publisher_.get(),
@@ -199,9 +214,12 @@ class EndpointCore {
           params_);
     Check(dds_set_status_mask(stream_reader_.get(), DDS_SUBSCRIPTION_MATCHED_STATUS),
           "dds_set_status_mask(reader)", params_);
+    arrival_guard_ = Created(dds_create_guardcondition(participant_.get()), "dds_create_guardcondition(arrival)",
+                             params_);
     frame_waitset_ = Created(dds_create_waitset(participant_.get()), "dds_create_waitset(frames)", params_);
-    Check(dds_waitset_attach(frame_waitset_.get(), stream_condition_.get(), 0), "dds_waitset_attach(stream)",
-          params_);
+    // Lock step waits for the reader's data; real time for the listener's deposit (the listener takes the data).
+    Check(dds_waitset_attach(frame_waitset_.get(), (realtime_ ? arrival_guard_ : stream_condition_).get(), 0),
+          "dds_waitset_attach(stream)", params_);
     Check(dds_waitset_attach(frame_waitset_.get(), stop_guard_.get(), 0), "dds_waitset_attach(stop)", params_);
     peer_waitset_ = Created(dds_create_waitset(participant_.get()), "dds_create_waitset(peer)", params_);
     for (const dds_entity_t entity : {announcement_condition_.get(), stream_writer_.get(), stream_reader_.get(),
@@ -209,6 +227,14 @@ class EndpointCore {
       Check(dds_waitset_attach(peer_waitset_.get(), entity, 0), "dds_waitset_attach(peer)", params_);
     }
   }
+
+  // The listener must not run while the members it uses are destroyed: dds_set_listener waits for a callback in
+  // progress to return.
+  ~EndpointCore() {
+    if (realtime_ && stream_reader_.get() > 0) dds_set_listener(stream_reader_.get(), nullptr);
+  }
+  EndpointCore(const EndpointCore&) = delete;
+  EndpointCore& operator=(const EndpointCore&) = delete;
 
   const DdsParams& params() const noexcept { return params_; }
   Role role() const noexcept { return role_; }
@@ -263,6 +289,7 @@ class EndpointCore {
 
   template <typename Frame>
   WaitStatus WaitFrame(std::uint64_t tick, double timeout_s, Frame* out) noexcept {
+    if (realtime_) return WaitDeposit(tick, timeout_s, out);
     auto* sample = Sample<Frame>();
     const Deadline deadline(timeout_s);
     for (;;) {
@@ -286,8 +313,12 @@ class EndpointCore {
   }
 
   template <typename Frame>
-  WaitStatus TakeNewest(Frame* out) noexcept {
+  WaitStatus TakeNewest(Frame* out, std::int64_t* receipt_ns) noexcept {
     if (stop_.load()) return WaitStatus::kStopped;
+    if (realtime_) {
+      const WaitStatus status = TakeDeposit(out, receipt_ns);
+      return status == WaitStatus::kTimeout ? WaitStatus::kNothingNew : status;
+    }
     auto* sample = Sample<Frame>();
     WaitStatus status = WaitStatus::kNothingNew;
     while (TakeValid(sample)) {
@@ -302,6 +333,12 @@ class EndpointCore {
       }
     }
     return status;
+  }
+
+  template <typename Frame>
+  void SetReceiveHook(void (*hook)(const Frame& frame, void* context) noexcept, void* context) noexcept {
+    hook_context_.store(context, std::memory_order_relaxed);
+    Hook<Frame>().store(hook, std::memory_order_release);
   }
 
   void RequestStop() noexcept {
@@ -319,6 +356,7 @@ class EndpointCore {
 
   EndpointCounters counters() const noexcept {
     EndpointCounters counters = counters_;
+    counters.frames_received += deposits_received_.load(std::memory_order_relaxed);
     dds_requested_deadline_missed_status_t status{};
     if (dds_get_requested_deadline_missed_status(stream_reader_.get(), &status) == DDS_RETCODE_OK) {
       counters.deadline_misses = status.total_count;
@@ -327,6 +365,126 @@ class EndpointCore {
   }
 
  private:
+  struct ListenerDeleter {
+    void operator()(dds_listener_t* listener) const noexcept { dds_delete_listener(listener); }
+  };
+  using ListenerPtr = std::unique_ptr<dds_listener_t, ListenerDeleter>;
+
+  // A frame as the listener left it: the frame and its receipt time (CLOCK_MONOTONIC, ns).
+  template <typename Frame>
+  struct Deposit {
+    Frame frame{};
+    std::int64_t receipt_ns = 0;
+  };
+
+  template <typename Frame>
+  common::LatestValue<Deposit<Frame>>& Mailbox() noexcept {
+    if constexpr (std::is_same_v<Frame, CommandFrame>) {
+      return command_mailbox_;
+    } else {
+      static_assert(std::is_same_v<Frame, FeedbackFrame>);
+      return feedback_mailbox_;
+    }
+  }
+
+  // Real time, on Cyclone's thread that delivers the stream's data: takes every valid sample into the mailbox
+  // (the newest wins), wakes a WaitFrame, and runs the receive hook. No allocation (the sample is the listener's
+  // own, allocated with the core).
+  template <typename WireFrame>
+  static void OnStreamData(dds_entity_t reader, void* argument) {
+    auto* core = static_cast<EndpointCore*>(argument);
+    using Frame = std::conditional_t<std::is_same_v<WireFrame, nanoteleop_wire_CommandFrame>, CommandFrame,
+                                     FeedbackFrame>;
+    WireFrame* sample = core->ListenerSample<WireFrame>();
+    void* buffer[1] = {sample};
+    dds_sample_info_t info;
+    while (dds_take(reader, buffer, &info, 1, 1) > 0) {
+      if (!info.valid_data) continue;
+      Deposit<Frame> deposit;
+      FromWire(*sample, &deposit.frame);
+      deposit.receipt_ns = MonotonicNs();
+      core->Mailbox<Frame>().Store(deposit);
+      core->deposits_received_.fetch_add(1, std::memory_order_relaxed);
+      dds_set_guardcondition(core->arrival_guard_.get(), true);
+      if (auto* hook = core->Hook<Frame>().load(std::memory_order_acquire)) {
+        hook(deposit.frame, core->hook_context_.load(std::memory_order_relaxed));
+      }
+    }
+  }
+
+  template <typename Frame>
+  auto& Hook() noexcept {
+    if constexpr (std::is_same_v<Frame, CommandFrame>) {
+      return command_hook_;
+    } else {
+      return feedback_hook_;
+    }
+  }
+
+  template <typename WireFrame>
+  WireFrame* ListenerSample() noexcept {
+    if constexpr (std::is_same_v<WireFrame, nanoteleop_wire_CommandFrame>) {
+      return &listener_command_sample_;
+    } else {
+      return &listener_feedback_sample_;
+    }
+  }
+
+  // Real time: the newest deposit not returned before. kReceived (a later tick of the peer), kPeerRestarted
+  // (another incarnation), kUnexpectedTick never; kTimeout when nothing new (TakeNewest says kNothingNew).
+  template <typename Frame>
+  WaitStatus TakeDeposit(Frame* out, std::int64_t* receipt_ns) noexcept {
+    std::uint64_t version = 0;
+    const Deposit<Frame> deposit = Mailbox<Frame>().Load(&version);
+    if (version == deposits_seen_) return WaitStatus::kTimeout;
+    deposits_seen_ = version;
+    if (!FromPeer(deposit.frame)) {
+      *out = deposit.frame;
+      if (receipt_ns != nullptr) *receipt_ns = deposit.receipt_ns;
+      return WaitStatus::kPeerRestarted;
+    }
+    if (has_returned_ && deposit.frame.tick <= last_returned_tick_) {
+      ++counters_.frames_stale;
+      return WaitStatus::kTimeout;
+    }
+    *out = deposit.frame;
+    if (receipt_ns != nullptr) *receipt_ns = deposit.receipt_ns;
+    has_returned_ = true;
+    last_returned_tick_ = deposit.frame.tick;
+    return WaitStatus::kReceived;
+  }
+
+  // Real time WaitFrame: the newest deposit of `tick` or later, waiting on the listener's guard condition. An
+  // earlier tick is dropped (frames_stale), as in lock step.
+  template <typename Frame>
+  WaitStatus WaitDeposit(std::uint64_t tick, double timeout_s, Frame* out) noexcept {
+    const Deadline deadline(timeout_s);
+    for (;;) {
+      if (stop_.load()) return WaitStatus::kStopped;
+      bool triggered = false;
+      dds_take_guardcondition(arrival_guard_.get(), &triggered);
+      std::uint64_t version = 0;
+      const Deposit<Frame> deposit = Mailbox<Frame>().Load(&version);
+      if (version != deposits_seen_) {
+        deposits_seen_ = version;
+        if (!FromPeer(deposit.frame)) {
+          *out = deposit.frame;
+          return WaitStatus::kPeerRestarted;
+        }
+        if (deposit.frame.tick >= tick) {
+          *out = deposit.frame;
+          has_returned_ = true;
+          last_returned_tick_ = deposit.frame.tick;
+          return deposit.frame.tick == tick ? WaitStatus::kReceived : WaitStatus::kUnexpectedTick;
+        }
+        ++counters_.frames_stale;
+      }
+      const dds_duration_t remaining = deadline.Remaining();
+      if (remaining <= 0) return WaitStatus::kTimeout;
+      dds_waitset_wait(frame_waitset_.get(), nullptr, 0, remaining);
+    }
+  }
+
   template <typename Frame>
   auto* Sample() noexcept {
     if constexpr (std::is_same_v<Frame, CommandFrame>) {
@@ -412,6 +570,18 @@ class EndpointCore {
   const DdsParams params_;
   const Role role_;
   const std::uint64_t incarnation_;
+  // Real time: what the stream's listener deposits, and its own C samples. Declared before the entities, so they
+  // outlive every callback.
+  bool realtime_ = false;
+  common::LatestValue<Deposit<CommandFrame>> command_mailbox_;
+  common::LatestValue<Deposit<FeedbackFrame>> feedback_mailbox_;
+  nanoteleop_wire_CommandFrame listener_command_sample_{};
+  nanoteleop_wire_FeedbackFrame listener_feedback_sample_{};
+  std::atomic<std::uint64_t> deposits_received_{0};
+  std::atomic<void (*)(const CommandFrame&, void*) noexcept> command_hook_{nullptr};
+  std::atomic<void (*)(const FeedbackFrame&, void*) noexcept> feedback_hook_{nullptr};
+  std::atomic<void*> hook_context_{nullptr};
+  std::uint64_t deposits_seen_ = 0;  // the mailbox version the tick thread last looked at
   internal::DomainReference domain_;
   DdsEntity participant_;
   DdsEntity publisher_;
@@ -427,6 +597,7 @@ class EndpointCore {
   DdsEntity stream_condition_;
   DdsEntity announcement_condition_;
   DdsEntity stop_guard_;
+  DdsEntity arrival_guard_;
   DdsEntity frame_waitset_;
   DdsEntity peer_waitset_;
 
@@ -491,8 +662,12 @@ WaitStatus Endpoint<Sent, Received>::WaitFrame(std::uint64_t tick, double timeou
   return core_->WaitFrame(tick, timeout_s, out);
 }
 template <typename Sent, typename Received>
-WaitStatus Endpoint<Sent, Received>::TakeNewest(Received* out) noexcept {
-  return core_->TakeNewest(out);
+WaitStatus Endpoint<Sent, Received>::TakeNewest(Received* out, std::int64_t* receipt_ns) noexcept {
+  return core_->TakeNewest(out, receipt_ns);
+}
+template <typename Sent, typename Received>
+void Endpoint<Sent, Received>::SetReceiveHook(ReceiveHook hook, void* context) noexcept {
+  core_->SetReceiveHook<Received>(hook, context);
 }
 template <typename Sent, typename Received>
 void Endpoint<Sent, Received>::RequestStop() noexcept {

@@ -13,6 +13,8 @@
 ///                 its own clock and wants only the newest frame: a retransmitted old frame is worth less than the
 ///                 next one, and a lost one is superseded a period later. The reader counts a deadline miss for
 ///                 every deadline_s without a frame (requested-deadline-missed status).
+///                 The reader's listener takes each frame into a mailbox as it is delivered (TakeNewest), so no
+///                 application thread is woken per frame: each side's tick thread wakes on its own clock only.
 ///   nanoteleop/announcement/master, nanoteleop/announcement/slave  Announcement, one topic per role
 ///       RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 1 (writer and reader): the newest announcement of each side is kept
 ///       by its writer and handed to a reader that appears later, so the two processes may start in either order.
@@ -101,7 +103,8 @@ class Endpoint {
   /// allocation.
   bool Publish(const Sent& frame) noexcept;
 
-  /// Lock step: waits up to `timeout_s` for the peer's frame of `tick`. Frames of the peer with an earlier tick are
+  /// Waits up to `timeout_s` for the peer's frame of `tick` (lock step; on the real-time clock the newest frame the
+  /// listener deposited, woken by it). Frames of the peer with an earlier tick are
   /// dropped (frames_stale); a frame of another incarnation ends the wait with kPeerRestarted, one with a later tick
   /// with kUnexpectedTick (both written to `*out`). Before any WaitForPeer the first frame's incarnation is taken as
   /// the peer's. `*out` is written only when the status says so. noexcept, no allocation.
@@ -109,8 +112,20 @@ class Endpoint {
 
   /// Real time: the newest frame received since the last call, without waiting: kReceived (a frame of the peer
   /// with a later tick than the last returned), kPeerRestarted (another incarnation), kNothingNew, or kStopped.
-  /// noexcept, no allocation.
-  WaitStatus TakeNewest(Received* out) noexcept;
+  /// On the real-time clock the frame is already in the process: the stream reader's listener takes every frame,
+  /// on the thread Cyclone delivers it on (its receive thread for a peer in another process; the publishing thread
+  /// within one process), into a mailbox (common/latest_value.h) the moment it arrives, so a tick reads it without a
+  /// DDS call and no thread is woken per frame; `*receipt_ns` (if given) is when the listener had it, on
+  /// CLOCK_MONOTONIC (ns). In lock step it is left as it was (the frame is taken from the reader now). noexcept,
+  /// no allocation.
+  WaitStatus TakeNewest(Received* out, std::int64_t* receipt_ns = nullptr) noexcept;
+  /// A function run on the delivering thread (see TakeNewest) for every frame the real-time listener deposits,
+  /// right after the deposit: for a reflex that must answer before any tick thread could wake (the round-trip benchmark's echo,
+  /// docs/performance.md). It must be short and must not block; it may call Publish, and then no other thread
+  /// may publish on this endpoint. Set it before WaitForPeer; nullptr removes it. Real-time clock only (lock step
+  /// has no listener). noexcept.
+  using ReceiveHook = void (*)(const Received& frame, void* context) noexcept;
+  void SetReceiveHook(ReceiveHook hook, void* context) noexcept;
 
   /// Wakes every wait of this endpoint now and makes every later one return kStopped at once. Any thread;
   /// noexcept; not async-signal-safe.

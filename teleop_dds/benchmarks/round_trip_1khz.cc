@@ -5,11 +5,17 @@
 // argument `--slave`). Both processes use the real endpoints with the real-time QoS of teleop_dds (DdsParams::Clock
 // ::kRealtime: BEST_EFFORT, KEEP_LAST 1, DEADLINE deadline_s; the embedded loopback-only configuration unless
 // CYCLONEDDS_URI is set). The master publishes CommandFrame n at the start of period n of an absolute
-// CLOCK_MONOTONIC schedule (clock_nanosleep TIMER_ABSTIME) and waits for FeedbackFrame n, which the slave sends as
-// soon as command n arrives. Per tick the master records the round trip (CLOCK_MONOTONIC, send to receipt) and how
-// late it woke up into histograms allocated before the first tick; a tick whose answer does not arrive within the
-// period is a deadline miss, one without an answer after kLostPeriods periods is lost (the master then goes on with
-// the next tick: a late start catches up at once, so the run has exactly duration × 1 kHz ticks).
+// CLOCK_MONOTONIC schedule (clock_nanosleep TIMER_ABSTIME); the slave answers command n with FeedbackFrame n as soon
+// as it arrives. Two ways to answer and receive, `--echo`:
+//   listener (default; ddsperf's default, its listener mode): the slave answers in the endpoint's receive hook on
+//     Cyclone's receive thread, and the master's receive hook stamps each answer's arrival there; the master's tick
+//     thread only sends. The round trip is what the transport takes, with no application thread woken on the way.
+//   thread (ddsperf's waitset mode): the slave's and the master's own threads wait for the frame (WaitFrame) and are
+//     woken for it, two thread wake-ups per round trip.
+// The round trip is send to receipt on CLOCK_MONOTONIC, kept per tick in arrays allocated before the first tick; a
+// tick whose answer does not arrive within the period is a deadline miss, one without an answer after kLostPeriods
+// periods is lost (the master goes on with the next tick: a late start catches up at once, so the run has exactly
+// duration × 1 kHz ticks). Also recorded: how late the master's tick thread woke up.
 //
 // Reported: p50, p90, p99, p99.9 and max of the round trip in µs (1 µs bins, upper bin edge; the max exact), the
 // same p50/p99 as the count-weighted mean over one-second windows (how ddsperf reports: one line a second), lost
@@ -18,7 +24,7 @@
 // tick threads, Cyclone's C allocations included (tests/teleop_dds/malloc_counter.h). The last line of
 // the output is one JSON object with all of it (scripts/bench_dds.sh reads it).
 //
-// Usage: teleop_dds_round_trip [--duration SECONDS]   (default 60)
+// Usage: teleop_dds_round_trip [--duration SECONDS] [--echo listener|thread]   (defaults 60, listener)
 // The domain id and partition are drawn from the master's process id, so a concurrent test run is not disturbed.
 
 #include <spawn.h>
@@ -30,18 +36,18 @@
 #include "tests/teleop_dds/malloc_counter.h"     // replaces malloc, calloc and realloc
 
 #include <algorithm>
+#include <atomic>
 #include <cerrno>
+#include <chrono>
 #include <cmath>
 #include <csignal>
 #include <cstdint>
 #include <cstdio>
-#include <pthread.h>
-#include <sched.h>
-#include <cstdlib>
 #include <cstdlib>
 #include <exception>
 #include <string>
 #include <string_view>
+#include <thread>
 #include <vector>
 
 #include "common/error.h"
@@ -137,12 +143,6 @@ DdsParams RoundTripParams(std::uint32_t domain_id, std::string partition) {
 
 template <typename Endpoint>
 void FindPeer(Endpoint& endpoint, std::string_view who) {
-  if (std::getenv("RT_FIFO") != nullptr) {
-    sched_param param{};
-    param.sched_priority = std::atoi(std::getenv("RT_FIFO"));
-    const int rc = pthread_setschedparam(pthread_self(), SCHED_FIFO, &param);
-    std::fprintf(stderr, "%s: fifo %d rc %d\n", std::string(who).c_str(), param.sched_priority, rc);
-  }
   endpoint.Announce(Announcement{});
   Announcement peer;
   if (endpoint.WaitForPeer(kPeerTimeout_s, &peer) != WaitStatus::kReceived) {
@@ -160,20 +160,82 @@ struct SlaveReport {
   long long frames_stale = 0;
 };
 
-// The slave: answers every command with the feedback of its tick until the last tick or kSlaveIdleTimeout_s of
-// silence.
-void PinFromEnv(const char* name) {
-  if (std::getenv(name) == nullptr) return;
-  cpu_set_t set;
-  CPU_ZERO(&set);
-  CPU_SET(std::atoi(std::getenv(name)), &set);
-  const int rc = sched_setaffinity(0, sizeof set, &set);
-  std::fprintf(stderr, "%s rc %d\n", name, rc);
+enum class Echo { kListener, kThread };
+
+Echo ParseEcho(std::string_view text) {
+  if (text == "listener") return Echo::kListener;
+  if (text == "thread") return Echo::kThread;
+  throw common::ValidationError("--echo (" + std::string(text) + ") must be one of listener, thread");
 }
 
-int RunSlave(std::uint32_t domain_id, const std::string& partition, std::uint64_t ticks) {
-  PinFromEnv("PIN_SLAVE");
+std::string_view EchoName(Echo echo) { return echo == Echo::kListener ? "listener" : "thread"; }
+
+// The slave's answer on Cyclone's receive thread (Echo::kListener). Its mallocs are counted on that thread.
+struct ListenerEcho {
+  SlaveEndpoint* endpoint = nullptr;
+  FeedbackFrame feedback{};
+  std::atomic<long long> answered{0};
+  std::atomic<long long> mallocs{0};
+  std::atomic<std::uint64_t> last_tick{0};
+
+  static void Answer(const CommandFrame& command, void* context) noexcept {
+    auto* echo = static_cast<ListenerEcho*>(context);
+    echo->feedback.tick = command.tick;
+    echo->feedback.record.ticks_done = command.tick;
+    const bool measured = command.tick >= static_cast<std::uint64_t>(kWarmupTicks);
+    const long before = nanoteleop::testing::t_mallocs;
+    nanoteleop::testing::t_count_mallocs = measured;
+    echo->endpoint->Publish(echo->feedback);
+    nanoteleop::testing::t_count_mallocs = false;
+    echo->mallocs.fetch_add(nanoteleop::testing::t_mallocs - before, std::memory_order_relaxed);
+    echo->last_tick.store(command.tick, std::memory_order_relaxed);
+    echo->answered.fetch_add(1, std::memory_order_release);
+  }
+};
+
+// The slave of Echo::kListener: its thread only watches the count of answers, until the last tick or
+// kSlaveIdleTimeout_s without one.
+int RunListenerSlave(SlaveEndpoint& slave, std::uint64_t ticks) {
+  ListenerEcho echo;
+  echo.endpoint = &slave;
+  slave.SetReceiveHook(&ListenerEcho::Answer, &echo);
+  FindPeer(slave, "slave");
+  const std::uint64_t misses_before = slave.counters().deadline_misses;
+  long long allocations_before = -1;
+  long long last_answered = -1;
+  auto last_change = std::chrono::steady_clock::now();
+  while (echo.last_tick.load() + 1 < ticks) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    const long long answered = echo.answered.load(std::memory_order_acquire);
+    if (allocations_before < 0 && echo.last_tick.load() >= static_cast<std::uint64_t>(kWarmupTicks)) {
+      allocations_before = nanoteleop::testing::g_allocation_count.load();
+    }
+    if (answered != last_answered) {
+      last_answered = answered;
+      last_change = std::chrono::steady_clock::now();
+    } else if (std::chrono::steady_clock::now() - last_change >
+               std::chrono::duration<double>(kSlaveIdleTimeout_s)) {
+      break;
+    }
+  }
+  slave.SetReceiveHook(nullptr, nullptr);
+  SlaveReport report;
+  report.answered = echo.answered.load();
+  report.allocations =
+      allocations_before < 0 ? 0 : nanoteleop::testing::g_allocation_count.load() - allocations_before;
+  report.mallocs = echo.mallocs.load();
+  report.dds_deadline_misses = static_cast<long long>(slave.counters().deadline_misses - misses_before);
+  report.frames_stale = static_cast<long long>(slave.counters().frames_stale);
+  std::printf("%lld %lld %lld %lld %lld\n", report.answered, report.allocations, report.mallocs,
+              report.dds_deadline_misses, report.frames_stale);
+  return 0;
+}
+
+// The slave of Echo::kThread: answers every command with the feedback of its tick until the last tick or
+// kSlaveIdleTimeout_s of silence.
+int RunSlave(std::uint32_t domain_id, const std::string& partition, std::uint64_t ticks, Echo echo) {
   SlaveEndpoint slave(RoundTripParams(domain_id, partition));
+  if (echo == Echo::kListener) return RunListenerSlave(slave, ticks);
   FindPeer(slave, "slave");
   CommandFrame command;
   FeedbackFrame feedback{};
@@ -205,11 +267,11 @@ int RunSlave(std::uint32_t domain_id, const std::string& partition, std::uint64_
 // The slave process, its stdout a pipe to the master. The destructor kills and reaps a slave still running.
 class SlaveProcess {
  public:
-  SlaveProcess(std::uint32_t domain_id, const std::string& partition, std::uint64_t ticks) {
+  SlaveProcess(std::uint32_t domain_id, const std::string& partition, std::uint64_t ticks, Echo echo) {
     int fds[2];
     if (::pipe(fds) != 0) throw common::Error("teleop_dds_round_trip: pipe failed");
     std::vector<std::string> args = {"teleop_dds_round_trip", "--slave", std::to_string(domain_id), partition,
-                                     std::to_string(ticks)};
+                                     std::to_string(ticks), std::string(EchoName(echo))};
     std::vector<char*> argv;
     for (std::string& arg : args) argv.push_back(arg.data());
     argv.push_back(nullptr);
@@ -270,13 +332,28 @@ class SlaveProcess {
   int report_fd_ = -1;
 };
 
-int RunMaster(double duration_s) {
+// The master's receive hook of Echo::kListener: stamps each answer's arrival on Cyclone's receive thread.
+struct Receipts {
+  std::vector<std::atomic<std::int64_t>> receipt_ns;
+
+  static void Stamp(const FeedbackFrame& feedback, void* context) noexcept {
+    auto* receipts = static_cast<Receipts*>(context);
+    if (feedback.tick >= receipts->receipt_ns.size()) return;
+    std::int64_t none = 0;
+    receipts->receipt_ns[feedback.tick].compare_exchange_strong(none, MonotonicNs(), std::memory_order_relaxed);
+  }
+};
+
+int RunMaster(double duration_s, Echo echo) {
   const auto ticks = static_cast<std::uint64_t>(std::llround(duration_s * 1e9 / static_cast<double>(kPeriod_ns)));
   const auto domain_id = static_cast<std::uint32_t>(1 + ::getpid() % 230);
   const std::string partition = "nanoteleop-round-trip-" + std::to_string(::getpid());
-  SlaveProcess slave_process(domain_id, partition, ticks + kWarmupTicks);
-  PinFromEnv("PIN_MASTER");
+  const std::uint64_t total_ticks = ticks + kWarmupTicks;
+  SlaveProcess slave_process(domain_id, partition, total_ticks, echo);
   MasterEndpoint master(RoundTripParams(domain_id, partition));
+  Receipts receipts{std::vector<std::atomic<std::int64_t>>(total_ticks)};
+  std::vector<std::int64_t> send_ns(total_ticks, 0);
+  if (echo == Echo::kListener) master.SetReceiveHook(&Receipts::Stamp, &receipts);
   FindPeer(master, "master");
 
   Histogram round_trip;
@@ -290,24 +367,9 @@ int RunMaster(double duration_s) {
   const double lost_timeout_s = kLostPeriods * static_cast<double>(kPeriod_ns) * 1e-9;
   std::uint64_t misses_before = 0;
   long allocations_before = 0;
-  std::int64_t next_ns = MonotonicNs() + kPeriod_ns;
-  for (std::uint64_t tick = 0; tick < ticks + kWarmupTicks; ++tick, next_ns += kPeriod_ns) {
-    const bool measured = tick >= static_cast<std::uint64_t>(kWarmupTicks);
-    if (tick == static_cast<std::uint64_t>(kWarmupTicks)) {
-      misses_before = master.counters().deadline_misses;
-      allocations_before = nanoteleop::testing::g_allocation_count.load();
-      nanoteleop::testing::t_count_mallocs = true;
-    }
-    SleepUntil(next_ns);
-    const std::int64_t start_ns = MonotonicNs();
-    command.tick = tick;
-    command.command.sequence = tick;
-    master.Publish(command);
-    const WaitStatus status = master.WaitFrame(tick, lost_timeout_s, &feedback);
-    const std::int64_t elapsed_ns = MonotonicNs() - start_ns;
-    if (!measured) continue;
-    wakeup_lateness.Add(start_ns - next_ns);
-    if (status == WaitStatus::kReceived) {
+  // One measured tick's round trip (or its loss) into the histograms and counts.
+  const auto account = [&](std::uint64_t tick, bool received, std::int64_t elapsed_ns) {
+    if (received && elapsed_ns <= kLostPeriods * kPeriod_ns) {
       round_trip.Add(elapsed_ns);
       window.Add(elapsed_ns);
       if (elapsed_ns > kPeriod_ns) ++deadline_miss_ticks;
@@ -319,6 +381,33 @@ int RunMaster(double duration_s) {
       windowed.AddWindow(window);
       window.Clear();
     }
+  };
+  std::int64_t next_ns = MonotonicNs() + kPeriod_ns;
+  for (std::uint64_t tick = 0; tick < total_ticks; ++tick, next_ns += kPeriod_ns) {
+    const bool measured = tick >= static_cast<std::uint64_t>(kWarmupTicks);
+    if (tick == static_cast<std::uint64_t>(kWarmupTicks)) {
+      misses_before = master.counters().deadline_misses;
+      allocations_before = nanoteleop::testing::g_allocation_count.load();
+      nanoteleop::testing::t_count_mallocs = true;
+    }
+    SleepUntil(next_ns);
+    const std::int64_t start_ns = MonotonicNs();
+    if (measured) wakeup_lateness.Add(start_ns - next_ns);
+    command.tick = tick;
+    command.command.sequence = tick;
+    send_ns[tick] = start_ns;
+    master.Publish(command);
+    if (echo == Echo::kListener) continue;
+    const WaitStatus status = master.WaitFrame(tick, lost_timeout_s, &feedback);
+    if (measured) account(tick, status == WaitStatus::kReceived, MonotonicNs() - start_ns);
+  }
+  if (echo == Echo::kListener) {
+    SleepUntil(next_ns + kLostPeriods * kPeriod_ns);  // the last answers' time to arrive
+    master.SetReceiveHook(nullptr, nullptr);
+    for (std::uint64_t tick = kWarmupTicks; tick < total_ticks; ++tick) {
+      const std::int64_t receipt = receipts.receipt_ns[tick].load(std::memory_order_relaxed);
+      account(tick, receipt != 0, receipt - send_ns[tick]);
+    }
   }
   nanoteleop::testing::t_count_mallocs = false;
   const long allocations = nanoteleop::testing::g_allocation_count.load() - allocations_before;
@@ -326,8 +415,9 @@ int RunMaster(double duration_s) {
   const SlaveReport slave = slave_process.Finish();
 
   const double miss_rate = static_cast<double>(deadline_miss_ticks) / static_cast<double>(ticks);
-  std::printf("teleop_dds round trip, two processes, real-time QoS, %llu ticks at 1 kHz (%g s)\n",
-              static_cast<unsigned long long>(ticks), duration_s);
+  std::printf("teleop_dds round trip, two processes, real-time QoS, %llu ticks at 1 kHz (%g s), echo on the %s\n",
+              static_cast<unsigned long long>(ticks), duration_s,
+              echo == Echo::kListener ? "receive thread (listener)" : "tick threads (thread)");
   std::printf("  round trip us: p50 %.0f  p90 %.0f  p99 %.0f  p99.9 %.0f  max %.1f"
               "  (1 s windows: p50 %.1f, p99 %.1f)\n",
               round_trip.QuantileUs(0.50), round_trip.QuantileUs(0.90), round_trip.QuantileUs(0.99),
@@ -340,14 +430,15 @@ int RunMaster(double duration_s) {
   std::printf("  allocations in the tick loops: C++ master %ld, slave %lld; mallocs (Cyclone's too) master %ld, "
               "slave %lld\n", allocations, slave.allocations, nanoteleop::testing::t_mallocs, slave.mallocs);
   std::printf(
-      "{\"benchmark\": \"teleop_dds_round_trip\", \"duration_s\": %g, \"ticks\": %llu, \"period_us\": %lld, "
+      "{\"benchmark\": \"teleop_dds_round_trip\", \"echo\": \"%s\", \"duration_s\": %g, \"ticks\": %llu, \"period_us\": %lld, "
       "\"p50_us\": %.0f, \"p90_us\": %.0f, \"p99_us\": %.0f, \"p999_us\": %.0f, \"max_us\": %.1f, "
       "\"window_p50_us\": %.1f, \"window_p99_us\": %.1f, \"wakeup_p99_us\": %.0f, \"wakeup_max_us\": %.1f, "
       "\"lost\": %lld, \"deadline_miss_ticks\": %lld, \"deadline_miss_rate\": %.6f, "
       "\"dds_deadline_misses_master\": %llu, \"dds_deadline_misses_slave\": %lld, \"slave_answered\": %lld, "
       "\"allocations_master\": %ld, \"allocations_slave\": %lld, \"allocations_per_tick\": %.6f, "
       "\"mallocs_master\": %ld, \"mallocs_slave\": %lld}\n",
-      duration_s, static_cast<unsigned long long>(ticks), static_cast<long long>(kPeriod_ns / 1000),
+      std::string(EchoName(echo)).c_str(), duration_s, static_cast<unsigned long long>(ticks),
+      static_cast<long long>(kPeriod_ns / 1000),
       round_trip.QuantileUs(0.50), round_trip.QuantileUs(0.90), round_trip.QuantileUs(0.99),
       round_trip.QuantileUs(0.999), round_trip.max_us(), windowed.p50_us(), windowed.p99_us(),
       wakeup_lateness.QuantileUs(0.99), wakeup_lateness.max_us(), lost, deadline_miss_ticks, miss_rate,
@@ -368,19 +459,25 @@ double ParseDuration(std::string_view text) {
   return duration_s;
 }
 
-// `--slave DOMAIN PARTITION TICKS` is the internal role argument of the spawned slave.
+// `--slave DOMAIN PARTITION TICKS ECHO` is the internal role argument of the spawned slave.
 int Main(const std::vector<std::string_view>& args) {
-  if (args.size() == 4 && args[0] == "--slave") {
+  if (args.size() == 5 && args[0] == "--slave") {
     return RunSlave(static_cast<std::uint32_t>(std::stoul(std::string(args[1]))), std::string(args[2]),
-                    std::stoull(std::string(args[3])));
+                    std::stoull(std::string(args[3])), ParseEcho(args[4]));
   }
   double duration_s = 60.0;
-  if (args.size() == 2 && args[0] == "--duration") {
-    duration_s = ParseDuration(args[1]);
-  } else if (!args.empty()) {
-    throw common::ValidationError("usage: teleop_dds_round_trip [--duration SECONDS] (default 60)");
+  Echo echo = Echo::kListener;
+  for (std::size_t i = 0; i < args.size(); i += 2) {
+    if (i + 1 < args.size() && args[i] == "--duration") {
+      duration_s = ParseDuration(args[i + 1]);
+    } else if (i + 1 < args.size() && args[i] == "--echo") {
+      echo = ParseEcho(args[i + 1]);
+    } else {
+      throw common::ValidationError(
+          "usage: teleop_dds_round_trip [--duration SECONDS] [--echo listener|thread] (defaults 60, listener)");
+    }
   }
-  return RunMaster(duration_s);
+  return RunMaster(duration_s, echo);
 }
 
 }  // namespace

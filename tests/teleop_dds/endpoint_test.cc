@@ -6,6 +6,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <ctime>
 #include <string>
 #include <thread>
 
@@ -137,6 +138,66 @@ TEST(EndpointTest, RealtimeTakesTheNewestFrame) {
   EXPECT_EQ(slave.TakeNewest(&received), WaitStatus::kNothingNew);
   EXPECT_EQ(received.tick, 50u);
   EXPECT_EQ(slave.counters().frames_stale, 1u);
+}
+
+// Real time: the listener has the frame before the tick thread asks for it; its receipt time lies between the
+// publish and the take (CLOCK_MONOTONIC, the clock TakeNewest documents).
+TEST(EndpointTest, RealtimeFramesCarryTheirReceiptTime) {
+  ConnectedPair link(DdsParams::Clock::kRealtime);
+  auto& [master, slave] = link;
+  timespec now{};
+  const auto monotonic_ns = [&] {
+    clock_gettime(CLOCK_MONOTONIC, &now);
+    return static_cast<std::int64_t>(now.tv_sec) * 1000000000 + now.tv_nsec;
+  };
+  CommandFrame frame{};
+  frame.tick = 7;
+  const std::int64_t sent_ns = monotonic_ns();
+  ASSERT_TRUE(master.Publish(frame));
+  CommandFrame received;
+  std::int64_t receipt_ns = 0;
+  const Clock::time_point start = Clock::now();
+  WaitStatus status = WaitStatus::kNothingNew;
+  while ((status = slave.TakeNewest(&received, &receipt_ns)) == WaitStatus::kNothingNew && SecondsSince(start) < 2.0) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  const std::int64_t taken_ns = monotonic_ns();
+  ASSERT_EQ(status, WaitStatus::kReceived);
+  EXPECT_EQ(received.tick, 7u);
+  EXPECT_GE(receipt_ns, sent_ns);
+  EXPECT_LE(receipt_ns, taken_ns);
+}
+
+// Real time: a receive hook answers each command as it is delivered (the round-trip benchmark's echo; within one
+// process Cyclone delivers on the publishing thread, from another on its receive thread), and the master's
+// WaitFrame, woken by its listener, gets every answer of 200 commands in order; removed, it answers no more.
+TEST(EndpointTest, RealtimeReceiveHookAnswersOnTheReceiveThread) {
+  ConnectedPair link(DdsParams::Clock::kRealtime);
+  auto& [master, slave] = link;
+  struct Echo {
+    SlaveEndpoint* endpoint;
+    FeedbackFrame feedback{};
+    static void Answer(const CommandFrame& command, void* context) noexcept {
+      auto* echo = static_cast<Echo*>(context);
+      echo->feedback.tick = command.tick;
+      echo->feedback.record.ticks_done = command.tick * 3;
+      echo->endpoint->Publish(echo->feedback);
+    }
+  } echo{&slave};
+  slave.SetReceiveHook(&Echo::Answer, &echo);
+  CommandFrame command{};
+  FeedbackFrame answer;
+  for (std::uint64_t tick = 0; tick < 200; ++tick) {
+    command.tick = tick;
+    ASSERT_TRUE(master.Publish(command));
+    ASSERT_EQ(master.WaitFrame(tick, 2.0, &answer), WaitStatus::kReceived) << tick;
+    EXPECT_EQ(answer.record.ticks_done, tick * 3);
+  }
+  EXPECT_EQ(slave.counters().frames_received, 200u);
+  slave.SetReceiveHook(nullptr, nullptr);
+  command.tick = 200;
+  ASSERT_TRUE(master.Publish(command));
+  EXPECT_EQ(master.WaitFrame(200, 0.2, &answer), WaitStatus::kTimeout);
 }
 
 // Real time: while frames come every 1 ms no deadline (20 ms) is missed in the steady part; a 300 ms pause of the
