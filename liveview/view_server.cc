@@ -62,6 +62,17 @@ bool SameToken(std::string_view given, const std::string& token) {
   return difference == 0;
 }
 
+// A plain-text error response. Written here rather than with mg_send_http_error, which crashed CivetWeb 1.15 on a
+// keep-alive request from Chromium (a favicon's 404).
+int SendText(mg_connection* connection, int status, const char* reason, const std::string& text) {
+  mg_printf(connection,
+            "HTTP/1.1 %d %s\r\nContent-Type: text/plain; charset=utf-8\r\nContent-Length: %zu\r\n"
+            "Cache-Control: no-store\r\nConnection: close\r\n\r\n",
+            status, reason, text.size());
+  mg_write(connection, text.data(), text.size());
+  return status;
+}
+
 }  // namespace
 
 void ViewServerOptions::ValidateOrThrow() const {
@@ -130,8 +141,7 @@ bool ViewServer::Impl::Authorised(const mg_connection* connection) const {
 
 int ViewServer::Impl::HandleHttp(mg_connection* connection) {
   if (!Authorised(connection)) {
-    mg_send_http_error(connection, 403, "%s", "nanoteleop view: this address needs the token of the printed URL\n");
-    return 403;
+    return SendText(connection, 403, "Forbidden", "nanoteleop view: this address needs the token of the printed URL\n");
   }
   const mg_request_info* request = mg_get_request_info(connection);
   const std::string_view path = request->local_uri != nullptr ? request->local_uri : "/";
@@ -144,8 +154,7 @@ int ViewServer::Impl::HandleHttp(mg_connection* connection) {
     body = asset->body;
     type = asset->content_type;
   } else {
-    mg_send_http_error(connection, 404, "nanoteleop view: no such page: %s\n", std::string(path).c_str());
-    return 404;
+    return SendText(connection, 404, "Not Found", "nanoteleop view: no such page: " + std::string(path) + "\n");
   }
   const std::string cookie =
       token.empty() ? "" : std::string("Set-Cookie: ") + kTokenCookie + "=" + token + "; SameSite=Strict; HttpOnly\r\n";
