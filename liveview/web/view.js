@@ -118,8 +118,10 @@ function draw(now) {
     setText('fps', view.drawRate.toFixed(0) + ' frames/s', view.drawRate >= 30 ? 'good' : 'warn');
   }
   if (view.frame) {
+    const start = performance.now();
     showNumbers(view.frame);
     for (const callback of view.onDraw) callback(view.frame);
+    view.drawTime_s = (performance.now() - start) / 1000;  // the last frame's drawing, for the test's report
   }
   requestAnimationFrame(draw);
 }

@@ -58,7 +58,10 @@ TEST(ViewServerTest, ServesThePageItsScriptsAndThreeJsOnLoopback) {
   const testing::HttpResponse page = HttpGet(server.port(), "/");
   EXPECT_EQ(page.status, 200);
   EXPECT_EQ(page.body, std::string(FindWebAsset("/index.html")->body));
-  EXPECT_EQ(HttpGet(server.port(), "/view.js").status, 200);
+  for (const char* script : {"three/three.min.js", "view.js", "scene.js", "plots.js", "style.css"}) {
+    EXPECT_NE(page.body.find(script), std::string::npos) << script;  // the page loads each
+    EXPECT_EQ(HttpGet(server.port(), std::string("/") + script).status, 200) << script;
+  }
   const testing::HttpResponse three = HttpGet(server.port(), "/three/three.min.js");
   EXPECT_EQ(three.status, 200);
   EXPECT_NE(three.body.find("REVISION"), std::string::npos);  // three.js r111 of Debian's libjs-three
