@@ -4,6 +4,7 @@ file(GLOB assembly_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
 nanoteleop_add_library(assembly
   SOURCES ${assembly_sources}
   PUBLIC_LIBS nanoteleop::config nanoteleop::session nanoteleop::contact nanoteleop::simulation nanoteleop::teleop
+              nanoteleop::devices
               nanoteleop::actuators nanoteleop::common
   PRIVATE_LIBS nanoteleop::nanophysics)
 

@@ -145,6 +145,33 @@ void AppendRos2Keys(std::vector<KeySpec>& schema) {
   }
 }
 
+// The live devices of `nanoteleop session --device` (teleop/haptic_driver.h, docs/live.md "Devices"): the Linux
+// input device (devices/evdev_driver.h); assembly/device_setup.h reads them.
+void AppendDeviceKeys(std::vector<KeySpec>& schema) {
+  schema.push_back(Quantity("device.velocity_cutoff", d::kFrequency, ValueRule::kPositive, "50 Hz",
+                            "Cutoff of the first-order low-pass on the handle velocity a live device estimates from "
+                            "successive stamped positions (evdev in position mode)."));
+  schema.push_back(Text("device.evdev.path", "/dev/input/event0",
+                        "The Linux input event device of --device evdev (a 3-D mouse, a joystick); "
+                        "/dev/input/by-id/ names stay the same across reboots."));
+  schema.push_back(Choice("device.evdev.mode", {"position", "rate"},
+                          "position = the axes' full travel spans the master workspace; rate = an axis deflection "
+                          "is a hand velocity (device.evdev.speed at full deflection), integrated and clamped to "
+                          "the workspace."));
+  schema.push_back(Text("device.evdev.axes", "ABS_X ABS_Y ABS_Z",
+                        "The EV_ABS axes that drive x, y and z of the handle: three names (ABS_X … ABS_RZ, "
+                        "ABS_THROTTLE, ABS_WHEEL, ABS_HAT0X …) or codes 0–63, each once, '-' in front inverts one, "
+                        "none leaves one still, e.g. \"ABS_X -ABS_Y ABS_Z\"."));
+  schema.push_back(Text("device.evdev.buttons", "BTN_0 BTN_1",
+                        "The EV_KEY codes of the primary (dead-man) and secondary (clutch) button: names (BTN_0 … "
+                        "BTN_9, BTN_LEFT, BTN_TRIGGER, BTN_THUMB, BTN_SOUTH, …), codes 0–767 or none."));
+  schema.push_back(Quantity("device.evdev.dead_band", d::kDimensionless, ValueRule::kUnitInterval, "0.05",
+                            "Fraction of each axis's half range around its centre that reads as zero (the device's "
+                            "own flat when larger); below 1."));
+  schema.push_back(Quantity("device.evdev.speed", d::kVelocity, ValueRule::kPositive, "50 mm/s",
+                            "Rate mode: hand speed at full deflection of an axis."));
+}
+
 std::vector<KeySpec> MakeSchema() {
   std::vector<KeySpec> schema = {
       // --- experiment, run and logging (nanoteleop run / sweep / replay, docs/run.md) ---
@@ -549,6 +576,7 @@ std::vector<KeySpec> MakeSchema() {
   AppendLinkKeys(schema);
   AppendSafetyKeys(schema);
   AppendRos2Keys(schema);
+  AppendDeviceKeys(schema);
   return schema;
 }
 

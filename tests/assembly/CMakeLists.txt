@@ -10,3 +10,5 @@ nanoteleop_add_test(assembly_ros2_setup_test SOURCES ros2_setup_test.cc
                     LIBS nanoteleop::assembly nanoteleop::config LABELS assembly)
 nanoteleop_add_test(assembly_distributed_setup_test SOURCES distributed_setup_test.cc
                     LIBS nanoteleop::assembly nanoteleop::config LABELS assembly)
+nanoteleop_add_test(assembly_device_setup_test SOURCES device_setup_test.cc
+                    LIBS nanoteleop::assembly nanoteleop::config LABELS assembly)

@@ -1,0 +1,5 @@
+file(GLOB devices_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cc)
+foreach(source ${devices_tests})
+  get_filename_component(name ${source} NAME_WE)
+  nanoteleop_add_test(devices_${name} SOURCES ${source} LIBS nanoteleop::devices LABELS devices)
+endforeach()
