@@ -1,7 +1,7 @@
 # liveview/: the browser view (docs/live.md "Browser view") — the embedded HTTP/WebSocket server (CivetWeb, the only
 # user), the page and its assets (web/, compiled into the library), a finished run directory as frames to scrub,
 # the browser's mouse as a teleop::HapticDriver.
-set(liveview_web_files index.html view.js scene.js plots.js style.css)
+set(liveview_web_files index.html view.js scene.js plots.js hand.js style.css)
 set(liveview_web_paths "")
 foreach(file IN LISTS liveview_web_files)
   list(APPEND liveview_web_paths ${CMAKE_CURRENT_SOURCE_DIR}/web/${file})

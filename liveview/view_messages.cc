@@ -33,13 +33,19 @@ std::string_view ContactStateLabel(live::ContactState state) noexcept {
   return "free";
 }
 
-std::string HelloMessage(const SceneDescription& scene, const RecordedFrames* recorded, double frame_rate_Hz,
-                         std::size_t max_points) {
+std::string HelloMessage(const SceneDescription& scene, const RecordedFrames* recorded, const BrowserDriver* hand,
+                         double frame_rate_Hz, std::size_t max_points) {
   json hello = {{"type", "hello"},
                 {"version", 1},
                 {"mode", recorded == nullptr ? "live" : "scrub"},
                 {"frame_rate_Hz", frame_rate_Hz},
                 {"scene", SceneJson(scene)}};
+  if (hand != nullptr) {
+    const scaling::WorkspaceBox& box = hand->limits().workspace;
+    hello["hand"] = {{"device", hand->name()},
+                     {"workspace_lower_m", {box.lower.x(), box.lower.y(), box.lower.z()}},
+                     {"workspace_upper_m", {box.upper.x(), box.upper.y(), box.upper.z()}}};
+  }
   if (recorded != nullptr && !recorded->frames.empty()) {
     const std::vector<live::LiveFrame>& frames = recorded->frames;
     const std::size_t points = std::max<std::size_t>(1, std::min(max_points, frames.size()));

@@ -4,7 +4,7 @@
 ///   server → page  "hello" once per connection (mode, scene, run length and its downsampled series in scrub
 ///                  mode), then "frame" at the server's frame rate;
 ///   page → server  "seek" {index}, "play", "pause" (scrub mode), "hand" {p_m: [x, y, z], buttons} (the browser
-///                  device).
+///                  device, liveview/browser_driver.h).
 
 #include <array>
 #include <cstdint>
@@ -20,9 +20,10 @@ namespace nanoteleop::liveview {
 std::string_view ContactStateLabel(live::ContactState state) noexcept;
 
 /// The "hello" message. `recorded` is null in live mode; in scrub mode the series holds at most `max_points`
-/// evenly spaced frames of the run (time, gap, tip force z, felt force z, observed energy z).
-std::string HelloMessage(const SceneDescription& scene, const RecordedFrames* recorded, double frame_rate_Hz,
-                         std::size_t max_points = 2000);
+/// evenly spaced frames of the run (time, gap, tip force z, felt force z, observed energy z). With `hand` (the
+/// `browser` device) it says so and gives the hand's workspace, which the page's drags span.
+std::string HelloMessage(const SceneDescription& scene, const RecordedFrames* recorded, const BrowserDriver* hand,
+                         double frame_rate_Hz, std::size_t max_points = 2000);
 
 /// A "frame" message: `index` is the frame's index in the recorded run (−1 live), `playing` the cursor's state.
 std::string FrameMessage(const live::LiveFrame& frame, std::int64_t index, bool playing);

@@ -104,7 +104,7 @@ struct ViewServer::Impl {
   const live::LatestValue<live::LiveFrame>* live_frames = nullptr;
   RecordedFrames recorded;
   SceneDescription scene;
-  HandCallback on_hand;
+  BrowserDriver* hand = nullptr;
   std::string token;
   std::string url;
   int port = 0;
@@ -221,7 +221,7 @@ void ViewServer::Impl::OnMessage(mg_connection* connection, std::string_view tex
   PageMessage message;
   if (!ParsePageMessage(text, message)) return;
   if (message.kind == PageMessage::Kind::kHand) {
-    if (on_hand) on_hand(message.p_M, message.buttons);
+    if (hand != nullptr) hand->Submit(message.p_M, message.buttons);
     return;
   }
   if (!scrub()) return;
@@ -256,7 +256,7 @@ void ViewServer::Impl::Start() {
   }
   three_js = ReadWholeFile(std::string(ThreeJsDirectory()) + "/three.min.js");
   if (!IsLoopback(options.bind_address)) token = RandomToken();
-  hello = HelloMessage(scene, scrub() ? &recorded : nullptr, options.frame_rate_Hz);
+  hello = HelloMessage(scene, scrub() ? &recorded : nullptr, hand, options.frame_rate_Hz);
 
   mg_init_library(0);
   const std::string ports = options.bind_address + ":" + std::to_string(options.port);
@@ -334,12 +334,12 @@ void ViewServer::Impl::Stop() {
 }
 
 ViewServer::ViewServer(const ViewServerOptions& options, const live::LatestValue<live::LiveFrame>& frames,
-                       SceneDescription scene, HandCallback on_hand)
+                       SceneDescription scene, BrowserDriver* hand)
     : impl_(std::make_unique<Impl>()) {
   impl_->options = options;
   impl_->live_frames = &frames;
   impl_->scene = std::move(scene);
-  impl_->on_hand = std::move(on_hand);
+  impl_->hand = hand;
   impl_->Start();
 }
 

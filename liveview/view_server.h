@@ -21,13 +21,13 @@
 
 #include <array>
 #include <cstdint>
-#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "live/latest_value.h"
 #include "live/live_frame.h"
+#include "liveview/browser_driver.h"
 
 namespace nanoteleop::liveview {
 
@@ -55,15 +55,12 @@ struct RecordedFrames {
   std::vector<live::LiveFrame> frames;  ///< non-empty
 };
 
-/// A hand position sent by the page (the `browser` device, liveview/browser_driver.h): called on the server's
-/// connection thread for every "hand" message, p_M in m in the device frame M.
-using HandCallback = std::function<void(const std::array<double, 3>& p_M, std::uint32_t buttons)>;
-
 class ViewServer {
  public:
-  /// Live mode: streams `frames` (which must outlive the server).
+  /// Live mode: streams `frames`; with `hand` (the `browser` device), the page's drags move it. Both must outlive
+  /// the server.
   ViewServer(const ViewServerOptions& options, const live::LatestValue<live::LiveFrame>& frames,
-             SceneDescription scene, HandCallback on_hand = {});
+             SceneDescription scene, BrowserDriver* hand = nullptr);
   /// Scrub mode: serves a finished run.
   ViewServer(const ViewServerOptions& options, RecordedFrames recorded, SceneDescription scene);
   ~ViewServer();

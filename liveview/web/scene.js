@@ -153,9 +153,11 @@ function drawScene(f) {
 
   setText('deflection-label', 'cantilever deflection δ = ' + formatSi(f.deflection_m, 'm', 3) +
       ' (drawn ×' + s.deflectionGain + ')');
+  // The scale in the force's own unit: "1 pN = 100 nm".
+  const unitForce = Math.pow(1000, Math.floor(Math.log10(Math.max(s.maxForce, 1e-18)) / 3));
   setText('arrow-label', s.arrowScale > 0 ?
-      'force arrow: 1 nN = ' + (s.arrowScale * 1e-9).toPrecision(3) + ' nm (|F| = ' + formatSi(magnitude, 'N', 3) +
-      ')' : 'force arrow: no force yet');
+      'force arrow: ' + formatSi(unitForce, 'N', 1) + ' = ' + formatSi(s.arrowScale * unitForce / NM, 'm', 3) +
+      ' (|F| = ' + formatSi(magnitude, 'N', 3) + ')' : 'force arrow: no force yet');
   placeLabel('deflection-label', new THREE.Vector3(x - s.beamLength * 0.6, y, (endZ + baseZ) / 2 + 20));
 }
 
