@@ -301,6 +301,11 @@ void ConfigureSafety(const config::Scenario& scenario, session::SessionParams* p
         ParseQuantityList(scenario, "safety.re_enable_at", "re-enable time", common::dimensions::kTime);
     if (safety.re_enable_at.front() < 0.0) scenario.Fail("safety.re_enable_at", "must list times >= 0");
   }
+  if (scenario.GetText("safety.emergency_stop_at") != "none") {
+    safety.emergency_stop_at =
+        ParseQuantityList(scenario, "safety.emergency_stop_at", "emergency stop time", common::dimensions::kTime);
+    if (safety.emergency_stop_at.front() < 0.0) scenario.Fail("safety.emergency_stop_at", "must list times >= 0");
+  }
 }
 
 TeleoperationSetup BuildTeleoperationOrThrow(const config::Scenario& scenario) {

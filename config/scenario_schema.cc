@@ -109,6 +109,10 @@ void AppendSafetyKeys(std::vector<KeySpec>& schema) {
   schema.push_back(Text("safety.re_enable_at", "none",
                         "Times at which the scripted operator presses re-enable, comma-separated and ascending, e.g. "
                         "\"0.5 s, 2 s\"; none = never (a live session's operator presses it)."));
+  schema.push_back(Text("safety.emergency_stop_at", "none",
+                        "Times at which the scripted operator presses the emergency stop, comma-separated and "
+                        "ascending; none = never. A live session (docs/live.md) records its operator's presses here "
+                        "and in safety.re_enable_at, so replay repeats them."));
 }
 
 // The ROS 2 side of the DDS transport (teleop_dds/ros2_topics.h, docs/distributed.md "ROS 2"): a switch and one

@@ -92,10 +92,14 @@ struct MasterSide::Impl {
     teleop::LinkWatchdogState watchdog{};
     teleop::MasterSafetyState safety{};
     std::size_t next_re_enable = 0;  // index into re_enable_at of the next scripted press
+    std::size_t next_emergency_stop = 0;  // index into emergency_stop_at of the next scripted press
     bool re_enable_requested = false;
     bool emergency_stop_requested = false;
     teleop::NotedPeerFrame noted_frame{};
     double commanded_force_N = 0.0;  // |f| of the controller in the last tick, N
+    // A live intention (SteerIntention): used in place of the script from the first steered tick on.
+    bool steered = false;
+    teleop::IntentionSample steered_intention{};
   };
 
   Impl(const SessionParams& params, std::unique_ptr<teleop::MasterDevice> master_device,
@@ -126,6 +130,7 @@ struct MasterSide::Impl {
   std::optional<const teleop::LinkWatchdog> watchdog;
   std::optional<const teleop::MasterSafetyGate> gate;
   const std::vector<double> re_enable_at;
+  const std::vector<double> emergency_stop_at;
   const std::uint64_t incarnation;
   Eigen::Vector3d anchor_offset;                                   // o_0, the controller's p_ST_offset
   std::optional<const teleop::VirtualFixtureRenderer> fixture_renderer;  // with the fixture enabled
@@ -155,6 +160,7 @@ MasterSide::Impl::Impl(const SessionParams& params, std::unique_ptr<teleop::Mast
       local_model(params.force_feedback == teleop::ForceFeedbackSource::kLocalModel),
       safety_on(params.safety.enabled),
       re_enable_at(params.safety.re_enable_at),
+      emergency_stop_at(params.safety.emergency_stop_at),
       incarnation(params.safety.incarnation),
       device(std::move(master_device)),
       transport(master_transport) {
@@ -196,6 +202,11 @@ void MasterSide::Impl::UpdateSafety(double t) noexcept {
     ++s.next_re_enable;
   }
   input.emergency_stop = s.emergency_stop_requested;
+  while (s.next_emergency_stop < emergency_stop_at.size() &&
+         emergency_stop_at[s.next_emergency_stop] <= t + 1e-9 * dt) {
+    input.emergency_stop = true;
+    ++s.next_emergency_stop;
+  }
   input.commanded_force_N = s.commanded_force_N;
   s.re_enable_requested = false;
   s.emergency_stop_requested = false;
@@ -239,7 +250,7 @@ void MasterSide::Impl::Tick() noexcept {
 
   // 2. Operator.
   const teleop::HapticDevice3State& handle = device->handle();
-  const teleop::IntentionSample intention_now = intention.Sample(t);
+  const teleop::IntentionSample intention_now = s.steered ? s.steered_intention : intention.Sample(t);
   teleop::HandState hand;
   hand.position = handle.p_MH;
   hand.velocity = handle.v_MH;
@@ -367,6 +378,10 @@ MasterSide::~MasterSide() = default;
 void MasterSide::Tick() noexcept { impl_->Tick(); }
 void MasterSide::RequestReEnable() noexcept { impl_->state.re_enable_requested = true; }
 void MasterSide::EmergencyStop() noexcept { impl_->state.emergency_stop_requested = true; }
+void MasterSide::SteerIntention(const teleop::IntentionSample& intention) noexcept {
+  impl_->state.steered = true;
+  impl_->state.steered_intention = intention;
+}
 void MasterSide::NotePeerFrame(std::uint64_t sequence, std::uint64_t incarnation) noexcept {
   impl_->state.noted_frame = teleop::NotedPeerFrame{true, sequence, incarnation};
 }

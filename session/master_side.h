@@ -42,7 +42,8 @@
 /// Safety (SessionParams::safety.enabled, docs/safety.md; off, none of this runs): in step 1 the feedback watchdog
 /// (teleop/link_watchdog.h) takes the feedback that arrived (or a frame noted by NotePeerFrame) and the safety gate
 /// (teleop/master_safety.h) is evaluated with it, the newest feedback's kSlaveSafeHold, the operator's re-enable
-/// (RequestReEnable, or a scripted safety.re_enable_at time at or before t_n) and emergency stop (EmergencyStop),
+/// (RequestReEnable, or a scripted safety.re_enable_at time at or before t_n) and emergency stop (EmergencyStop, or
+/// a scripted safety.emergency_stop_at time at or before t_n),
 /// and the controller's commanded force |f| of the previous tick. Outside kEngaged the clutch is open in step 4
 /// and the device's force of step 7 is 0 (from the tick of the trip on); in kRejoining, before step 4, the held
 /// command and the offset are re-anchored to the newest feedback's p_ST, o_S = clamp_S(p_ST) − α_p∘clamp_M(p_MH), so
@@ -60,6 +61,7 @@
 #include "scaling/scaling_map.h"
 #include "session/session_params.h"
 #include "teleop/controller.h"
+#include "teleop/intention.h"
 #include "teleop/link_watchdog.h"
 #include "teleop/master_device.h"
 #include "teleop/master_safety.h"
@@ -95,6 +97,10 @@ class MasterSide {
   void RequestReEnable() noexcept;
   /// The emergency stop was pressed: the next tick's gate stops and latches until a re-enable. noexcept.
   void EmergencyStop() noexcept;
+  /// A live operator (docs/live.md): from the next tick on, the operator model follows `intention` (m, in M) in
+  /// place of the script (teleop/intention.h), until the next call. The script still gives the start (the handle's
+  /// and the scaling anchor's). Not used by a replay (recorded_operator_drive_force). noexcept.
+  void SteerIntention(const teleop::IntentionSample& intention) noexcept;
   /// A frame of the slave peer that did not come through the transport (e.g. a remote slave's tick record): the
   /// next tick's watchdog counts it as an arrival with this sequence and incarnation. noexcept.
   void NotePeerFrame(std::uint64_t sequence, std::uint64_t incarnation) noexcept;

@@ -276,6 +276,7 @@ SessionSummary Session::summary() const noexcept {
 
 const SessionParams& Session::params() const noexcept { return impl_->params; }
 const MasterSide& Session::master() const noexcept { return *impl_->master; }
+MasterSide& Session::mutable_master() noexcept { return *impl_->master; }
 const SlavePeer& Session::slave_peer() const noexcept { return *impl_->slave; }
 const SlaveTickRecord& Session::slave_record() const noexcept { return impl_->slave->record(); }
 const SlaveSide& Session::slave() const noexcept { return *impl_->slave->local(); }

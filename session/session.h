@@ -85,6 +85,9 @@ class Session {
 
   const SessionParams& params() const noexcept;
   const MasterSide& master() const noexcept;
+  /// The master side for a live operator's inputs between ticks (MasterSide::SteerIntention, EmergencyStop,
+  /// RequestReEnable: live/live_session.h); never during Step.
+  MasterSide& mutable_master() noexcept;
   /// The slave as the session sees it, and the record of its last tick (in-process or remote alike).
   const SlavePeer& slave_peer() const noexcept;
   const SlaveTickRecord& slave_record() const noexcept;

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <string>
+#include <utility>
 
 #include "common/validation.h"
 
@@ -167,13 +168,17 @@ void SessionParams::ValidateOrThrow() const {
     v.Positive("safety.retract_speed", safety.retract_speed, "m/s");
     v.Positive("safety.rejoin_force", safety.rejoin_force, "N");
     v.NonNegative("safety.rejoin_quiet_time", safety.rejoin_quiet_time, "s");
-    double previous = 0.0;
-    for (std::size_t i = 0; i < safety.re_enable_at.size(); ++i) {
-      const std::string name = "safety.re_enable_at[" + std::to_string(i) + "]";
-      v.Finite(name, safety.re_enable_at[i], "s");
-      v.Require(safety.re_enable_at[i] >= previous && (i == 0 || safety.re_enable_at[i] > previous), name,
-                safety.re_enable_at[i], "s", i == 0 ? ">= 0" : "> the time before it (ascending)");
-      previous = safety.re_enable_at[i];
+    for (const auto& [field, times] : {std::pair{"safety.re_enable_at", &safety.re_enable_at},
+                                       std::pair{"safety.emergency_stop_at", &safety.emergency_stop_at}}) {
+      double previous = 0.0;
+      for (std::size_t i = 0; i < times->size(); ++i) {
+        const std::string name = std::string(field) + "[" + std::to_string(i) + "]";
+        const double time = (*times)[i];
+        v.Finite(name, time, "s");
+        v.Require(time >= previous && (i == 0 || time > previous), name, time, "s",
+                  i == 0 ? ">= 0" : "> the time before it (ascending)");
+        previous = time;
+      }
     }
   }
   // The controller parameters are validated by MakeBilateralController (with the session's scales and periods).

@@ -132,6 +132,10 @@ struct SafetyParams {
   /// Times (s, ascending, >= 0) at which the scripted operator presses re-enable: the master tick whose start is at
   /// or after each time presses once (MasterSide::RequestReEnable does the same from outside).
   std::vector<double> re_enable_at;
+  /// Times (s, ascending, >= 0) at which the scripted operator presses the emergency stop: the master tick whose
+  /// start is at or after each time presses once (MasterSide::EmergencyStop does the same from outside; a live
+  /// session records its operator's presses here, so `replay` repeats them).
+  std::vector<double> emergency_stop_at;
   /// The id both sides of this process stamp on their messages (MasterCommand/SlaveFeedback::incarnation); a
   /// process that starts again must draw another, so its peer's watchdog sees the restart.
   std::uint64_t incarnation = 1;

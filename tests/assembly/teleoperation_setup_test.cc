@@ -236,7 +236,8 @@ TEST(TeleoperationSetup, SafetyKeysReachTheSession) {
       BuildTeleoperationSetup(Teleoperation({"safety.enabled=true", "safety.watchdog_periods=20",
                                              "safety.retract_distance=150 nm", "safety.retract_speed=5 um/s",
                                              "safety.rejoin_force=0.1 N", "safety.rejoin_quiet_time=0.5 s",
-                                             "safety.re_enable_at=0.5 s, 2 s"}))
+                                             "safety.re_enable_at=0.5 s, 2 s",
+                                             "safety.emergency_stop_at=0.25 s, 1.5 s"}))
           .params.safety;
   EXPECT_TRUE(on.enabled);
   EXPECT_EQ(on.watchdog_periods, 20);
@@ -245,6 +246,7 @@ TEST(TeleoperationSetup, SafetyKeysReachTheSession) {
   EXPECT_DOUBLE_EQ(on.rejoin_force, 0.1);
   EXPECT_DOUBLE_EQ(on.rejoin_quiet_time, 0.5);
   EXPECT_EQ(on.re_enable_at, (std::vector<double>{0.5, 2.0}));
+  EXPECT_EQ(on.emergency_stop_at, (std::vector<double>{0.25, 1.5}));
   // The defaults of the schema are those of SafetyParams.
   const session::SafetyParams defaults = BuildTeleoperationSetup(Teleoperation({"safety.enabled=true"})).params.safety;
   const session::SafetyParams code;
@@ -254,6 +256,9 @@ TEST(TeleoperationSetup, SafetyKeysReachTheSession) {
   EXPECT_DOUBLE_EQ(defaults.rejoin_force, code.rejoin_force);
   EXPECT_DOUBLE_EQ(defaults.rejoin_quiet_time, code.rejoin_quiet_time);
   EXPECT_TRUE(defaults.re_enable_at.empty());
+  EXPECT_TRUE(defaults.emergency_stop_at.empty());
+  EXPECT_EQ(RefusalOf(Teleoperation({"safety.enabled=true", "safety.emergency_stop_at=-1 s"})),
+            "--set: safety.emergency_stop_at: -1 s: must list times >= 0");
   EXPECT_EQ(RefusalOf(Teleoperation({"safety.enabled=true", "safety.re_enable_at=2 s, 1 s"})),
             "--set: safety.re_enable_at: 2 s, 1 s: re-enable time 2 (\"1 s\") must be above the one before (the list "
             "is strictly ascending)");

@@ -57,6 +57,44 @@ Recorded Record(const SessionParams& params, std::uint64_t ticks = 3500) {
 bool Holding(const SessionSample& s) { return (s.slave_flags & teleop::kSlaveSafeHold) != 0u; }
 teleop::MasterSafetyMode Mode(const SessionSample& s) { return static_cast<teleop::MasterSafetyMode>(s.safety_master_mode); }
 
+// A scripted emergency stop and re-enable (safety.emergency_stop_at, re_enable_at: what a live session records,
+// docs/live.md) press exactly what MasterSide::EmergencyStop and RequestReEnable press before the same ticks, and a
+// steered intention equal to the script changes nothing: the samples are bit-identical, and the stop zeroes the
+// force from its tick until the rejoin.
+TEST(SessionScriptedPressesTest, ScriptedStopsAndReEnablesEqualLivePresses) {
+  constexpr double kStop_s = 2.6;
+  constexpr double kAgain_s = 2.8;
+  SessionParams scripted = MakeTouchSessionParams();
+  scripted.safety.enabled = true;
+  scripted.safety.rejoin_quiet_time = kQuiet_s;
+  SessionParams live = scripted;
+  scripted.safety.emergency_stop_at = {kStop_s};
+  scripted.safety.re_enable_at = {kAgain_s};
+  const Recorded a = Record(scripted);
+  Session b(live);
+  const std::uint64_t stop = FirstTickAtOrAfter(kStop_s);
+  const std::uint64_t again = FirstTickAtOrAfter(kAgain_s);
+  for (std::uint64_t n = 0; n < a.samples->size(); ++n) {
+    if (n == stop) b.mutable_master().EmergencyStop();
+    if (n == again) b.mutable_master().RequestReEnable();
+    b.mutable_master().SteerIntention(live.intention.Sample(static_cast<double>(n) * kT));
+    const SessionSample& s = b.Step();
+    const SessionSample& expected = (*a.samples)[n];
+    ASSERT_EQ(s.f_H_M, expected.f_H_M) << n;
+    ASSERT_EQ(s.p_MH, expected.p_MH) << n;
+    ASSERT_EQ(s.p_ST, expected.p_ST) << n;
+    ASSERT_EQ(s.safety_master_mode, expected.safety_master_mode) << n;
+    if (n >= stop && Mode(s) != teleop::MasterSafetyMode::kEngaged) {
+      ASSERT_EQ(s.f_H_M, (std::array<double, 3>{0.0, 0.0, 0.0})) << n;
+    }
+  }
+  EXPECT_EQ(Mode((*a.samples)[stop]), teleop::MasterSafetyMode::kSafeStop);
+  EXPECT_NE(Mode((*a.samples)[stop - 1]), teleop::MasterSafetyMode::kSafeStop);
+  EXPECT_EQ(Mode((*a.samples)[again]), teleop::MasterSafetyMode::kRejoining);
+  EXPECT_EQ(Mode(a.samples->back()), teleop::MasterSafetyMode::kEngaged);
+  EXPECT_EQ(a.session->master().safety_state().emergency_stops, 1u);
+}
+
 // A 50 ms outage of both directions in the press hold, re-enable scripted at 2.9 s, quiet time 0.1 s. Every tick
 // time below is derived from the rules (docs/safety.md), not measured: with L the first tick whose send the outage
 // loses, the master's last feedback arrives on tick L (the slave's of tick L − 1), the slave's last command on tick
