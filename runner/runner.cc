@@ -25,8 +25,12 @@ namespace nanoteleop::runner {
 namespace fs = std::filesystem;
 namespace {
 
-const char* const kOurFiles[] = {"log.csv", "log.csv.partial", "summary.json", "summary.json.partial",
-                                 "scenario.resolved.yaml", "scenario.resolved.yaml.partial"};
+// The files a run or a live session (live/live_session.h: its operator input and events too) writes.
+const char* const kOurFiles[] = {"log.csv",          "log.csv.partial",        "summary.json",
+                                 "summary.json.partial", "scenario.resolved.yaml", "scenario.resolved.yaml.partial",
+                                 "operator_input.csv", "events.csv"};
+
+}  // namespace
 
 void PrepareOutDir(const std::string& dir, bool force) {
   if (dir.empty()) throw common::ValidationError("no output directory given");
@@ -46,8 +50,6 @@ void PrepareOutDir(const std::string& dir, bool force) {
     if (error) throw common::IoError(dir + ": cannot create the output directory: " + error.message());
   }
 }
-
-}  // namespace
 
 void WriteFileAtomically(const std::string& path, const std::string& contents) {
   const std::string partial = path + ".partial";
@@ -107,6 +109,21 @@ std::vector<std::string> ValidateExperiment(const config::Scenario& scenario, bo
   return warnings;
 }
 
+void AddRunMetadata(const config::Scenario& scenario, const RunResult& run, const RunOptions& options,
+                    nlohmann::json& summary) {
+  summary["warnings"] = run.warnings;
+  summary["status"] = run.ok ? (run.interrupted ? "interrupted" : "ok") : "failed";
+  summary["interrupted"] = run.interrupted;
+  if (!run.ok) summary["error"] = run.message;
+  summary["log_rows"] = run.rows;
+  summary["seed"] = scenario.GetInteger("run.seed");
+  summary["wall_time_s"] = run.wall_time_s;
+  summary["real_time_factor"] = run.real_time_factor;
+  summary["nanoteleop_version"] = NANOTELEOP_VERSION;
+  summary["git_revision"] = NANOTELEOP_GIT_REVISION;
+  summary["scenario_file"] = options.scenario_file;
+}
+
 namespace {
 
 // RunExperiment with files (options.out_dir) or in memory (files = false: options.out_dir is "").
@@ -138,17 +155,7 @@ RunResult Run(const config::Scenario& given, const RunOptions& options, bool fil
       run.warnings.push_back(std::move(warning));
     }
   }
-  summary["warnings"] = run.warnings;
-  summary["status"] = run.ok ? (run.interrupted ? "interrupted" : "ok") : "failed";
-  summary["interrupted"] = run.interrupted;
-  if (!run.ok) summary["error"] = run.message;
-  summary["log_rows"] = run.rows;
-  summary["seed"] = scenario.GetInteger("run.seed");
-  summary["wall_time_s"] = run.wall_time_s;
-  summary["real_time_factor"] = run.real_time_factor;
-  summary["nanoteleop_version"] = NANOTELEOP_VERSION;
-  summary["git_revision"] = NANOTELEOP_GIT_REVISION;
-  summary["scenario_file"] = options.scenario_file;
+  AddRunMetadata(scenario, run, options, summary);
   run.summary_json = summary.dump(2) + "\n";
   if (files) WriteFileAtomically((fs::path(options.out_dir) / "summary.json").string(), run.summary_json);
   return run;

@@ -29,6 +29,8 @@
 #include <utility>
 #include <vector>
 
+#include <nlohmann/json_fwd.hpp>
+
 #include "config/scenario.h"
 #include "runner/run_log.h"
 #include "session/session_sample.h"
@@ -120,6 +122,14 @@ struct ReplayReport {
   std::string message;           ///< one line describing the outcome
 };
 ReplayReport ReplayExperiment(const std::string& dir, const std::function<void(double)>& progress = {});
+
+/// The run's metadata in summary.json after the kind's values (docs/run.md): warnings, status, interrupted, error,
+/// log_rows, seed, wall_time_s, real_time_factor, nanoteleop_version, git_revision, scenario_file.
+void AddRunMetadata(const config::Scenario& scenario, const RunResult& run, const RunOptions& options,
+                    nlohmann::json& summary);
+
+/// Creates `out_dir` or checks that it is empty (`force`: our files in it are replaced). Throws common::IoError.
+void PrepareOutDir(const std::string& out_dir, bool force);
 
 /// Writes `contents` to `path` via `path.partial` + rename. Throws common::IoError.
 void WriteFileAtomically(const std::string& path, const std::string& contents);

@@ -184,6 +184,30 @@ inline nlohmann::json SessionTransparencySummary(const session::SessionSummary& 
   return transparency;
 }
 
+/// The columns of a session's log.csv: the kind's `columns`, then kLocalModelColumns when the session renders the
+/// local force model, kSafetyColumns with the safety on, then kSessionLinkColumns and kSessionEnergyColumns.
+inline std::vector<LogColumn> SessionLogColumns(const session::SessionParams& params,
+                                                std::span<const LogColumn> columns) {
+  std::vector<LogColumn> all_columns(columns.begin(), columns.end());
+  if (params.force_feedback == teleop::ForceFeedbackSource::kLocalModel) {
+    all_columns.insert(all_columns.end(), std::begin(kLocalModelColumns), std::end(kLocalModelColumns));
+  }
+  if (params.safety.enabled) all_columns.insert(all_columns.end(), std::begin(kSafetyColumns), std::end(kSafetyColumns));
+  all_columns.insert(all_columns.end(), std::begin(kSessionLinkColumns), std::end(kSessionLinkColumns));
+  all_columns.insert(all_columns.end(), std::begin(kSessionEnergyColumns), std::end(kSessionEnergyColumns));
+  return all_columns;
+}
+
+/// The fields of SessionLogColumns after the kind's own, in their order.
+inline void AppendSessionLogFields(const session::SessionParams& params, const session::SessionSample& sample,
+                                   RunLog::RowAppender& row) {
+  if (params.force_feedback == teleop::ForceFeedbackSource::kLocalModel) {
+    row.Real(sample.f_T_S_model[2]).Real(sample.model_gradient[2]);
+  }
+  if (params.safety.enabled) AppendSafetyFields(sample, row);
+  AppendSessionTailFields(sample, row);
+}
+
 /// `observe(sample)` sees every tick (for the kind's own statistics); `append(sample, row)` fills the log row of a
 /// logged tick (`row` = the next row of the RunLog of `columns` followed by kLocalModelColumns when the session
 /// renders the local force model, kSafetyColumns with the safety on, then kSessionLinkColumns and
@@ -194,16 +218,7 @@ RunResult RunSessionLoop(session::Session& session, const RunOptions& options, l
                          std::span<const LogColumn> columns, Observe&& observe, Append&& append) {
   RunResult run;
   run.warnings = assembly::CalcForceFeedbackWarnings(session.params());
-  const bool local_model = session.params().force_feedback == teleop::ForceFeedbackSource::kLocalModel;
-  std::vector<LogColumn> all_columns(columns.begin(), columns.end());
-  if (local_model) {
-    all_columns.insert(all_columns.end(), std::begin(kLocalModelColumns), std::end(kLocalModelColumns));
-  }
-  const bool safety = session.params().safety.enabled;
-  if (safety) all_columns.insert(all_columns.end(), std::begin(kSafetyColumns), std::end(kSafetyColumns));
-  all_columns.insert(all_columns.end(), std::begin(kSessionLinkColumns), std::end(kSessionLinkColumns));
-  all_columns.insert(all_columns.end(), std::begin(kSessionEnergyColumns), std::end(kSessionEnergyColumns));
-  run.log = RunLog(all_columns);
+  run.log = RunLog(SessionLogColumns(session.params(), columns));
   LogWriter log(run.log, options, block_rows,
                 static_cast<std::size_t>(session.num_ticks_total() / static_cast<std::uint64_t>(every)) + 1);
   const std::uint64_t total = session.num_ticks_total();
@@ -220,9 +235,7 @@ RunResult RunSessionLoop(session::Session& session, const RunOptions& options, l
     if (sample.sequence % static_cast<std::uint64_t>(every) == 0) {
       RunLog::RowAppender row = run.log.AppendRow();
       append(sample, row);
-      if (local_model) row.Real(sample.f_T_S_model[2]).Real(sample.model_gradient[2]);
-      if (safety) AppendSafetyFields(sample, row);
-      AppendSessionTailFields(sample, row);
+      AppendSessionLogFields(session.params(), sample, row);
       log.RowAppended();
     }
     if (sample.slave_status != 0) {

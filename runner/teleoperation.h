@@ -15,11 +15,17 @@
 /// Summary: felt_pull_off_force_N, felt_jump_in_force_N, force_tracking_rms_error_N,
 /// position_tracking_rms_error_m, max_master_force_N, slave_pull_off_force_N, min_energy_observed_J, passive.
 
+#include <span>
+#include <string>
+#include <vector>
+
 #include <nlohmann/json_fwd.hpp>
 
 #include "config/scenario.h"
 #include "runner/derived_values.h"
+#include "runner/run_log.h"
 #include "runner/runner.h"
+#include "session/session.h"
 
 namespace nanoteleop::runner {
 
@@ -31,5 +37,19 @@ session::SessionParams TeleoperationSessionParams(const config::Scenario& scenar
 void DescribeTeleoperationValues(const config::Scenario& scenario, DerivedValueNotes& notes);
 RunResult RunTeleoperationExperiment(const config::Scenario& scenario, const RunOptions& options,
                                      nlohmann::json& summary);
+
+/// The kind's own columns of log.csv (the file comment), before runner/session_loop.h's SessionLogColumns adds the
+/// session's; AppendTeleoperationFields fills them from a tick's sample. A live session (live/) logs with both.
+std::span<const LogColumn> TeleoperationLogColumns();
+void AppendTeleoperationFields(const session::SessionSample& sample, RunLog::RowAppender& row);
+/// The kind's values of summary.json (the file comment) and RunResult::summary, from the session after its run.
+void AddTeleoperationSummary(const session::Session& session, RunResult& run, nlohmann::json& summary);
+/// summary.json of a teleoperation session run outside RunExperiment (a live session, live/live_session.h):
+/// experiment_kind and experiment_name, the kind's values (AddTeleoperationSummary), `section_values` as the object
+/// `section` (name → number, null when absent), then the run's metadata (AddRunMetadata). Sets run.summary and
+/// run.summary_json and returns the text.
+std::string TeleoperationSummaryJson(const config::Scenario& scenario, const session::Session& session,
+                                     RunResult& run, const RunOptions& options, const std::string& section,
+                                     const std::vector<SummaryValue>& section_values);
 
 }  // namespace nanoteleop::runner
