@@ -4,7 +4,9 @@
 /// own rates (≥ 10 Hz and ≥ 30 frames/s) and never block the loop. SI throughout; frames as in
 /// session/session_sample.h.
 
+#include <array>
 #include <cstdint>
+#include <string_view>
 #include <type_traits>
 
 #include "session/session_sample.h"
@@ -18,6 +20,19 @@ enum class ContactState : std::int32_t {
   kContact = 2,     ///< in repulsive contact or on a capillary neck
   kJumped = 3,      ///< the tip has just snapped into contact (jump-to-contact), held for the dashboard to show
 };
+
+/// |f_T_S.z| below which a tip out of contact counts as free, N: the van der Waals pull on the reference tip
+/// (R = 10 nm, A ≈ 1e-19 J, F = A·R/(6·d²), docs/models.md §2.1) is ≈ 7 pN at d = 5 nm and ≈ 0.4 pN at 20 nm.
+inline constexpr double kAttractionThreshold_N = 1e-12;
+/// How long kJumped is shown after the tip snaps into contact, s (several dashboard refreshes).
+inline constexpr double kJumpShown_s = 0.5;
+
+/// The state of a tick: kContact (in contact or on a neck), shown as kJumped while `time_since_contact_s` (since
+/// the tick the contact began) is below kJumpShown_s; out of contact kAttractive when f_T_S.z < −threshold, else
+/// kFree. noexcept.
+ContactState ClassifyContact(const session::SessionSample& sample, double time_since_contact_s) noexcept;
+/// "free", "attractive", "contact", "jumped".
+std::string_view ContactStateName(ContactState state) noexcept;
 
 /// The loop's own timing, counted since the session started.
 struct LiveLoopTiming {
@@ -42,6 +57,12 @@ struct LiveFrame {
   bool clutch_open = false;            ///< indexing: the hand moves without moving the tip
   bool link_up = true;                 ///< the link to the slave (always true in process)
   bool finished = false;               ///< the session has ended (the last frame)
+  bool simulated_device = true;        ///< the `sim` device (operator model steered from the keys)
+  bool renders_force = true;           ///< the device renders force (else the felt force is only shown)
+  bool realtime_priority = false;      ///< the loop thread runs SCHED_FIFO
+  bool pressing = false;               ///< sim: a press is under way or held
+  std::uint64_t dropped_samples = 0;   ///< samples the recorder's ring could not take (the log has gaps)
+  std::uint64_t dropped_commands = 0;  ///< commands the input queue could not take
 };
 static_assert(std::is_trivially_copyable_v<LiveFrame>);
 
