@@ -24,8 +24,8 @@ enum class ContactState : std::int32_t {
 /// |f_T_S.z| below which a tip out of contact counts as free, N: the van der Waals pull on the reference tip
 /// (R = 10 nm, A ≈ 1e-19 J, F = A·R/(6·d²), docs/models.md §2.1) is ≈ 7 pN at d = 5 nm and ≈ 0.4 pN at 20 nm.
 inline constexpr double kAttractionThreshold_N = 1e-12;
-/// How long kJumped is shown after the tip snaps into contact, s (several dashboard refreshes).
-inline constexpr double kJumpShown_s = 0.5;
+/// How long kJumped is shown after the tip snaps into contact, s (two dashboard refreshes; the browser view derives a run's jumped frames with the same 0.2 s).
+inline constexpr double kJumpShown_s = 0.2;
 
 /// The state of a tick: kContact (in contact or on a neck), shown as kJumped while `time_since_contact_s` (since
 /// the tick the contact began) is below kJumpShown_s; out of contact kAttractive when f_T_S.z < −threshold, else
