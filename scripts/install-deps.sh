@@ -36,7 +36,9 @@ install_puppeteer() {
   dir="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)/tests/liveview"
   if [[ ! -f "$dir/node_modules/puppeteer-core/package.json" ]] && command -v npm >/dev/null 2>&1; then
     echo "install-deps: installing puppeteer-core into $dir/node_modules" >&2
-    PUPPETEER_SKIP_DOWNLOAD=1 npm install --prefix "$dir" --no-audit --no-fund --loglevel=error >&2
+    # Without the npm registry (an offline machine) the browser test is skipped, saying so; nothing else needs it.
+    PUPPETEER_SKIP_DOWNLOAD=1 npm install --prefix "$dir" --no-audit --no-fund --loglevel=error >&2 ||
+      echo "install-deps: could not install puppeteer-core (no npm registry?): the browser view's test will be skipped" >&2
   fi
 }
 
