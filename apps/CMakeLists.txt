@@ -4,11 +4,12 @@
 add_library(nanoteleop_cli STATIC keys_command.cc materials_command.cc forces_command.cc forces_table.cc
             force_curve_command.cc analyze_command.cc run_command.cc replay_command.cc sweep_command.cc
             identify_command.cc identify_scenario.cc fit_result_json.cc scenario_fit_arguments.cc plotting.cc
-            progress_bar.cc help_style.cc distributed_commands.cc view_command.cc)
+            progress_bar.cc help_style.cc distributed_commands.cc view_command.cc session_command.cc
+            session_devices.cc)
 target_include_directories(nanoteleop_cli PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(nanoteleop_cli PUBLIC nanoteleop::assembly nanoteleop::identification CLI11::CLI11
                       PRIVATE nanoteleop::teleop nanoteleop::runner nanoteleop::calibration nanoteleop::distributed
-                      nanoteleop::liveview
+                      nanoteleop::liveview nanoteleop::live
                       nlohmann_json::nlohmann_json)
 target_compile_definitions(nanoteleop_cli PRIVATE NANOTELEOP_VERSION="${PROJECT_VERSION}"
                            NANOTELEOP_PLOT_SCRIPTS_DIR="${PROJECT_SOURCE_DIR}/scripts/plots")

@@ -13,7 +13,9 @@
 #include <string>
 #include <vector>
 
+#include "common/latest_value.h"
 #include "config/scenario.h"
+#include "live/live_frame.h"
 #include "session/session_sample.h"
 #include "session/slave_peer.h"
 
@@ -141,6 +143,23 @@ struct ViewCommandOptions {
 };
 CLI::App* AddViewCommand(CLI::App& app, ViewCommandOptions& options);
 int RunViewCommand(const ViewCommandOptions& options);
+
+// --- nanoteleop session (live/, docs/live.md) ---
+struct SessionCommandOptions {
+  std::string scenario_path;         ///< "" = the embedded default as a teleoperation
+  std::vector<std::string> sets;
+  std::string device = "sim";        ///< apps/session_devices.h
+  std::string slave = "inprocess";   ///< inprocess
+  double duration_s = 0.0;           ///< 0 = until q or Ctrl-C
+  std::string out_dir;               ///< "" = runs/session-<UTC date and time>
+  bool force = false;
+  bool quiet = false;
+  /// The browser view's seam: called once the session is built and before anything is printed, with the frames
+  /// the loop publishes; returns the line to print first (the URL it serves), "" for none. Empty: no view.
+  std::function<std::string(const common::LatestValue<live::LiveFrame>&)> start_view;
+};
+CLI::App* AddSessionCommand(CLI::App& app, SessionCommandOptions& options);
+int RunSessionCommand(const SessionCommandOptions& options);
 
 // --- nanoteleop identify (identification/, docs/identify.md) ---
 struct IdentifyCommandOptions {

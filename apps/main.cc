@@ -32,6 +32,7 @@ int main(int argc, char** argv) {
   SweepCommandOptions sweep_options;
   IdentifyCommandOptions identify_options;
   ViewCommandOptions view_options;
+  SessionCommandOptions session_options;
   CLI::App* forces = AddForcesCommand(app, forces_options);
   CLI::App* keys = AddKeysCommand(app, keys_options);
   CLI::App* materials = AddMaterialsCommand(app, materials_options);
@@ -44,6 +45,7 @@ int main(int argc, char** argv) {
   CLI::App* sweep = AddSweepCommand(app, sweep_options);
   CLI::App* identify = AddIdentifyCommand(app, identify_options);
   CLI::App* view = AddViewCommand(app, view_options);
+  CLI::App* session = AddSessionCommand(app, session_options);
 
   try {
     app.parse(argc, argv);
@@ -71,6 +73,7 @@ int main(int argc, char** argv) {
     if (sweep->parsed()) return RunSweepCommand(sweep_options);
     if (identify->parsed()) return RunIdentifyCommand(identify_options);
     if (view->parsed()) return RunViewCommand(view_options);
+    if (session->parsed()) return RunSessionCommand(session_options);
   } catch (const nanoteleop::common::Error& error) {
     std::cerr << "nanoteleop: error: " << error.what() << "\n";
     return 2;

@@ -25,3 +25,6 @@ nanoteleop_add_test(apps_identify_vdw_test SOURCES identify_vdw_test.cc
                     LIBS nanoteleop::identification nlohmann_json::nlohmann_json LABELS apps)
 target_compile_definitions(apps_identify_vdw_test PRIVATE NANOTELEOP_CLI="$<TARGET_FILE:nanoteleop>")
 add_dependencies(apps_identify_vdw_test nanoteleop)
+# The live session's dashboard driven through tmux (docs/live.md "Dashboard"); skipped (77) without tmux.
+add_test(NAME apps.session_tmux COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/session_tmux_test.sh $<TARGET_FILE:nanoteleop>)
+set_tests_properties(apps.session_tmux PROPERTIES LABELS apps TIMEOUT 90 SKIP_RETURN_CODE 77)
