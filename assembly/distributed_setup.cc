@@ -1,7 +1,9 @@
 #include "assembly/distributed_setup.h"
 
 #include <algorithm>
+#include <cstdint>
 #include <cstdio>
+#include <fstream>
 #include <map>
 
 #include "common/quantity.h"
@@ -35,9 +37,35 @@ std::map<std::string, std::string, std::less<>> ParseExchangeText(std::string_vi
   return values;
 }
 
-// The value a key compares by: a quantity's SI value to the last bit ("20 nm" and "0.02 um" agree), any other value
-// as written. Resolving does not count as reading the key (GetRawText), so the unused-key check is unchanged.
+// "file 1234 bytes, FNV-1a 64 0123456789abcdef": what a file compares by, so two hosts that keep the same file under
+// different paths agree; empty when it cannot be read (it is then compared as written; its builder refuses it).
+std::string FileContentKey(const std::string& path) {
+  std::ifstream file(path, std::ios::binary);
+  if (!file) return "";
+  std::uint64_t hash = 14695981039346656037ull;  // FNV-1a 64 (Fowler, Noll, Vo): offset basis and prime
+  std::uint64_t size = 0;
+  char buffer[65536];
+  while (file.read(buffer, sizeof buffer) || file.gcount() > 0) {
+    for (std::streamsize i = 0; i < file.gcount(); ++i) {
+      hash = (hash ^ static_cast<unsigned char>(buffer[i])) * 1099511628211ull;
+    }
+    size += static_cast<std::uint64_t>(file.gcount());
+  }
+  if (file.bad()) return "";
+  char text[64];
+  std::snprintf(text, sizeof text, "file %llu bytes, FNV-1a 64 %016llx", static_cast<unsigned long long>(size),
+                static_cast<unsigned long long>(hash));
+  return text;
+}
+
+// The value a key compares by: a quantity's SI value to the last bit ("20 nm" and "0.02 um" agree), a file by its
+// content (another path to the same bytes agrees), any other value as written. Resolving does not count as reading
+// the key (GetRawText), so the unused-key check is unchanged.
 std::string ComparedValue(const config::KeySpec& spec, const std::string& raw) {
+  if (spec.file_path && raw != spec.default_value) {
+    const std::string content = FileContentKey(raw);
+    return content.empty() ? raw : content;
+  }
   if (spec.kind != config::ValueKind::kQuantity || raw == "auto") return raw;
   try {
     char text[32];

@@ -8,7 +8,9 @@
 ///
 /// Scenario exchange: each side sends `ScenarioExchangeText` of the scenario it runs (one "key: compared<TAB>written"
 /// line per key of the schema, in schema order: a quantity compares by its SI value to the last bit, so "20 nm" and
-/// "0.02 um" agree; every other value, and `auto`, as written) and refuses to start when
+/// "0.02 um" agree; a file-valued key (operator.input) by the file's size and FNV-1a 64 hash, so two hosts that keep
+/// the same file under different paths agree (as written when the file cannot be read); every other value, and
+/// `auto`, as written) and refuses to start when
 /// `DifferingScenarioKeys` of its own and the peer's is not empty. The keys only one side reads for itself
 /// (`logging.*`: only the master writes the log) are left out, so a slave started with other logging settings
 /// still joins.

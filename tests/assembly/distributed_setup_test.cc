@@ -3,6 +3,10 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <fstream>
+#include <unistd.h>
+
 #include "config/scenario_schema.h"
 
 namespace nanoteleop::assembly {
@@ -53,6 +57,36 @@ TEST(DistributedSetupTest, QuantitiesCompareByValueAndEveryOtherKeyAsWritten) {
   const std::vector<std::string> extra = DifferingScenarioKeys(a + "future.key: 1\t1\n", a);
   ASSERT_EQ(extra.size(), 1u);
   EXPECT_EQ(extra[0], "future.key: '1' here, (absent) at the peer");
+}
+
+// A file-valued key compares by the file's content: the same bytes under two paths (two hosts' checkouts) agree,
+// one changed byte differs and the refusal names the key with both paths as written.
+TEST(DistributedSetupTest, FileValuedKeysCompareByContentNotPath) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / ("nanoteleop-exchange-" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const std::string input = "time_s,x_m,y_m,z_m\n0,0,0,0.03\n1,0,0,0.0299\n";
+  const auto write = [&](const std::string& name, const std::string& text) {
+    std::ofstream(dir / name) << text;
+    return (dir / name).string();
+  };
+  const std::string here = write("here.csv", input);
+  const std::string there = write("there.csv", input);
+  std::string changed_text = input;
+  changed_text[changed_text.size() - 2] = '8';
+  const std::string changed = write("changed.csv", changed_text);
+  const auto exchange = [](const std::string& path) {
+    return ScenarioExchangeText(Scenario({("operator.input=" + path).c_str()}));
+  };
+  EXPECT_TRUE(DifferingScenarioKeys(exchange(here), exchange(there)).empty());
+  const std::vector<std::string> differing = DifferingScenarioKeys(exchange(here), exchange(changed));
+  ASSERT_EQ(differing.size(), 1u);
+  EXPECT_EQ(differing[0], "operator.input: '" + here + "' here, '" + changed + "' at the peer");
+  // A file that cannot be read compares as written (its builder refuses it with its own message).
+  EXPECT_EQ(DifferingScenarioKeys(exchange((dir / "absent.csv").string()), exchange((dir / "absent.csv").string())),
+            std::vector<std::string>{});
+  EXPECT_EQ(DifferingScenarioKeys(exchange((dir / "absent.csv").string()), exchange(here)).size(), 1u);
+  fs::remove_all(dir);
 }
 
 }  // namespace
