@@ -21,6 +21,7 @@
 #include "common/error.h"
 #include "common/text.h"
 #include "config/scenario_schema.h"
+#include "distributed/master_connection.h"
 #include "live/dashboard.h"
 #include "live/live_session.h"
 
@@ -245,8 +246,11 @@ CLI::App* AddSessionCommand(CLI::App& app, SessionCommandOptions& options) {
   std::string devices;
   for (const std::string& name : SessionDeviceNames()) devices += (devices.empty() ? "" : ", ") + name;
   command->add_option("--device", options.device, "The device: " + devices + " (default: sim).");
-  command->add_option("--slave", options.slave, "Where the slave runs: inprocess (default: inprocess).")
-      ->check(CLI::IsMember({"inprocess"}));
+  command->add_option("--slave", options.slave,
+                      "Where the slave runs: inprocess (default), or dds: in another process, `nanoteleop slave "
+                      "SCENARIO --clock realtime` on dds.domain_id and dds.partition (docs/distributed.md); with "
+                      "--device sim.")
+      ->check(CLI::IsMember({"inprocess", "dds"}));
   command->add_option("--duration", options.duration_s,
                       "End the session after this many seconds; 0 runs until q or Ctrl-C (default: 0).")
       ->check(CLI::NonNegativeNumber);
@@ -272,6 +276,26 @@ int RunSessionCommand(const SessionCommandOptions& options) {
   const std::unique_ptr<teleop::HapticDriver> driver = MakeHapticDriver(options.device, device_options);
 
   live::LiveSessionOptions live_options;
+  // Declared before the session, so the remote peer (which publishes the end frame) goes before its connection.
+  std::shared_ptr<distributed::MasterConnection> connection;
+  if (options.slave == "dds") {
+    if (driver) {
+      throw common::ValidationError("--slave dds runs with --device sim only: a device's session keeps its slave in "
+                                    "process (docs/live.md)");
+    }
+    // `nanoteleop slave SCENARIO --clock realtime` turns the safety logic on the same way, so the scenarios agree.
+    if (!scenario.GetBoolean("safety.enabled")) scenario.ApplySet("safety.enabled=true");
+    InstallStopSignals();
+    distributed::ConnectOptions connect;
+    connect.clock = teleop_dds::DdsParams::Clock::kRealtime;
+    connect.stop = &g_stop;
+    connect.caller_paces = true;  // the live loop keeps the period
+    if (!options.quiet) {
+      std::cerr << "nanoteleop session: waiting for the slave (nanoteleop slave SCENARIO --clock realtime)\n";
+    }
+    connection = distributed::MasterConnection::Connect(scenario, connect);
+    live_options.slave_peer_factory = connection->MakeSlavePeerFactory();
+  }
   const std::string out_dir = options.out_dir.empty() ? DefaultOutDir() : options.out_dir;
   live_options.out_dir = out_dir;
   live_options.force = options.force;

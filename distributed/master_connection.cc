@@ -115,6 +115,7 @@ class RemoteSlavePeer final : public session::SlavePeer {
       if (reply_.has_feedback) link_end_->SendFeedback(record_.feedback);
     }
     ++ticks_;
+    if (connection_->options().caller_paces) return;
     const Clock::time_point end_of_period = start_ + period_ * static_cast<long>(ticks_);
     const Clock::time_point now = Clock::now();
     if (now > end_of_period) {

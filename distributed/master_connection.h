@@ -41,6 +41,10 @@ namespace nanoteleop::distributed {
 struct ConnectOptions {
   teleop_dds::DdsParams::Clock clock = teleop_dds::DdsParams::Clock::kLockstep;
   const std::atomic<bool>* stop = nullptr;  ///< checked while waiting (Ctrl-C); may be null
+  /// Real time: the caller's loop keeps the period (the live session's absolute schedule, live/live_session.h), so
+  /// the peer's Tick neither sleeps to the end of the period nor counts overruns (the caller does). false: the peer
+  /// paces the run loop (`run`, `master`).
+  bool caller_paces = false;
 };
 
 class MasterConnection : public std::enable_shared_from_this<MasterConnection> {

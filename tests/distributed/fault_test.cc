@@ -11,6 +11,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -320,6 +321,54 @@ TEST(DistributedRealtimeTest, TheReferenceTouchOnTheWallClockReproducesTheInProc
   std::printf("real time vs in process: felt pull-off %.6g / %.6g N, force tracking rms %.6g / %.6g N\n",
               number(a, "felt_pull_off_force_N"), number(b, "felt_pull_off_force_N"),
               number(a, "force_tracking_rms_error_N"), number(b, "force_tracking_rms_error_N"));
+}
+
+// `nanoteleop session --slave dds`: the live loop keeps the period and the remote slave peer does not pace (it
+// would otherwise sleep a second time each tick, so every tick would overrun). Over 1.5 s the session engages
+// (safe start passed), the slave process's stage moves as the master commands, and the frames flow at the loop
+// rate. A watchdog of 0.5 s, as above: not a safety test.
+TEST(DistributedRealtimeTest, ALiveSessionDrivesTheSlaveInAnotherProcess) {
+  const fs::path dir = TrialDirectory("live-session", 0);
+  const std::string touch = std::string(NANOTELEOP_SOURCE_DIR) + "/experiments/teleoperated_touch.yaml";
+  const int domain = 1 + (::getpid() * 13 + 701) % 229;
+  const std::vector<std::string> dds = {"--set", "dds.domain_id=" + std::to_string(domain), "--set",
+                                        "dds.partition=live-" + std::to_string(::getpid()), "--set",
+                                        "safety.watchdog_periods=500"};
+  std::vector<std::string> slave_args = {"slave", touch, "--clock=realtime", "--quiet"};
+  slave_args.insert(slave_args.end(), dds.begin(), dds.end());
+  Process slave(slave_args);
+  std::vector<std::string> session_args = {"session", touch, "--device", "sim", "--slave", "dds", "--duration",
+                                           "1.5", "--quiet", "--out", (dir / "dds").string()};
+  session_args.insert(session_args.end(), dds.begin(), dds.end());
+  Process session(session_args);
+  ASSERT_EQ(session.Wait(), 0);
+  EXPECT_EQ(slave.Wait(), 0);
+  const Csv over_dds = ReadCsv(dir / "dds" / "log.csv");
+  ASSERT_GE(over_dds.rows.size(), 1000u);  // 1.5 s at 1 kHz; a loaded machine may lose some ticks to lateness
+  bool engaged = false;
+  double lowest_stage_m = over_dds.Number(0, "slave_position_m");
+  double highest_stage_m = lowest_stage_m;
+  for (std::size_t row = 0; row < over_dds.rows.size(); ++row) {
+    engaged = engaged || over_dds.At(row, "safety_master_mode") == "engaged";
+    lowest_stage_m = std::min(lowest_stage_m, over_dds.Number(row, "slave_position_m"));
+    highest_stage_m = std::max(highest_stage_m, over_dds.Number(row, "slave_position_m"));
+  }
+  EXPECT_TRUE(engaged);
+  EXPECT_GT(highest_stage_m - lowest_stage_m, 0.5e-9);  // the stage only moves when commanded
+  std::ifstream in(dir / "dds" / "summary.json");
+  std::stringstream text;
+  text << in.rdbuf();
+  const std::string summary = text.str();
+  const std::size_t at = summary.find("\"frames_received\": ");
+  ASSERT_NE(at, std::string::npos);
+  EXPECT_GE(std::stod(summary.substr(at + 19)), 1000.0);
+  EXPECT_NE(summary.find("\"clock\": \"realtime\""), std::string::npos);
+  // Paced twice (by the peer too), nearly every tick would overrun its period.
+  const std::size_t live = summary.find("\"live\": ");
+  ASSERT_NE(live, std::string::npos);
+  const std::size_t overruns = summary.find("\"overruns\": ", live);
+  ASSERT_NE(overruns, std::string::npos);
+  EXPECT_LT(std::stod(summary.substr(overruns + 12)), 0.1 * static_cast<double>(over_dds.rows.size()));
 }
 
 }  // namespace
