@@ -1,7 +1,8 @@
 #include "liveview/browser_driver.h"
 
-#include <algorithm>
 #include <chrono>
+
+#include "common/validation.h"
 
 namespace nanoteleop::liveview {
 namespace {
@@ -12,7 +13,13 @@ double SteadyNow_s() noexcept {
 
 }  // namespace
 
-BrowserDriver::BrowserDriver(const BrowserDriverProfile& profile) : profile_(profile) {
+void BrowserDriverProfile::ValidateOrThrow() const {
+  limits.ValidateOrThrow();
+  common::Validator("BrowserDriverProfile").Positive("velocity_cutoff_Hz", velocity_cutoff_Hz, "Hz");
+}
+
+BrowserDriver::BrowserDriver(const BrowserDriverProfile& profile)
+    : profile_(profile), velocity_(profile.velocity_cutoff_Hz) {
   profile_.ValidateOrThrow();
   const scaling::WorkspaceBox& box = profile_.limits.workspace;
   last_read_.p_MH = 0.5 * (box.lower + box.upper);
@@ -39,14 +46,13 @@ void BrowserDriver::Submit(const std::array<double, 3>& p_M, std::uint32_t butto
   const scaling::WorkspaceBox& box = profile_.limits.workspace;
   Hand hand;
   hand.time_s = SteadyNow_s();
-  const double dt = hand.time_s - last_submitted_.time_s;
+  const Eigen::Vector3d p = Eigen::Vector3d(p_M[0], p_M[1], p_M[2]).cwiseMax(box.lower).cwiseMin(box.upper);
+  const Eigen::Vector3d& v = velocity_.Update(hand.time_s, p);
   for (int i = 0; i < 3; ++i) {
-    hand.p_MH[i] = std::clamp(p_M[i], box.lower[i], box.upper[i]);
-    hand.v_MH[i] = submitted_ && dt > 0.0 ? (hand.p_MH[i] - last_submitted_.p_MH[i]) / dt : 0.0;
+    hand.p_MH[i] = p[i];
+    hand.v_MH[i] = v[i];
   }
   hand.buttons = buttons;
-  last_submitted_ = hand;
-  submitted_ = true;
   newest_.Store(hand);
 }
 

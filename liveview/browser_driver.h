@@ -8,8 +8,9 @@
 ///
 /// Limits from the profile (BrowserDriverProfile): the workspace bounds the hand (Submit clamps each axis onto it;
 /// the page drags within it), the force and stiffness limits are what the loop limits its force to, as for any
-/// device. Frames and units as teleop/haptic_driver.h: p_MH in the device base frame M, m; the velocity is the
-/// difference of the last two positions the page sent over their steady-clock time (0 for the first).
+/// device (assembly/device_setup.h builds them from a scenario's master.* keys). Frames and units as
+/// teleop/haptic_driver.h: p_MH in the device base frame M, m; the velocity is teleop::StampedVelocityEstimator's
+/// over the positions the page sent and their steady-clock times (teleop/stamped_velocity.h; 0 for the first).
 
 #include <array>
 #include <cstdint>
@@ -18,12 +19,15 @@
 #include "common/latest_value.h"
 #include "teleop/device_limits.h"
 #include "teleop/haptic_driver.h"
+#include "teleop/stamped_velocity.h"
 
 namespace nanoteleop::liveview {
 
 struct BrowserDriverProfile {
   teleop::HapticDeviceLimits limits{};  ///< the workspace of the hand and the limits the loop applies
-  void ValidateOrThrow() const { limits.ValidateOrThrow(); }
+  double velocity_cutoff_Hz = 50.0;     ///< Hz, the velocity low-pass (scenario key device.velocity_cutoff)
+  /// Messages read "BrowserDriverProfile.velocity_cutoff_Hz (0 Hz) must be > 0".
+  void ValidateOrThrow() const;
 };
 
 class BrowserDriver final : public teleop::HapticDriver {
@@ -53,8 +57,7 @@ class BrowserDriver final : public teleop::HapticDriver {
 
   BrowserDriverProfile profile_;
   common::LatestValue<Hand> newest_;
-  Hand last_submitted_{};   // the writer's own copy, for the velocity
-  bool submitted_ = false;  // the writer's: a position came before
+  teleop::StampedVelocityEstimator velocity_;  // the writer's
   std::uint64_t last_version_ = 0;                // the reader's
   teleop::HapticDriverReading last_read_{};       // the reader's
 };

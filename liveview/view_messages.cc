@@ -50,7 +50,7 @@ std::string HelloMessage(const SceneDescription& scene, const RecordedFrames* re
     const std::vector<live::LiveFrame>& frames = recorded->frames;
     const std::size_t points = std::max<std::size_t>(1, std::min(max_points, frames.size()));
     json time = json::array(), gap = json::array(), tip = json::array(), felt = json::array(),
-         energy = json::array();
+         felt_x = json::array(), felt_y = json::array(), energy = json::array();
     for (std::size_t k = 0; k < points; ++k) {
       const std::size_t i = points == 1 ? 0 : k * (frames.size() - 1) / (points - 1);
       const session::SessionSample& s = frames[i].sample;
@@ -58,6 +58,8 @@ std::string HelloMessage(const SceneDescription& scene, const RecordedFrames* re
       gap.push_back(s.gap_m);
       tip.push_back(s.f_T_S[2]);
       felt.push_back(s.f_H_M[2]);
+      felt_x.push_back(s.f_H_M[0]);
+      felt_y.push_back(s.f_H_M[1]);
       energy.push_back(s.energy_observed_J[2]);
     }
     hello["run"] = {{"source", recorded->source},
@@ -68,6 +70,8 @@ std::string HelloMessage(const SceneDescription& scene, const RecordedFrames* re
                      {{"time_s", time},
                       {"gap_m", gap},
                       {"tip_force_z_N", tip},
+                      {"felt_force_x_N", felt_x},
+                      {"felt_force_y_N", felt_y},
                       {"felt_force_z_N", felt},
                       {"energy_observed_z_J", energy}}}};
   }

@@ -20,7 +20,7 @@ namespace nanoteleop::liveview {
 std::string_view ContactStateLabel(live::ContactState state) noexcept;
 
 /// The "hello" message. `recorded` is null in live mode; in scrub mode the series holds at most `max_points`
-/// evenly spaced frames of the run (time, gap, tip force z, felt force z, observed energy z). With `hand` (the
+/// evenly spaced frames of the run (time, gap, tip force z, felt force x, y, z, observed energy z). With `hand` (the
 /// `browser` device) it says so and gives the hand's workspace, which the page's drags span.
 std::string HelloMessage(const SceneDescription& scene, const RecordedFrames* recorded, const BrowserDriver* hand,
                          double frame_rate_Hz, std::size_t max_points = 2000);

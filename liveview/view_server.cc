@@ -1,6 +1,9 @@
 #include "liveview/view_server.h"
 
 #include <arpa/inet.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <unistd.h>
 #include <civetweb.h>
 
 #include <algorithm>
@@ -328,7 +331,25 @@ void ViewServer::Impl::Start() {
 
 void ViewServer::Impl::Stop() {
   if (context == nullptr) return;
+  // CivetWeb's listening thread sees the stop request only when its poll returns, after up to 2 s without a
+  // connection: a connection to our own port wakes it, so the program ends at once.
+  std::atomic<bool> stopped{false};
+  std::thread waker([&] {
+    const std::string address = options.bind_address == "0.0.0.0" ? "127.0.0.1" : options.bind_address;
+    for (int attempt = 0; attempt < 40 && !stopped.load(); ++attempt) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(25));
+      const int fd = socket(AF_INET, SOCK_STREAM, 0);
+      sockaddr_in peer{};
+      peer.sin_family = AF_INET;
+      peer.sin_port = htons(static_cast<std::uint16_t>(port));
+      inet_pton(AF_INET, address.c_str(), &peer.sin_addr);
+      connect(fd, reinterpret_cast<const sockaddr*>(&peer), sizeof peer);
+      close(fd);
+    }
+  });
   mg_stop(context);  // closes every connection: each close handler joins its sender
+  stopped = true;
+  waker.join();
   context = nullptr;
   mg_exit_library();
 }

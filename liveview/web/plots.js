@@ -38,7 +38,7 @@ class Plot {
       c.width = width * ratio;
       c.height = height * ratio;
     }
-    const g = c.getContext('2d');
+    const g = c.getContext('2d', {willReadFrequently: true});  // a CPU canvas: no GPU raster per plot
     g.setTransform(ratio, 0, 0, ratio, 0, 0);
     g.clearRect(0, 0, width, height);
     let [x0, x1, y0, y1] = [Infinity, -Infinity, Infinity, -Infinity];
@@ -114,11 +114,32 @@ class Plot {
 
 const plots = {
   forceGap: null, felt: null, energy: null,
+  series: null,   // scrub: the run's series from the hello
+  feltAxis: 2,    // the felt force's axis plotted
   history: {time: [], gap: [], tip: [], felt: [], energy: []},  // live frames
 };
 
-function resetHistory() {
+// The range of a series.
+function spread(values) {
+  let lo = Infinity, hi = -Infinity;
+  for (const v of values) if (v !== null && Number.isFinite(v)) { lo = Math.min(lo, v); hi = Math.max(hi, v); }
+  return hi > lo ? hi - lo : 0;
+}
+
+// On hello: live history starts empty; a run's series is the server's, the felt force along z, or along the lateral
+// axis that varies more where z does not vary (a pushing run).
+function resetHistory(hello) {
   plots.history = {time: [], gap: [], tip: [], felt: [], energy: []};
+  plots.feltAxis = 2;
+  if (hello.mode === 'scrub') {
+    const s = hello.run.series;
+    const felt = [s.felt_force_x_N, s.felt_force_y_N, s.felt_force_z_N];
+    const spreads = felt.map(spread);
+    if (spreads[2] === 0) plots.feltAxis = spreads[0] >= spreads[1] ? 0 : 1;
+    plots.series = {time: s.time_s, gap: s.gap_m, tip: s.tip_force_z_N, felt: felt[plots.feltAxis],
+      energy: s.energy_observed_z_J};
+  }
+  plots.felt.yName = 'felt force ' + 'xyz'[plots.feltAxis];
 }
 
 function recordFrame(f) {
@@ -141,11 +162,7 @@ function upTo(series, times, t) {
 
 function drawPlots(f) {
   const live = view.hello.mode === 'live';
-  const source = live ? plots.history : (() => {
-    const s = view.hello.run.series;
-    return {time: s.time_s, gap: s.gap_m, tip: s.tip_force_z_N, felt: s.felt_force_z_N,
-      energy: s.energy_observed_z_J};
-  })();
+  const source = live ? plots.history : plots.series;
   const marker = {x: f.gap_m, y: f.tip_force_N[2]};
   const traces = [];
   if (live) {
@@ -157,7 +174,8 @@ function drawPlots(f) {
   }
   plots.forceGap.draw(traces, marker);
   const cursor = live ? undefined : f.time_s;
-  plots.felt.draw([{x: source.time, y: source.felt, color: '#7fd67f'}], {x: f.time_s, y: f.felt_force_N[2]}, cursor);
+  plots.felt.draw([{x: source.time, y: source.felt, color: '#7fd67f'}],
+      {x: f.time_s, y: f.felt_force_N[plots.feltAxis]}, cursor);
   plots.energy.draw([{x: source.time, y: source.energy, color: '#d2a8ff'}],
       {x: f.time_s, y: f.energy_observed_J[2]}, cursor);
 }

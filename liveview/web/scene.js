@@ -23,7 +23,7 @@ const scene3d = {
 function makeScene() {
   const container = document.getElementById('scene');
   const renderer = new THREE.WebGLRenderer({antialias: false, preserveDrawingBuffer: true});
-  renderer.setPixelRatio(1);
+  renderer.setPixelRatio(window.devicePixelRatio || 1);
   renderer.setClearColor(0x101216);
   container.appendChild(renderer.domElement);
   const scene = new THREE.Scene();
@@ -170,8 +170,31 @@ function placeLabel(id, point) {
   label.style.top = ((1 - p.y) / 2 * canvas.clientHeight) + 'px';
 }
 
+// Dynamic resolution: the scene's pixels are what a software renderer spends its time on, so below 40 frames/s the
+// scene renders at 3/4 of the resolution before (down to 1/2); after 3 s at 58 frames/s or more it goes back up.
+const kMinResolution = 0.5;
+let fastSeconds = 0;
+function adaptResolution(rate) {
+  const s = scene3d;
+  const full = window.devicePixelRatio || 1;
+  let ratio = s.renderer.getPixelRatio();
+  fastSeconds = rate >= 58 ? fastSeconds + 1 : 0;
+  if (rate < 40 && ratio > kMinResolution * full) {
+    ratio = Math.max(kMinResolution * full, ratio * 0.75);
+  } else if (fastSeconds >= 3 && ratio < full) {
+    ratio = Math.min(full, ratio / 0.75);
+    fastSeconds = 0;
+  } else {
+    return;
+  }
+  s.renderer.setPixelRatio(ratio);
+  resizeScene();
+  view.rateNote = ratio < full ? ' (scene at ' + Math.round(100 * ratio / full) + ' %)' : '';
+}
+
 window.addEventListener('load', () => {
   makeScene();
+  view.onRate.push(adaptResolution);
   view.onHello.push(buildScene);
   view.onDraw.push(drawScene);
 });

@@ -12,6 +12,8 @@ const view = {
   onHello: [],      // callbacks(hello) of the scene, the plots, the scrub bar
   onFrame: [],      // callbacks(frame) on every received frame
   onDraw: [],       // callbacks(frame) once per animation frame
+  onRate: [],       // callbacks(frames per second) once a second
+  rateNote: '',     // shown after the frame rate (the scene's resolution when lowered)
 };
 window.nanoteleopView = view;  // the browser test reads the counters here
 
@@ -115,7 +117,8 @@ function draw(now) {
     view.drawRate = view.framesDrawn * 1000 / (now - rateStart);
     view.framesDrawn = 0;
     rateStart = now;
-    setText('fps', view.drawRate.toFixed(0) + ' frames/s', view.drawRate >= 30 ? 'good' : 'warn');
+    for (const callback of view.onRate) callback(view.drawRate);
+    setText('fps', view.drawRate.toFixed(0) + ' frames/s' + view.rateNote, view.drawRate >= 30 ? 'good' : 'warn');
   }
   if (view.frame) {
     const start = performance.now();

@@ -27,6 +27,15 @@ TEST(BrowserDriverTest, IsAnInputOnlyDeviceNamedBrowserWithItsProfilesLimits) {
   BrowserDriverProfile bad;
   bad.limits.continuous_force = 5.0;  // above the peak force
   EXPECT_THROW(BrowserDriver{bad}, common::ValidationError);
+  BrowserDriverProfile no_cutoff;
+  no_cutoff.velocity_cutoff_Hz = 0.0;
+  try {
+    BrowserDriver driver(no_cutoff);
+    FAIL() << "expected a refusal";
+  } catch (const common::ValidationError& error) {
+    EXPECT_NE(std::string(error.what()).find("BrowserDriverProfile.velocity_cutoff_Hz"), std::string::npos)
+        << error.what();
+  }
 }
 
 TEST(BrowserDriverTest, ReadReturnsTheNewestHandOnceThenStale) {

@@ -84,9 +84,17 @@ async function main() {
     // 4 significant digits of the gap (±0.005 nm) and of the time (±0.5 ms at 1 s: 0.008 nm of gap).
     check(worst < 0.02e-9, 'the gap shown follows the frames (worst deviation ' + (worst * 1e9).toFixed(4) + ' nm)');
 
-    await sleep(1500);
-    const rate = await page.evaluate(() => nanoteleopView.drawRate);
-    check(rate >= 30, 'the page draws at >= 30 frames/s (' + rate.toFixed(1) + ' frames/s)');
+    // The frame rate, counted by the page each second: the median of three seconds once the scene's dynamic
+    // resolution has settled (scene.js lowers it for a software renderer).
+    await sleep(2000);
+    const rates = [];
+    for (let i = 0; i < 3; ++i) {
+      await sleep(1000);
+      rates.push(await page.evaluate(() => nanoteleopView.drawRate));
+    }
+    const rate = rates.sort((a, b) => a - b)[1];
+    const note = await page.evaluate(() => nanoteleopView.rateNote);
+    check(rate >= 30, 'the page draws at >= 30 frames/s (median ' + rate.toFixed(1) + ' frames/s' + note + ')');
 
     // A drag of 200 px to the right on the scene moves the hand by 200/width of the workspace's x extent.
     const box = await (await page.$('#scene')).boundingBox();
