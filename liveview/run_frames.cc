@@ -64,28 +64,18 @@ constexpr FrameColumn kFrameColumns[] = {
     {"force_N", [](live::LiveFrame& f) { return &f.sample.f_T_S[2]; }},
 };
 
-// The contact state of each frame (run_frames.h).
+// The contact state of each frame as a live session classifies its ticks (live::ClassifyContact), from the logged
+// flags (or, without a contact_state column, a repulsive tip force).
 void DeriveContactStates(std::vector<live::LiveFrame>& frames, bool logged_contact) {
-  for (live::LiveFrame& f : frames) {
-    if (!logged_contact) f.sample.in_contact = f.sample.f_T_S[2] > 0.0;
-  }
-  double max_pull = 0.0;  // the strongest pull out of contact: the one just before the jump
-  for (const live::LiveFrame& f : frames) {
-    if (!f.sample.in_contact) max_pull = std::max(max_pull, -f.sample.f_T_S[2]);
-  }
   double entered_s = -INFINITY;
   bool was_in_contact = false;
   for (live::LiveFrame& f : frames) {
-    const session::SessionSample& s = f.sample;
-    if (s.in_contact && !was_in_contact) entered_s = s.time_s;
-    was_in_contact = s.in_contact;
-    if (s.in_contact) {
-      f.contact = s.time_s - entered_s < kJumpedHold_s ? live::ContactState::kJumped : live::ContactState::kContact;
-    } else if (max_pull > 0.0 && -s.f_T_S[2] > kAttractiveFraction * max_pull) {
-      f.contact = live::ContactState::kAttractive;
-    } else {
-      f.contact = live::ContactState::kFree;
-    }
+    session::SessionSample& s = f.sample;
+    if (!logged_contact) s.in_contact = s.f_T_S[2] > 0.0;
+    const bool in_contact = s.in_contact || s.neck_formed;
+    if (in_contact && !was_in_contact) entered_s = s.time_s;
+    was_in_contact = in_contact;
+    f.contact = live::ClassifyContact(s, s.time_s - entered_s);
   }
 }
 

@@ -5,10 +5,9 @@
 /// log.csv is read with the one table reader (common/csv_table.h); each row becomes a live::LiveFrame whose
 /// fields are the logged columns of the run's kind (runner/teleoperation.cc, runner/particle_pushing.cc,
 /// runner/force_curve_experiment.cc name them; kFrameColumns in the .cc maps each name to its field), the others
-/// zero. A log needs `time_s` and `gap_m`. The contact state is derived from the logged flags and force:
-/// contact when `contact_state` (or a repulsive tip force without it) says so, jumped for the first
-/// kJumpedHold_s after a row that enters contact, attractive out of contact when the tip force pulls harder than
-/// kAttractiveFraction of the run's strongest pull out of contact (the one just before the jump), else free. The scene (tip radius, k_c, the particle and
+/// zero. A log needs `time_s` and `gap_m`. The contact state of a frame is live::ClassifyContact's (as a live
+/// session shows it) from the logged `contact_state` and `neck_formed` (a repulsive tip force where the log has no
+/// `contact_state`), with the time since that contact began. The scene (tip radius, k_c, the particle and
 /// the fixture polyline of a pushing run) and the scales come from scenario.resolved.yaml through assembly/, as
 /// the run used them; the title is experiment.name.
 ///
@@ -20,11 +19,6 @@
 #include "liveview/view_server.h"
 
 namespace nanoteleop::liveview {
-
-/// How long after entering contact a frame says "jumped", s.
-inline constexpr double kJumpedHold_s = 0.2;
-/// A pull out of contact larger than this fraction of the run's strongest one is "attractive".
-inline constexpr double kAttractiveFraction = 0.1;
 
 struct RunFrames {
   RecordedFrames recorded;

@@ -23,16 +23,6 @@ json SceneJson(const SceneDescription& scene) {
 
 }  // namespace
 
-std::string_view ContactStateLabel(live::ContactState state) noexcept {
-  switch (state) {
-    case live::ContactState::kFree: return "free";
-    case live::ContactState::kAttractive: return "attractive";
-    case live::ContactState::kContact: return "contact";
-    case live::ContactState::kJumped: return "jumped";
-  }
-  return "free";
-}
-
 std::string HelloMessage(const SceneDescription& scene, const RecordedFrames* recorded, const BrowserDriver* hand,
                          double frame_rate_Hz, std::size_t max_points) {
   json hello = {{"type", "hello"},
@@ -98,7 +88,7 @@ std::string FrameMessage(const live::LiveFrame& frame, std::int64_t index, bool 
       {"push_force_N", s.push_force_N},
       {"fixture_force_N", Vector(s.f_fixture_M)},
       {"energy_observed_J", Vector(s.energy_observed_J)},
-      {"contact", ContactStateLabel(frame.contact)},
+      {"contact", live::ContactStateName(frame.contact)},
       {"in_contact", s.in_contact},
       {"force_scale", frame.force_scale},
       {"position_scale", frame.position_scale},

@@ -16,9 +16,6 @@
 
 namespace nanoteleop::liveview {
 
-/// The name the page shows for a contact state: "free", "attractive", "contact", "jumped".
-std::string_view ContactStateLabel(live::ContactState state) noexcept;
-
 /// The "hello" message. `recorded` is null in live mode; in scrub mode the series holds at most `max_points`
 /// evenly spaced frames of the run (time, gap, tip force z, felt force x, y, z, observed energy z). With `hand` (the
 /// `browser` device) it says so and gives the hand's workspace, which the page's drags span.
