@@ -20,5 +20,5 @@ file(GLOB liveview_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
 nanoteleop_add_library(liveview
   SOURCES ${liveview_sources} ${liveview_embedded}
   PUBLIC_LIBS nanoteleop::live nanoteleop::teleop nanoteleop::common
-  PRIVATE_LIBS nanoteleop::assembly nanoteleop::config civetweb::civetweb nlohmann_json::nlohmann_json)
+  PRIVATE_LIBS nanoteleop::runner nanoteleop::assembly nanoteleop::config civetweb::civetweb nlohmann_json::nlohmann_json)
 target_compile_definitions(nanoteleop_liveview PRIVATE NANOTELEOP_THREE_JS_DIR="${NANOTELEOP_THREE_JS_DIR}")

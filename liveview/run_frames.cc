@@ -4,13 +4,16 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 
 #include "assembly/pushing_setup.h"
 #include "assembly/slave_setup.h"
+#include "assembly/teleoperation_setup.h"
 #include "common/csv_table.h"
 #include "common/error.h"
 #include "config/scenario.h"
 #include "config/scenario_schema.h"
+#include "runner/experiment_kinds.h"
 
 namespace nanoteleop::liveview {
 namespace {
@@ -79,20 +82,43 @@ void DeriveContactStates(std::vector<live::LiveFrame>& frames, bool logged_conta
   }
 }
 
-SceneDescription ReadScene(const config::Scenario& scenario) {
+// The scene as the run's builders resolved it (assembly/: the keys are read there and nowhere else). A session
+// kind also gives its z scales.
+struct RunScene {
   SceneDescription scene;
-  scene.title = scenario.GetText("experiment.name");
-  scene.tip_radius_m = scenario.GetQuantity("tip.radius");
-  // k_c as the run resolved it (cantilever.stiffness may be auto: from the beam's geometry).
-  scene.cantilever_stiffness_N_per_m = assembly::BuildSlaveSetup(scenario).slave.cantilever.stiffness;
-  if (scenario.GetChoice("experiment.kind") == "particle_pushing") {
+  double force_scale = 0.0;
+  double position_scale = 0.0;
+};
+
+RunScene ReadScene(const config::Scenario& scenario, const fs::path& dir) {
+  RunScene run;
+  SceneDescription& scene = run.scene;
+  // The title as the run's summary names it, else the directory's name.
+  scene.title = dir.filename().string();
+  std::ifstream summary_file(dir / "summary.json");
+  if (summary_file) {
+    const nlohmann::json summary = nlohmann::json::parse(summary_file, nullptr, /*allow_exceptions=*/false);
+    if (summary.is_object() && summary.contains("experiment_name") && summary["experiment_name"].is_string()) {
+      scene.title = summary["experiment_name"].get<std::string>();
+    }
+  }
+  const assembly::SlaveSetup slave = assembly::BuildSlaveSetup(scenario);
+  scene.tip_radius_m = slave.slave.tip_sample.interaction.van_der_waals.tip_radius;
+  scene.cantilever_stiffness_N_per_m = slave.slave.cantilever.stiffness;  // as resolved (auto: from the geometry)
+  const runner::ExperimentKind& kind = runner::FindExperimentKind(scenario);
+  if (kind.name == "particle_pushing") {
     const assembly::PushingSetup setup = assembly::BuildPushingSetup(scenario);
-    scene.particle_radius_m = scenario.GetQuantity("particle.radius");
-    if (scenario.GetBoolean("pushing.fixture")) {
+    scene.particle_radius_m = setup.model.particle_radius;
+    if (setup.params.master.path_fixture_enabled) {
       for (const Eigen::Vector2d& p : setup.fixture_line) scene.fixture_path_m.push_back({p.x(), p.y()});
     }
   }
-  return scene;
+  if (kind.replays_operator_input) {  // a session: its scaling
+    const scaling::ScaleFactors& scales = assembly::BuildClosedLoopParams(scenario, slave).scaling.scale_factors;
+    run.force_scale = scales.master_newtons_per_tip_newton.z();
+    run.position_scale = scales.slave_meters_per_master_meter.z();
+  }
+  return run;
 }
 
 }  // namespace
@@ -116,11 +142,12 @@ RunFrames ReadRunFrames(const std::string& dir) {
 
   RunFrames run;
   run.recorded.source = dir;
-  run.scene = ReadScene(scenario);
+  const RunScene scene = ReadScene(scenario, base);
+  run.scene = scene.scene;
   std::vector<live::LiveFrame>& frames = run.recorded.frames;
   frames.resize(table.rows());
-  const double force_scale = scenario.GetQuantity("scaling.force");
-  const double position_scale = scenario.GetQuantity("scaling.position");
+  const double force_scale = scene.force_scale;
+  const double position_scale = scene.position_scale;
   const std::vector<double>& time = table.numeric[*table.Find("time_s")];
   for (std::size_t row = 0; row < frames.size(); ++row) {
     live::LiveFrame& f = frames[row];

@@ -8,8 +8,9 @@
 /// zero. A log needs `time_s` and `gap_m`. The contact state of a frame is live::ClassifyContact's (as a live
 /// session shows it) from the logged `contact_state` and `neck_formed` (a repulsive tip force where the log has no
 /// `contact_state`), with the time since that contact began. The scene (tip radius, k_c, the particle and
-/// the fixture polyline of a pushing run) and the scales come from scenario.resolved.yaml through assembly/, as
-/// the run used them; the title is experiment.name.
+/// the fixture polyline of a pushing run) and a session's z scales come from scenario.resolved.yaml through the
+/// builders of assembly/, as the run used them; the title is summary.json's experiment_name (else the directory's
+/// name).
 ///
 /// Errors: common::IoError for a file that cannot be opened, common::ValidationError naming the file and the
 /// column for a log that cannot be shown (no rows, a column missing), config::ScenarioError for the scenario.

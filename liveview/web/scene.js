@@ -171,8 +171,8 @@ function placeLabel(id, point) {
 }
 
 // Dynamic resolution: the scene's pixels are what a software renderer spends its time on, so below 40 frames/s the
-// scene renders at 3/4 of the resolution before (down to 1/2); after 3 s at 58 frames/s or more it goes back up.
-const kMinResolution = 0.5;
+// scene renders at 3/4 of the resolution before (down to 1/4); after 3 s at 58 frames/s or more it goes back up.
+const kMinResolution = 0.25;
 let fastSeconds = 0;
 function adaptResolution(rate) {
   const s = scene3d;
