@@ -93,6 +93,16 @@ struct AfmSegment {
   const std::vector<double>& Channel(AfmChannel channel) const;
 };
 
+/// The grid of a force map, as its file declares it.
+struct AfmGrid {
+  std::size_t shape_x = 0;  ///< pixels along x (JPK grid.ilength)
+  std::size_t shape_y = 0;  ///< pixels along y (JPK grid.jlength)
+  double size_x_m = 0.0;    ///< edge length along x (JPK grid.ulength), m
+  double size_y_m = 0.0;    ///< edge length along y (JPK grid.vlength), m
+  double center_x_m = 0.0;  ///< centre of the grid (JPK grid.xcenter), m
+  double center_y_m = 0.0;
+};
+
 /// File metadata. std::optional where a file may lack the item.
 struct AfmMetadata {
   std::optional<double> spring_constant_N_per_m;  ///< k_c used for force_N, N/m
@@ -109,9 +119,23 @@ struct AfmMetadata {
   std::string setpoint_unit;                    ///< "N", "m", "V" or "" when the file does not say
   std::optional<std::string> imaging_mode;      ///< "force-distance"
   std::optional<std::string> feedback_mode;     ///< "contact", ...
-  std::string format;                           ///< "jpk-force", "igor-ibw", "afmformats-tab", "afm-workshop-csv",
-                                                ///< "csv"
+  std::string format;                           ///< "jpk-force", "jpk-force-map", "jpk-qi-data", "jpk-qi-series",
+                                                ///< "igor-ibw", "afmformats-tab", "afm-workshop-csv", "csv"
   std::string source_file;                      ///< the path as given (messages use its file name)
+  std::optional<double> duration_s;             ///< the curve's recording time (sum of its segment durations), s
+
+  /// Place of the curve in its file (multi-curve files: force maps, QI maps; readers.h ReadAfmFile).
+  std::size_t index = 0;                     ///< 0, 1, ... in file order (the afmformats "enum")
+  std::optional<std::size_t> grid_index_x;   ///< column of the map pixel (fast scan axis)
+  std::optional<std::size_t> grid_index_y;   ///< row of the map pixel
+  std::optional<double> position_x_m;        ///< stage/tip-scanner position of the pixel, m
+  std::optional<double> position_y_m;
+  std::optional<AfmGrid> grid;               ///< the map's grid, when the file has one
+  std::string session_id;                    ///< the same for every curve of one file (its file name)
+  std::string curve_id;                      ///< unique per curve: "<session id>:<index>"
+
+  /// What the reader noticed but read past (a header declaring more segments than the archive holds, ...).
+  std::vector<std::string> warnings;
 };
 
 /// A force curve: metadata plus segments in file order.

@@ -207,6 +207,11 @@ void ThrowGiveOption(std::string_view source, std::string_view what, std::string
 }
 
 AfmCurve FinishCurve(AfmCurve curve) {
+  AfmMetadata& meta = curve.metadata;
+  if (meta.session_id.empty()) {
+    meta.session_id = FileNameOf(meta.source_file);
+    meta.curve_id = meta.session_id + ":" + std::to_string(meta.index);
+  }
   curve.ValidateOrThrow(2);
   return curve;
 }

@@ -57,7 +57,7 @@ std::map<std::string, std::string, std::less<>> ParseFlatJsonObject(std::string_
 /// OptionMessage field.
 [[noreturn]] void ThrowGiveOption(std::string_view source, std::string_view what, std::string_view option);
 
-/// Checks and applies ReaderOptions overrides common to all readers, records `format` and `source_path`, runs
+/// Gives a curve without ids its session id (the file name) and curve id ("<session id>:<index>"), runs
 /// AfmCurve::ValidateOrThrow(2) and returns the curve.
 AfmCurve FinishCurve(AfmCurve curve);
 

@@ -1,6 +1,7 @@
 #include "identification/readers.h"
 
 #include <string>
+#include <utility>
 
 #include "common/validation.h"
 #include "identification/reader_common.h"
@@ -31,28 +32,55 @@ AfmFileFormat DetectAfmFileFormat(std::string_view path, std::string_view leadin
   if (StartsWith(leading_bytes, "# afmformats")) return AfmFileFormat::kAfmformatsTab;
   if (StartsWith(leading_bytes, "Force-Distance Curve")) return AfmFileFormat::kAfmWorkshopCsv;
   const std::string lower = ToLower(path);
-  if (EndsWith(lower, ".jpk-force")) return AfmFileFormat::kJpkForce;
+  if (EndsWith(lower, ".jpk-force") || EndsWith(lower, ".jpk-force-map") || EndsWith(lower, ".jpk-qi-data") ||
+      EndsWith(lower, ".jpk-qi-series")) {
+    return AfmFileFormat::kJpkForce;
+  }
   if (EndsWith(lower, ".ibw")) return AfmFileFormat::kIgorIbw;
   if (EndsWith(lower, ".tab")) return AfmFileFormat::kAfmformatsTab;
   if (EndsWith(lower, ".csv") || EndsWith(lower, ".tsv") || EndsWith(lower, ".txt")) return AfmFileFormat::kCsv;
   return AfmFileFormat::kUnknown;
 }
 
-AfmCurve ReadAfmCurve(const std::string& path, const ReaderOptions& options) {
+namespace {
+
+AfmFile SingleCurveFile(AfmCurve curve) {
+  AfmFile file;
+  file.source_file = curve.metadata.source_file;
+  file.format = curve.metadata.format;
+  file.curves.push_back(std::move(curve));
+  return file;
+}
+
+// Every curve of `path`; with `single_curve_only` a multi-curve file is refused before it is decoded.
+AfmFile ReadFile(const std::string& path, const ReaderOptions& options, bool single_curve_only) {
   options.ValidateOrThrow();
   const reader_detail::FileBytes file = reader_detail::ReadFileBytes(path);
   const std::string_view bytes = file.view();
   switch (DetectAfmFileFormat(path, bytes.substr(0, 64))) {
-    case AfmFileFormat::kJpkForce: return ParseJpkForce(bytes, path, options);
-    case AfmFileFormat::kIgorIbw: return ParseIgorIbw(bytes, path, options);
-    case AfmFileFormat::kAfmformatsTab: return ParseAfmformatsTab(bytes, path, options);
-    case AfmFileFormat::kAfmWorkshopCsv: return ParseAfmWorkshopCsv(bytes, path, options);
-    case AfmFileFormat::kCsv: return ParseGenericCsv(bytes, path, options);
+    case AfmFileFormat::kJpkForce:
+      return single_curve_only ? SingleCurveFile(ParseJpkForce(bytes, path, options))
+                               : ParseJpkFile(bytes, path, options);
+    case AfmFileFormat::kIgorIbw: return SingleCurveFile(ParseIgorIbw(bytes, path, options));
+    case AfmFileFormat::kAfmformatsTab: return SingleCurveFile(ParseAfmformatsTab(bytes, path, options));
+    case AfmFileFormat::kAfmWorkshopCsv: return SingleCurveFile(ParseAfmWorkshopCsv(bytes, path, options));
+    case AfmFileFormat::kCsv: return SingleCurveFile(ParseGenericCsv(bytes, path, options));
     case AfmFileFormat::kUnknown: break;
   }
   ThrowAfmDataError(FileNameOf(path),
-                    "unknown force-curve format; supported: .jpk-force, .ibw, .tab (afmformats), AFM Workshop .csv "
-                    "and generic .csv/.tsv with a column mapping");
+                    "unknown force-curve format; supported: JPK (.jpk-force, .jpk-force-map, .jpk-qi-data, "
+                    ".jpk-qi-series), .ibw, .tab (afmformats), AFM Workshop .csv and generic .csv/.tsv with a column "
+                    "mapping");
+}
+
+}  // namespace
+
+AfmCurve ReadAfmCurve(const std::string& path, const ReaderOptions& options) {
+  return std::move(ReadFile(path, options, true).curves.front());
+}
+
+AfmFile ReadAfmFile(const std::string& path, const ReaderOptions& options) {
+  return ReadFile(path, options, false);
 }
 
 }  // namespace nanoteleop::identification

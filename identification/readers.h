@@ -12,6 +12,18 @@
 ///     Heights use the channel's `conversions.default` slot. Channels: height → height (piezo),
 ///     capacitiveSensorHeight / measuredHeight → height (measured), vDeflection → deflection.
 ///     Spring constant/sensitivity from ReaderOptions replace the file's force/distance multipliers.
+///     Segment style and name: the segment header's `force-segment-header.settings.style`, else the shared
+///     `force-segment-header-info.<i>.settings.style` its `force-segment-header-info.*` names, else the main
+///     header's `<type>.header.force-settings.segment.<n>.style` (2015 software). A header declaring more
+///     segments than the archive holds: the segments present are read and a warning says so.
+///     Height (measured): the first of capacitiveSensorHeight, measuredHeight the segment lists.
+///   * JPK maps (same reader): `.jpk-force-map` (type force-scan-map) and `.jpk-qi-data` (quantitative-imaging-map)
+///     hold one series per pixel under index/<n>/ (header.properties with `<series type>.header.position.x/y` and
+///     `position-index`, segments/...), shared-data/header.properties once for all; the main header's
+///     `position-pattern.grid.*` gives the shape (ilength × jlength), size (ulength, vlength) and centre.
+///     Grid index: x = position-index mod ilength, y = position-index div ilength, x mirrored on odd rows when
+///     `position-pattern.back-and-forth=true` (the afmformats convention). `.jpk-qi-series` is one
+///     quantitative-imaging-series curve (position, no grid).
 ///   * Asylum Research Igor binary wave `.ibw` (version 5, either byte order; reader_ibw.cc): the 2-D wave's
 ///     columns are channels named by the dimension labels (Raw = nominal z piezo, ZSnsr = z sensor,
 ///     Defl = deflection in m, DeflV = deflection in V); the wave note holds `Key: value` lines (SpringConstant,
@@ -84,16 +96,34 @@ inline CsvColumn MakeCsvColumn(std::string quantity, std::string column, std::st
 enum class AfmFileFormat { kJpkForce, kIgorIbw, kAfmformatsTab, kAfmWorkshopCsv, kCsv, kUnknown };
 
 /// Detects the format from the leading bytes (ZIP magic, Igor v5 header, "# afmformats", "Force-Distance Curve")
-/// and, failing that, from the extension (.jpk-force, .ibw, .tab, .csv/.tsv/.txt).
+/// and, failing that, from the extension (.jpk-force, .jpk-force-map, .jpk-qi-data, .jpk-qi-series, .ibw, .tab,
+/// .csv/.tsv/.txt). kJpkForce covers every JPK archive; the JPK reader tells the kinds apart by the `type` of
+/// header.properties.
 AfmFileFormat DetectAfmFileFormat(std::string_view path, std::string_view leading_bytes);
 
-/// Reads `path` (any supported format). Throws AfmDataError (unreadable file, missing or contradictory metadata,
-/// unusable data) or common::ValidationError (bad options).
+/// Every curve of a file, in file order (`curves[i].metadata.index == i`).
+struct AfmFile {
+  std::string source_file;  ///< the path as given
+  std::string format;       ///< AfmMetadata::format of its curves
+  std::vector<AfmCurve> curves;
+};
+
+/// Reads every curve of `path` (any supported format; force and QI maps hold one curve per pixel, each with its
+/// grid index, position and the map's grid in its metadata). Throws like ReadAfmCurve.
+AfmFile ReadAfmFile(const std::string& path, const ReaderOptions& options = {});
+
+/// Reads the single curve of `path` (any supported format). Throws AfmDataError (unreadable file, missing or
+/// contradictory metadata, unusable data) or common::ValidationError (bad options). A file holding several curves
+/// (a force or QI map) is refused before any curve is decoded, naming how many it holds and ReadAfmFile
+/// (`map.jpk-force-map: the file holds 4 curves (a jpk-force-map); read them with ReadAfmFile`): a fit of curve 0
+/// alone would pass for the map's answer.
 AfmCurve ReadAfmCurve(const std::string& path, const ReaderOptions& options = {});
 
 /// Format-specific entry points on file contents already in memory; `source_path` is recorded in the metadata
 /// and names the file in messages.
+/// ParseJpkForce reads single-curve JPK files and refuses maps like ReadAfmCurve; ParseJpkFile reads any.
 AfmCurve ParseJpkForce(std::string_view bytes, const std::string& source_path, const ReaderOptions& options);
+AfmFile ParseJpkFile(std::string_view bytes, const std::string& source_path, const ReaderOptions& options);
 AfmCurve ParseIgorIbw(std::string_view bytes, const std::string& source_path, const ReaderOptions& options);
 AfmCurve ParseAfmformatsTab(std::string_view text, const std::string& source_path, const ReaderOptions& options);
 AfmCurve ParseAfmWorkshopCsv(std::string_view text, const std::string& source_path, const ReaderOptions& options);
