@@ -20,6 +20,13 @@ constexpr FieldKey kEvdevKeys[] = {
     {"EvdevParams.velocity_cutoff_hz", "device.velocity_cutoff"},
 };
 
+constexpr FieldKey kRos2DeviceKeys[] = {
+    {"Ros2DeviceParams.frame_id", "device.ros2.frame_id"},
+    {"Ros2DeviceParams.force_sign", "device.ros2.force_sign"},
+    {"Ros2DeviceParams.timeout_s", "device.ros2.timeout"},
+    {"Ros2DeviceParams.velocity_cutoff_hz", "device.velocity_cutoff"},
+};
+
 teleop::HapticDeviceLimits BuildHapticDeviceLimitsOrThrow(const config::Scenario& scenario) {
   teleop::HapticDeviceLimits limits;
   limits.peak_force = scenario.GetQuantity("master.max_force");
@@ -46,6 +53,17 @@ devices::EvdevParams BuildEvdevParamsOrThrow(const config::Scenario& scenario) {
   return params;
 }
 
+teleop::Ros2DeviceParams BuildRos2DeviceParamsOrThrow(const config::Scenario& scenario) {
+  teleop::Ros2DeviceParams params;
+  params.frame_id = scenario.GetText("device.ros2.frame_id");
+  params.force_sign = scenario.GetChoice("device.ros2.force_sign") == "-1" ? -1.0 : 1.0;
+  params.timeout_s = scenario.GetQuantity("device.ros2.timeout");
+  params.velocity_cutoff_hz = scenario.GetQuantity("device.velocity_cutoff");
+  params.limits = BuildHapticDeviceLimits(scenario);
+  params.ValidateOrThrow();
+  return params;
+}
+
 }  // namespace
 
 teleop::HapticDeviceLimits BuildHapticDeviceLimits(const config::Scenario& scenario) {
@@ -54,6 +72,10 @@ teleop::HapticDeviceLimits BuildHapticDeviceLimits(const config::Scenario& scena
 
 devices::EvdevParams BuildEvdevParams(const config::Scenario& scenario) {
   return AsScenarioError(scenario, [&] { return BuildEvdevParamsOrThrow(scenario); }, kEvdevKeys);
+}
+
+teleop::Ros2DeviceParams BuildRos2DeviceParams(const config::Scenario& scenario) {
+  return AsScenarioError(scenario, [&] { return BuildRos2DeviceParamsOrThrow(scenario); }, kRos2DeviceKeys);
 }
 
 }  // namespace nanoteleop::assembly

@@ -20,4 +20,8 @@ struct Ros2Setup {
 /// ("/gap/") must not end with '/'`.
 Ros2Setup BuildRos2Setup(const config::Scenario& scenario);
 
+/// The five topic names whatever `ros2.enabled` says: the `ros2` device of a live session (assembly/device_setup.h)
+/// runs the ROS 2 side on them. Refuses a bad or repeated name as BuildRos2Setup does.
+teleop::Ros2TopicNames BuildRos2TopicNames(const config::Scenario& scenario);
+
 }  // namespace nanoteleop::assembly

@@ -150,11 +150,12 @@ void AppendRos2Keys(std::vector<KeySpec>& schema) {
 }
 
 // The live devices of `nanoteleop session --device` (teleop/haptic_driver.h, docs/live.md "Devices"): the Linux
-// input device (devices/evdev_driver.h); assembly/device_setup.h reads them.
+// input device (devices/evdev_driver.h) and a ROS 2 device driver (teleop_dds/ros2_device.h); assembly/device_setup.h
+// reads them.
 void AppendDeviceKeys(std::vector<KeySpec>& schema) {
   schema.push_back(Quantity("device.velocity_cutoff", d::kFrequency, ValueRule::kPositive, "50 Hz",
                             "Cutoff of the first-order low-pass on the handle velocity a live device estimates from "
-                            "successive stamped positions (evdev in position mode)."));
+                            "successive stamped positions (evdev in position mode, ros2)."));
   schema.push_back(Text("device.evdev.path", "/dev/input/event0",
                         "The Linux input event device of --device evdev (a 3-D mouse, a joystick); "
                         "/dev/input/by-id/ names stay the same across reboots."));
@@ -174,6 +175,15 @@ void AppendDeviceKeys(std::vector<KeySpec>& schema) {
                             "own flat when larger); below 1."));
   schema.push_back(Quantity("device.evdev.speed", d::kVelocity, ValueRule::kPositive, "50 mm/s",
                             "Rate mode: hand speed at full deflection of an axis."));
+  schema.push_back(Text("device.ros2.frame_id", "master_base",
+                        "header.frame_id of the wrench the ros2 device publishes on ros2.handle_wrench_topic: the "
+                        "base frame the ROS 2 driver expects (1 to 255 printable ASCII characters, no spaces)."));
+  schema.push_back(Choice("device.ros2.force_sign", {"1", "-1"},
+                          "1 = the wrench is the force on the user's hand (f_M); -1 = its reaction on the device, "
+                          "for a driver that expects that sign."));
+  schema.push_back(Quantity("device.ros2.timeout", d::kTime, ValueRule::kPositive, "0.1 s",
+                            "Silence of the driver's pose stream (ros2.device_pose_topic) after which the ros2 "
+                            "device counts as disconnected."));
 }
 
 std::vector<KeySpec> MakeSchema() {

@@ -115,13 +115,17 @@ void Ros2TopicParams::ValidateOrThrow() const {
   common::Validator("Ros2TopicParams")
       .InClosedRange("domain_id", static_cast<double>(domain_id), "", 0.0, static_cast<double>(kMaxDomainId));
   topics.ValidateOrThrow();
+  if (handle_wrench_frame_id.empty()) {
+    throw common::ValidationError("Ros2TopicParams.handle_wrench_frame_id (\"\") must not be empty");
+  }
 }
 
 struct Ros2Topics::Impl {
   explicit Impl(const Ros2TopicParams& params)
       : domain_id((params.ValidateOrThrow(), params.domain_id)),
         domain(domain_id, "domain " + std::to_string(domain_id) + ", ROS 2 topics"),
-        participant(Checked(dds_create_participant(domain_id, nullptr, nullptr), "the participant")) {
+        participant(Checked(dds_create_participant(domain_id, nullptr, nullptr), "the participant")),
+        master_base_frame(params.handle_wrench_frame_id) {
     for (const StreamInfo& info : kStreams) {
       const std::string dds_name =
           teleop::Ros2TopicToDdsTopic("Ros2TopicNames." + std::string(info.name), params.topics.*info.topic);
@@ -178,7 +182,7 @@ struct Ros2Topics::Impl {
   internal::DdsEntity participant;
   std::array<dds_entity_t, kNumStreams> endpoint{};  // writers and the reader, children of the participant
   std::string slave_stage_frame = "slave_stage";
-  std::string master_base_frame = "master_base";
+  std::string master_base_frame;  // Ros2TopicParams::handle_wrench_frame_id
   std::string sample_surface_frame = "sample_surface";
   WrenchStamped tip_wrench_sample{};
   WrenchStamped handle_wrench_sample{};

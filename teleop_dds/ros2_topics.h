@@ -21,11 +21,11 @@
 ///
 ///   stream         dir  ROS 2 type                   frame_id          content                       QoS
 ///   tip_wrench     out  geometry_msgs/WrenchStamped  "slave_stage"     force f_T_S (N, tip scale)    sensor data
-///   handle_wrench  out  geometry_msgs/WrenchStamped  "master_base"     force f_A_M (N)               default
+///   handle_wrench  out  geometry_msgs/WrenchStamped  "master_base" (*) force f_A_M (N)               default
 ///   tip_position   out  geometry_msgs/PointStamped   "slave_stage"     point p_ST (m)                sensor data
 ///   tip_gap        out  geometry_msgs/PointStamped   "sample_surface"  point (0, 0, d) (m)           sensor data
 ///   device_pose    in   geometry_msgs/PoseStamped    (not checked)     position -> p_MH (m, in M)    sensor data
-///   (torques are 0)
+///   (torques are 0; (*) Ros2TopicParams::handle_wrench_frame_id, "master_base" unless a device driver wants another)
 ///
 /// Why these QoS: the tip streams are measurements at the loop rate, where the newest value is what counts — the
 /// sensor-data profile every ROS 2 sensor driver uses (`ros2 topic echo` adapts to it). The handle wrench is the
@@ -63,6 +63,7 @@
 #include <cstdint>
 #include <memory>
 #include <optional>
+#include <string>
 #include <string_view>
 
 #include "teleop/messages.h"
@@ -99,6 +100,9 @@ struct Ros2TopicParams {
   /// The session's DDS domain (ROS_DOMAIN_ID of the ROS 2 side), <= 232 (the largest id whose RTPS ports fit).
   std::uint32_t domain_id = 0;
   teleop::Ros2TopicNames topics;
+  /// header.frame_id of the handle wrench: "master_base", or the base frame a ROS 2 device driver expects
+  /// (teleop/ros2_device_params.h); not empty.
+  std::string handle_wrench_frame_id = "master_base";
 
   static constexpr std::uint32_t kMaxDomainId = 232;
   /// Throws common::ValidationError naming the field (`Ros2TopicParams.domain_id (300) must be <= 232`, or the

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "assembly/ros2_setup.h"
 #include "config/scenario.h"
 #include "config/scenario_schema.h"
 
@@ -82,6 +83,35 @@ TEST(DeviceSetupTest, ABadValueIsRefusedOnItsKey) {
             "device.yaml:3: device.evdev.dead_band: 1: Evdev");
   EXPECT_EQ(message("master:\n  continuous_force: 5 N\n").substr(0, 45),
             "device.yaml:2: master.continuous_force: 5 N: ");
+}
+
+TEST(DeviceSetupTest, Ros2DeviceDefaultsAndGivenKeys) {
+  config::Scenario defaults = Load("run:\n  seed: 1\n");
+  const teleop::Ros2DeviceParams built = BuildRos2DeviceParams(defaults);
+  const teleop::Ros2DeviceParams plain;
+  EXPECT_EQ(built.frame_id, plain.frame_id);
+  EXPECT_EQ(built.force_sign, plain.force_sign);
+  EXPECT_EQ(built.timeout_s, plain.timeout_s);
+  EXPECT_EQ(built.velocity_cutoff_hz, plain.velocity_cutoff_hz);
+  EXPECT_EQ(built.limits.peak_force, plain.limits.peak_force);
+
+  config::Scenario scenario = Load(
+      "device:\n  ros2:\n    frame_id: omni_base\n    force_sign: -1\n    timeout: 50 ms\n"
+      "master:\n  max_force: 3.3 N\nros2:\n  device_pose_topic: /omni/pose\n");
+  const teleop::Ros2DeviceParams params = BuildRos2DeviceParams(scenario);
+  EXPECT_EQ(params.frame_id, "omni_base");
+  EXPECT_EQ(params.force_sign, -1.0);
+  EXPECT_DOUBLE_EQ(params.timeout_s, 0.05);
+  EXPECT_DOUBLE_EQ(params.limits.peak_force, 3.3);
+  EXPECT_EQ(BuildRos2TopicNames(scenario).device_pose, "/omni/pose");  // whatever ros2.enabled says
+  EXPECT_TRUE(scenario.GivenKeysNotRead().empty());
+  try {
+    BuildRos2DeviceParams(Load("device:\n  ros2:\n    frame_id: base link\n"));
+    ADD_FAILURE() << "accepted";
+  } catch (const config::ScenarioError& e) {
+    EXPECT_STREQ(e.what(), "device.yaml:3: device.ros2.frame_id: base link: Ros2DeviceParams.frame_id (\"base link\") "
+                           "must be 1 to 255 printable ASCII characters without spaces");
+  }
 }
 
 }  // namespace

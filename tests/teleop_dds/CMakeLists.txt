@@ -9,14 +9,19 @@ foreach(source ${teleop_dds_tests})
     PROPERTIES ENVIRONMENT_MODIFICATION "CYCLONEDDS_URI=unset:")
 endforeach()
 
-# The ROS 2 wire test's peer: a plain Cyclone program with its own copy of the ROS 2 types (idl/ros2_wire.idl),
-# linked with nothing of nanoteleop, run by the test as a separate process.
+# The ROS 2 peers: plain Cyclone programs with their own copy of the ROS 2 types (idl/ros2_wire.idl), linked with
+# nothing of nanoteleop, each run by its test as a separate process whose path the test gets in `define`.
 idlc_generate(TARGET teleop_dds_test_ros2_wire_idl FILES ${CMAKE_CURRENT_SOURCE_DIR}/idl/ros2_wire.idl
               WARNINGS no-implicit-extensibility)
-add_executable(teleop_dds_ros2_wire_peer ros2_wire_peer.cc)
-target_link_libraries(teleop_dds_ros2_wire_peer PRIVATE teleop_dds_test_ros2_wire_idl CycloneDDS::ddsc)
-target_include_directories(teleop_dds_ros2_wire_peer PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
-nanoteleop_set_warnings(teleop_dds_ros2_wire_peer)
-target_compile_definitions(teleop_dds_ros2_wire_test PRIVATE
-                           NANOTELEOP_ROS2_WIRE_PEER="$<TARGET_FILE:teleop_dds_ros2_wire_peer>")
-add_dependencies(teleop_dds_ros2_wire_test teleop_dds_ros2_wire_peer)
+function(teleop_dds_add_ros2_peer peer source test define)
+  add_executable(${peer} ${source})
+  target_link_libraries(${peer} PRIVATE teleop_dds_test_ros2_wire_idl CycloneDDS::ddsc)
+  target_include_directories(${peer} PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
+  nanoteleop_set_warnings(${peer})
+  target_compile_definitions(${test} PRIVATE ${define}="$<TARGET_FILE:${peer}>")
+  add_dependencies(${test} ${peer})
+endfunction()
+# The wire test's reader and pose writer; the ros2 device test's fake haptic-device driver.
+teleop_dds_add_ros2_peer(teleop_dds_ros2_wire_peer ros2_wire_peer.cc teleop_dds_ros2_wire_test NANOTELEOP_ROS2_WIRE_PEER)
+teleop_dds_add_ros2_peer(teleop_dds_ros2_fake_driver ros2_fake_driver.cc teleop_dds_ros2_device_test
+                         NANOTELEOP_ROS2_FAKE_DRIVER)

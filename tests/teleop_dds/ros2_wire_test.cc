@@ -21,18 +21,13 @@
 #include <vector>
 
 #include "teleop_dds/ros2_topics.h"
+#include "tests/teleop_dds/ros2_peer_support.h"
 
 namespace nanoteleop::teleop_dds {
 namespace {
 
-constexpr char kPeerConfig[] =
-    "<CycloneDDS><Domain Id=\"any\"><General><Interfaces><NetworkInterface name=\"lo\"/></Interfaces>"
-    "<AllowMulticast>false</AllowMulticast></General><Discovery><ParticipantIndex>auto</ParticipantIndex>"
-    "<MaxAutoParticipantIndex>32</MaxAutoParticipantIndex><Peers><Peer address=\"127.0.0.1\"/></Peers>"
-    "</Discovery></Domain></CycloneDDS>";
-
 std::string PeerCommand(const std::string& arguments) {
-  return std::string("CYCLONEDDS_URI='") + kPeerConfig + "' " + NANOTELEOP_ROS2_WIRE_PEER + " " + arguments;
+  return testing::PeerCommand(NANOTELEOP_ROS2_WIRE_PEER, arguments);
 }
 
 struct PeerRead {
