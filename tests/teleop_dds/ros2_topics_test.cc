@@ -91,6 +91,14 @@ TEST(Ros2TopicsTest, ParamsAreValidatedBeforeAnyEntity) {
                  "Ros2TopicNames.tip_wrench (\"/nanoteleop/tip-wrench\") must hold only ASCII letters, digits, '_' "
                  "and '/'");
   }
+  params.topics = {};
+  params.handle_wrench_frame_id = "";
+  try {
+    Ros2Topics topics(params);
+    ADD_FAILURE() << "an empty frame id accepted";
+  } catch (const common::ValidationError& e) {
+    EXPECT_STREQ(e.what(), "Ros2TopicParams.handle_wrench_frame_id (\"\") must not be empty");
+  }
 }
 
 // Publishing needs no subscriber; a time without a stamp is refused and counted; nothing arrives on the device pose.
