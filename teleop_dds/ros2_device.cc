@@ -32,9 +32,11 @@ teleop::HapticDriverStatus Ros2Device::ReadAt(double now_s, teleop::HapticDriver
     reading_.time_s = now_s;
     reading_.p_MH = Eigen::Vector3d(pose.p_MH[0], pose.p_MH[1], pose.p_MH[2]);
     reading_.v_MH = velocity_.Update(pose.stamp_s, reading_.p_MH);
+    reading_.buttons = teleop::kButtonPrimary;  // held while the driver publishes (PoseStamped has no buttons)
     status = teleop::HapticDriverStatus::kOk;
   } else if (!has_pose_ || now_s - reading_.time_s > params_.timeout_s) {
     reading_.v_MH.setZero();
+    reading_.buttons = 0;
     velocity_.Reset();  // a driver that comes back starts a new history
     status = teleop::HapticDriverStatus::kDisconnected;
   }

@@ -11,8 +11,9 @@
 ///                  stamps through a first-order low-pass (teleop/stamped_velocity.h, velocity_cutoff_hz);
 ///   kStale         nothing new since the previous Read (the previous reading repeated);
 ///   kDisconnected  no pose yet, or none for timeout_s of the steady clock since the last one arrived (v_MH = 0).
-/// time_s is the steady clock (CLOCK_MONOTONIC, s) when the newest pose was taken; buttons are 0 (PoseStamped has
-/// none).
+/// time_s is the steady clock (CLOCK_MONOTONIC, s) when the newest pose was taken. PoseStamped carries no buttons:
+/// the primary (dead-man) button counts as held from the first pose until the device reads disconnected, so the
+/// driver releases it by stopping its pose stream (a dead-man switch of the device itself belongs to its driver).
 /// WriteForce: publishes force_sign·f_M with |f_M| clamped to limits.peak_force (a non-finite force publishes 0), in
 /// frame `frame_id`, stamped with the header stamp of the newest pose taken (the driver sees which pose the force
 /// answers); before the first pose it publishes nothing.

@@ -97,7 +97,7 @@ TEST(Ros2DeviceTest, PosesGiveReadingsTheVelocityFromTheStampsAndSilenceDisconne
   EXPECT_TRUE(reading.v_MH.isApprox(v, 1e-6)) << reading.v_MH.transpose();
   EXPECT_GT(reading.p_MH.x(), 0.0);
   EXPECT_NEAR(reading.p_MH.y(), -2.0 * reading.p_MH.x(), 1e-15);  // the position is the driver's, bit for bit
-  EXPECT_EQ(reading.buttons, 0u);
+  EXPECT_EQ(reading.buttons, teleop::kButtonPrimary);  // the dead-man held while the driver publishes
   pclose(driver);  // closes its standard input: it stops publishing and exits
   HapticDriverStatus status = HapticDriverStatus::kOk;
   while (status == HapticDriverStatus::kOk) status = device.Read(reading);  // what was still in flight
@@ -110,6 +110,7 @@ TEST(Ros2DeviceTest, PosesGiveReadingsTheVelocityFromTheStampsAndSilenceDisconne
   EXPECT_EQ(status, HapticDriverStatus::kDisconnected);
   EXPECT_GE(Now() - last, params.timeout_s);
   EXPECT_EQ(reading.v_MH, Eigen::Vector3d::Zero());
+  EXPECT_EQ(reading.buttons, 0u);  // released with the stream
   EXPECT_EQ(reading.time_s, last);  // the last reading's time and position are kept
 }
 
