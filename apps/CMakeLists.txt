@@ -9,7 +9,7 @@ add_library(nanoteleop_cli STATIC keys_command.cc materials_command.cc forces_co
 target_include_directories(nanoteleop_cli PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(nanoteleop_cli PUBLIC nanoteleop::assembly nanoteleop::identification CLI11::CLI11
                       PRIVATE nanoteleop::teleop nanoteleop::runner nanoteleop::calibration nanoteleop::distributed
-                      nanoteleop::liveview nanoteleop::live
+                      nanoteleop::liveview nanoteleop::live nanoteleop::devices nanoteleop::teleop_dds
                       nlohmann_json::nlohmann_json)
 target_compile_definitions(nanoteleop_cli PRIVATE NANOTELEOP_VERSION="${PROJECT_VERSION}"
                            NANOTELEOP_PLOT_SCRIPTS_DIR="${PROJECT_SOURCE_DIR}/scripts/plots")

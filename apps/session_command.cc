@@ -236,7 +236,10 @@ CLI::App* AddSessionCommand(CLI::App& app, SessionCommandOptions& options) {
   CLI::App* command = app.add_subcommand(
       "session",
       "A live session: the teleoperated touch on the wall clock at loop.rate with a person at the device — sim: the "
-      "simulated device and operator model steered from the keyboard. Shows a terminal dashboard (a line log when "
+      "simulated device and operator model steered from the keyboard; evdev: a Linux input device (a 3-D mouse, a "
+      "joystick) as position or rate input, keys device.evdev.*; ros2: a ROS 2 haptic-device driver publishing "
+      "geometry_msgs/PoseStamped on ros2.device_pose_topic and rendering the WrenchStamped of "
+      "ros2.handle_wrench_topic, keys device.ros2.* on dds.domain_id. Shows a terminal dashboard (a line log when "
       "stdout is not a terminal, commands then from stdin lines), runs with the safety logic on, and records a run "
       "directory that nanoteleop replay reproduces. See docs/live.md.");
   command->add_option("scenario", options.scenario_path,

@@ -3,16 +3,23 @@
 #include <array>
 #include <string_view>
 
+#include "assembly/device_setup.h"
+#include "assembly/distributed_setup.h"
+#include "assembly/ros2_setup.h"
 #include "common/enum_names.h"
+#include "devices/evdev_driver.h"
+#include "teleop_dds/ros2_device.h"
 
 namespace nanoteleop::apps {
 
 namespace {
 
-enum class SessionDevice { kSim };
+enum class SessionDevice { kSim, kEvdev, kRos2 };
 
-constexpr common::NameTable<SessionDevice, 1> kSessionDeviceNames = {{
+constexpr common::NameTable<SessionDevice, 3> kSessionDeviceNames = {{
     {SessionDevice::kSim, "sim"},
+    {SessionDevice::kEvdev, "evdev"},
+    {SessionDevice::kRos2, "ros2"},
 }};
 
 }  // namespace
@@ -23,10 +30,18 @@ std::vector<std::string> SessionDeviceNames() {
   return names;
 }
 
-std::unique_ptr<teleop::HapticDriver> MakeHapticDriver(const std::string& name, const SessionDeviceOptions&) {
+std::unique_ptr<teleop::HapticDriver> MakeHapticDriver(const std::string& name, const SessionDeviceOptions& options) {
   switch (common::ParseName(kSessionDeviceNames, "--device", name)) {
     case SessionDevice::kSim:
       return nullptr;
+    case SessionDevice::kEvdev:  // device.evdev.*
+      return std::make_unique<devices::EvdevDriver>(assembly::BuildEvdevParams(*options.scenario));
+    case SessionDevice::kRos2: {  // device.ros2.*, the ros2.*_topic names, on dds.domain_id
+      teleop_dds::Ros2TopicParams topics;
+      topics.domain_id = assembly::BuildDistributedSetup(*options.scenario).domain_id;
+      topics.topics = assembly::BuildRos2TopicNames(*options.scenario);
+      return std::make_unique<teleop_dds::Ros2Device>(topics, assembly::BuildRos2DeviceParams(*options.scenario));
+    }
   }
   return nullptr;
 }

@@ -28,3 +28,6 @@ add_dependencies(apps_identify_vdw_test nanoteleop)
 # The live session's dashboard driven through tmux (docs/live.md "Dashboard"); skipped (77) without tmux.
 add_test(NAME apps.session_tmux COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/session_tmux_test.sh $<TARGET_FILE:nanoteleop>)
 set_tests_properties(apps.session_tmux PROPERTIES LABELS apps TIMEOUT 90 SKIP_RETURN_CODE 77)
+# The --device branches of apps/session_devices.cc; the ros2 one opens a DDS participant.
+nanoteleop_add_test(apps_session_devices_test SOURCES session_devices_test.cc LIBS nanoteleop::cli LABELS apps dds
+                    PROPERTIES ENVIRONMENT_MODIFICATION "CYCLONEDDS_URI=unset:")
