@@ -108,6 +108,7 @@ std::optional<live::LiveCommand> KeyCommand(char key) {
     case '!': return Command(K::kEmergencyStop);
     case 'x': return Command(K::kClearEmergencyStop);
     case 'm': return Command(K::kDeadManToggle);
+    case 'i': return Command(K::kClutchToggle);
     case 'q': return Command(K::kQuit);
     default: return std::nullopt;
   }

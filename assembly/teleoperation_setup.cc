@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <limits>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -308,6 +309,20 @@ void ConfigureSafety(const config::Scenario& scenario, session::SessionParams* p
   }
 }
 
+// scaling.clutch_toggle_at as clutch intervals: toggles 2k and 2k+1 open and close the k-th; an odd count leaves the
+// last one open to the end of any run.
+std::vector<session::ClutchInterval> ClutchFromToggles(const config::Scenario& scenario) {
+  const std::vector<double> toggles =
+      ParseQuantityList(scenario, "scaling.clutch_toggle_at", "clutch toggle time", common::dimensions::kTime);
+  if (toggles.front() < 0.0) scenario.Fail("scaling.clutch_toggle_at", "must list times >= 0");
+  std::vector<session::ClutchInterval> clutch;
+  for (std::size_t i = 0; i < toggles.size(); i += 2) {
+    const double close_s = i + 1 < toggles.size() ? toggles[i + 1] : std::numeric_limits<double>::max();
+    clutch.push_back(session::ClutchInterval{toggles[i], close_s});
+  }
+  return clutch;
+}
+
 TeleoperationSetup BuildTeleoperationOrThrow(const config::Scenario& scenario) {
   TeleoperationSetup setup;
   setup.slave = BuildSlaveSetup(scenario);
@@ -351,6 +366,9 @@ TeleoperationSetup BuildTeleoperationOrThrow(const config::Scenario& scenario) {
     }
     if (params.duration_s <= 0.0 || params.duration_s > input_s) params.duration_s = input_s;
     setup.duration_s = params.duration_s;
+  }
+  if (scenario.GetText("scaling.clutch_toggle_at") != "none") {
+    params.master.clutch = ClutchFromToggles(scenario);
   }
   params.ValidateOrThrow();
   return setup;

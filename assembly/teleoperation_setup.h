@@ -14,7 +14,7 @@
 ///   no outage), link_seed ← link.seed (auto: nullopt, the run seed); force_feedback ← controller.force_feedback
 ///   and, with local_model only, local_model ← controller.local_model.rate (auto: 0, the loop rate; refused above
 ///   loop.rate or not dividing it), .time_constant, .min_position_spread (local_model with position_position is
-///   refused: its law reads no force; so is it with passivity.method = wave_variables: the wave sets the force); intention and master.clutch ← session::MakeTouchScript from operator.touch.*,
+///   refused: its law reads no force; so is it with passivity.method = wave_variables: the wave sets the force); intention and master.clutch ← session::MakeTouchScript from operator.touch.* (master.clutch ← scaling.clutch_toggle_at when set),
 ///   α_p along z, the felt stiffness α_f·α_p·k_c and the struct's initial stage height; duration_s ← run.duration
 ///   (auto: 0, the script's length).
 

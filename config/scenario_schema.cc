@@ -513,6 +513,12 @@ std::vector<KeySpec> MakeSchema() {
                "Position scale α_p along x and y."),
       Quantity("scaling.force", d::kDimensionless, ValueRule::kPositive, "1e8",
                "Force scale α_f: master newtons per tip newton (1e8: 1 nN at the tip is 0.1 N at the hand)."),
+      Text("scaling.clutch_toggle_at", "none",
+           "Times at which the operator toggles the clutch (indexing), comma-separated and ascending, e.g. \"1 s, "
+           "1.5 s\": the first opens it (the hand moves without moving the tip), the next closes it (the map "
+           "re-anchors, the tip goes on from where it stopped), and so on; an odd count leaves it open. none = the "
+           "touch script's strokes (operator.touch.retract_strokes); a list replaces them. A live session "
+           "(docs/live.md) records its operator's clutch key here, so replay repeats it."),
       Choice("controller.architecture", {"force_reflecting", "position_position", "four_channel", "virtual_coupling"},
              "Scaled bilateral controller (docs/models.md §9.3)."),
       Quantity("controller.virtual_damping", d::kDamping, ValueRule::kNonNegative, "0.2 N*s/m",

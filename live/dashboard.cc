@@ -93,7 +93,7 @@ std::vector<std::string> RenderDashboard(const LiveFrame& frame, const Dashboard
   lines.push_back(Line("energy obs   %10.3e J       scales a_p %.3g m/m  a_f %.3g N/N", s.energy_observed_J[2],
                        frame.position_scale, frame.force_scale));
   lines.push_back(Line("link         %-12s     safety       %s%s", frame.link_up ? "up" : "DOWN",
-                       std::string(SafetyName(frame)).c_str(), frame.clutch_open ? "  clutch open" : ""));
+                       std::string(SafetyName(frame)).c_str(), frame.clutch_open ? "  CLUTCH OPEN" : ""));
   lines.push_back(Line("loop %6.0f Hz  ticks %llu  overruns %llu  misses %llu  worst late %.3f ms", rate_Hz,
                        static_cast<unsigned long long>(t.ticks), static_cast<unsigned long long>(t.overruns),
                        static_cast<unsigned long long>(t.deadline_misses), t.max_lateness_s * kMilli));
@@ -110,7 +110,7 @@ std::vector<std::string> RenderDashboard(const LiveFrame& frame, const Dashboard
   lines.push_back(Line("[%s]", Sparkline(history.tip_force_z_N()).c_str()));
   lines.push_back(std::string(kDashboardColumns, '-'));
   lines.push_back(Line("keys  arrows/WASD move x,y   r/f or PgUp/PgDn z   shift+WASD push (slow)"));
-  lines.push_back(Line("      p press   u release (lift)   h hold   c re-centre"));
+  lines.push_back(Line("      p press   u release (lift)   h hold   c re-centre   i clutch (indexing)"));
   lines.push_back(Line("      e EMERGENCY STOP   x clear it   m dead-man (sim)   q quit"));
   while (lines.size() < static_cast<std::size_t>(kDashboardRows)) lines.emplace_back();
   return lines;
@@ -118,10 +118,11 @@ std::vector<std::string> RenderDashboard(const LiveFrame& frame, const Dashboard
 
 std::string RenderLogLine(const LiveFrame& frame) {
   const session::SessionSample& s = frame.sample;
-  return Format("t %.3f s gap %.3f nm tip %.3f nN felt %.4f N %s safety %s%s%s overruns %llu misses %llu", s.time_s,
+  return Format("t %.3f s gap %.3f nm tip %.3f nN felt %.4f N %s safety %s%s%s%s overruns %llu misses %llu", s.time_s,
               s.gap_m * kNano, s.f_T_S[2] * kNano, s.f_H_M[2], std::string(ContactStateName(frame.contact)).c_str(),
               std::string(SafetyName(frame)).c_str(), frame.emergency_stop ? " E-STOP" : "",
-              frame.dead_man_released ? " DEAD-MAN" : "", static_cast<unsigned long long>(frame.timing.overruns),
+              frame.dead_man_released ? " DEAD-MAN" : "", frame.clutch_open ? " CLUTCH" : "",
+              static_cast<unsigned long long>(frame.timing.overruns),
               static_cast<unsigned long long>(frame.timing.deadline_misses));
 }
 

@@ -6,7 +6,7 @@ namespace nanoteleop::live {
 
 namespace {
 
-constexpr common::NameTable<LiveCommandKind, 10> kLiveCommandNames = {{
+constexpr common::NameTable<LiveCommandKind, 11> kLiveCommandNames = {{
     {LiveCommandKind::kMove, "move"},
     {LiveCommandKind::kPush, "push"},
     {LiveCommandKind::kPress, "press"},
@@ -17,6 +17,7 @@ constexpr common::NameTable<LiveCommandKind, 10> kLiveCommandNames = {{
     {LiveCommandKind::kClearEmergencyStop, "clear_emergency_stop"},
     {LiveCommandKind::kDeadManToggle, "dead_man_toggle"},
     {LiveCommandKind::kQuit, "quit"},
+    {LiveCommandKind::kClutchToggle, "clutch_toggle"},
 }};
 
 }  // namespace

@@ -28,10 +28,11 @@ enum class LiveCommandKind : std::int32_t {
   kClearEmergencyStop = 7,  ///< clears a latched E-stop; force returns after the safe start
   kDeadManToggle = 8,    ///< sim: the dead-man key (a device uses its kButtonPrimary)
   kQuit = 9,             ///< end the session (the log is completed)
+  kClutchToggle = 10,    ///< clutch (indexing): opened, the hand moves without the tip; closed, the tip goes on
 };
 
 /// "move", "push", "press", "release", "hold", "recentre", "emergency_stop", "clear_emergency_stop",
-/// "dead_man_toggle", "quit" (events.csv and the stdin commands of `nanoteleop session`).
+/// "dead_man_toggle", "quit", "clutch_toggle" (events.csv and the stdin commands of `nanoteleop session`).
 std::string_view LiveCommandName(LiveCommandKind kind) noexcept;
 /// The kind named `name`; nullopt for another name. noexcept.
 std::optional<LiveCommandKind> TryParseLiveCommand(std::string_view name) noexcept;

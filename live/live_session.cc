@@ -59,7 +59,7 @@ config::Scenario LiveScenario(const config::Scenario& given, std::vector<std::st
     scenario.ApplySet("logging.every=1");
     notes->push_back("a live session logs every tick (logging.every = 1): replay needs every tick's input");
   }
-  for (const char* key : {"safety.emergency_stop_at", "safety.re_enable_at"}) {
+  for (const char* key : {"safety.emergency_stop_at", "safety.re_enable_at", "scaling.clutch_toggle_at"}) {
     if (scenario.GetText(key) != "none") {
       scenario.Fail(key, "must be none for a live session: the operator presses the keys");
     }
@@ -112,6 +112,7 @@ LiveSession::LiveSession(const config::Scenario& scenario, LiveSessionOptions op
   events_.reserve(options_.max_events);
   stop_times_s_.reserve(options_.max_events);
   re_enable_times_s_.reserve(options_.max_events);
+  clutch_toggle_times_s_.reserve(options_.max_events);
   timing_.period_s = dt;
   if (!options_.out_dir.empty()) {
     runner::PrepareOutDir(options_.out_dir, options_.force);
@@ -152,6 +153,15 @@ void LiveSession::Record(std::uint64_t tick, std::int32_t kind, const std::array
   }
 }
 
+// Two toggles in one tick cancel (the tick sees neither), so the list stays strictly ascending for the replay.
+void LiveSession::RecordClutchToggle(double t) noexcept {
+  if (!clutch_toggle_times_s_.empty() && clutch_toggle_times_s_.back() == t) {
+    clutch_toggle_times_s_.pop_back();
+  } else if (clutch_toggle_times_s_.size() < clutch_toggle_times_s_.capacity()) {
+    clutch_toggle_times_s_.push_back(t);
+  }
+}
+
 void LiveSession::TickInputs(std::uint64_t tick, LiveSafetyInput* safety_input, bool* quit) noexcept {
   LiveCommand command;
   for (std::size_t i = 0; i < kMaxCommandsPerTick && commands_.Pop(&command); ++i) {
@@ -188,6 +198,11 @@ void LiveSession::TickInputs(std::uint64_t tick, LiveSafetyInput* safety_input, 
       case LiveCommandKind::kQuit:
         *quit = true;
         break;
+      case LiveCommandKind::kClutchToggle:
+        clutch_open_ = !clutch_open_;
+        session_->mutable_master().SetClutchOpen(clutch_open_);
+        RecordClutchToggle(static_cast<double>(tick) * session_->master().time_step());
+        break;
     }
   }
 }
@@ -215,7 +230,7 @@ void LiveSession::PublishFrame(const session::SessionSample& sample, bool finish
   frame.position_scale = scales.slave_meters_per_master_meter.z();
   frame.emergency_stop = safety_.latched;
   frame.dead_man_released = driver_device_ != nullptr ? !driver_device_->dead_man_held() : !sim_dead_man_held_;
-  frame.clutch_open = !sample.clutch_engaged;
+  frame.clutch_open = clutch_open_;
   frame.link_up = master.watchdog_state().state == teleop::LinkState::kLinked ||
                   (master.watchdog_state().state == teleop::LinkState::kWaitingForPeer && sample.sequence == 0);
   frame.finished = finished;
@@ -342,6 +357,7 @@ void LiveSession::WriteRunDirectory(LiveSessionResult* result) {
       {"dead_man_releases", count(safety_.dead_man_releases)},
       {"gate_stop_requests", count(safety_.stop_requests)},
       {"gate_re_enable_requests", count(safety_.re_enable_requests)},
+      {"clutch_toggles", count(clutch_toggle_times_s_.size())},
       {"dropped_samples", count(result->dropped_samples)},
       {"dropped_commands", count(result->dropped_commands)},
       {"dropped_events", count(result->dropped_events)},
@@ -369,6 +385,7 @@ void LiveSession::WriteRunDirectory(LiveSessionResult* result) {
   resolved.ApplySet("run.duration=auto");
   resolved.ApplySet("safety.emergency_stop_at=" + TimeList(stop_times_s_));
   resolved.ApplySet("safety.re_enable_at=" + TimeList(re_enable_times_s_));
+  resolved.ApplySet("scaling.clutch_toggle_at=" + TimeList(clutch_toggle_times_s_));
   if (run.rows >= 2) {
     runner::WriteFileAtomically((dir / "scenario.resolved.yaml").string(),
                                 resolved.ToYaml(runner::DescribeDerivedValues(resolved)));

@@ -5,7 +5,7 @@
 /// Construction builds the session exactly as `run` does for experiment.kind = teleoperation
 /// (assembly::BuildTeleoperationSetup; the touch script gives the start only), with three live changes: the safety
 /// logic is on (safety.enabled = true, said once in notes()), the script's clutch schedule is dropped (the clutch
-/// stays engaged, as with an operator input file) and the session runs until stopped (or options.duration_s). The
+/// is the operator's key, engaged until pressed) and the session runs until stopped (or options.duration_s). The
 /// master device is the scenario's simulated one, steered by a teleop::LiveIntention the keys move (`sim`), or a
 /// DriverMasterDevice around the driver (live/driver_master_device.h; refused at load by CheckDriverCanRender when
 /// the device cannot render the session stably). The slave is in process, or the one options.slave_peer_factory
@@ -16,7 +16,9 @@
 /// notes()). Tick n:
 ///   1. lateness = wake − (t_0 + n·T); > T counts a deadline miss, the worst is kept (LiveLoopTiming);
 ///   2. up to kMaxCommandsPerTick commands from commands() (live/live_input.h): hand moves to the intention, the
-///      E-stop, clear and dead-man keys to the safety controls (live/live_safety.h), quit ends the loop;
+///      E-stop, clear and dead-man keys to the safety controls (live/live_safety.h), the clutch key to the master
+///      (MasterSide::SetClutchOpen: open, the hand moves without the tip; closed, the map re-anchors), quit ends the
+///      loop;
 ///   3. the safety controls' request (a stop, or a re-enable) to the master's gate, its time n·T recorded;
 ///   4. sim: the intention steps (with the felt force of the last tick) and steers the operator model;
 ///   5. session.Step(); the sample to the recorder's ring (live/session_recorder.h), a LiveFrame to frames();
@@ -26,10 +28,10 @@
 /// Wait() joins, then completes the run directory (options.out_dir; nothing without one): log.csv and
 /// operator_input.csv from the recorder, events.csv (every command and gate request: time_s, tick, event, dx_m, dy_m,
 /// dz_m), scenario.resolved.yaml — the scenario with operator.input = DIR/operator_input.csv (absolute), run.duration
-/// = auto, logging.every = 1, safety.enabled = true and the gate requests as safety.emergency_stop_at and
-/// safety.re_enable_at —, so `nanoteleop replay DIR` re-simulates the session from the logged drive force and the
-/// same safety presses and matches log.csv field for field (a sim session; a driver's handle is not re-simulated),
-/// and summary.json (the teleoperation kind's values, "live": the loop timing and the safety counters, the run's
+/// = auto, logging.every = 1, safety.enabled = true, the gate requests as safety.emergency_stop_at and
+/// safety.re_enable_at and the clutch key's toggles as scaling.clutch_toggle_at —, so `nanoteleop replay DIR`
+/// re-simulates the session from the logged drive force and the same presses and matches log.csv field for field
+/// (a sim session; a driver's handle is not re-simulated), and summary.json (the teleoperation kind's values, "live": the loop timing and the safety counters, the run's
 /// metadata).
 
 #include <atomic>
@@ -118,6 +120,7 @@ class LiveSession {
 
   void Loop() noexcept;
   void TickInputs(std::uint64_t tick, LiveSafetyInput* safety_input, bool* quit) noexcept;
+  void RecordClutchToggle(double t) noexcept;
   void Record(std::uint64_t tick, std::int32_t kind, const std::array<double, 3>& delta) noexcept;
   void PublishFrame(const session::SessionSample& sample, bool finished) noexcept;
   void WriteRunDirectory(LiveSessionResult* result);
@@ -147,6 +150,8 @@ class LiveSession {
   std::vector<Event> events_;
   std::vector<double> stop_times_s_;
   std::vector<double> re_enable_times_s_;
+  std::vector<double> clutch_toggle_times_s_;  // the clutch key's ticks n·T, as scaling.clutch_toggle_at
+  bool clutch_open_ = false;
   std::uint64_t dropped_events_ = 0;
   double contact_since_s_ = -1.0;  // time the current contact began, < 0 out of contact
   bool slave_failed_ = false;

@@ -100,6 +100,7 @@ struct MasterSide::Impl {
     // A live intention (SteerIntention): used in place of the script from the first steered tick on.
     bool steered = false;
     teleop::IntentionSample steered_intention{};
+    bool clutch_held_open = false;  // a live clutch key (SetClutchOpen): open in addition to the schedule
   };
 
   Impl(const SessionParams& params, std::unique_ptr<teleop::MasterDevice> master_device,
@@ -279,7 +280,7 @@ void MasterSide::Impl::Tick() noexcept {
   if (handle_force_sensor) measurement.f_H_M = hand_force.f_h_M;
 
   // 4. Scaling: position command (clutch, workspaces) and force shaping.
-  const bool engage = ClutchEngaged(t) && force_enabled;
+  const bool engage = ClutchEngaged(t) && !s.clutch_held_open && force_enabled;
   if (safety_on && s.safety.mode == teleop::MasterSafetyMode::kRejoining) ReAnchorToSlave(measurement.p_MH);
   scaling::PositionCommand position;
   position.p_ST = s.scaling.last_p_ST;
@@ -382,6 +383,7 @@ void MasterSide::SteerIntention(const teleop::IntentionSample& intention) noexce
   impl_->state.steered = true;
   impl_->state.steered_intention = intention;
 }
+void MasterSide::SetClutchOpen(bool open) noexcept { impl_->state.clutch_held_open = open; }
 void MasterSide::NotePeerFrame(std::uint64_t sequence, std::uint64_t incarnation) noexcept {
   impl_->state.noted_frame = teleop::NotedPeerFrame{true, sequence, incarnation};
 }

@@ -101,6 +101,11 @@ class MasterSide {
   /// place of the script (teleop/intention.h), until the next call. The script still gives the start (the handle's
   /// and the scaling anchor's). Not used by a replay (recorded_operator_drive_force). noexcept.
   void SteerIntention(const teleop::IntentionSample& intention) noexcept;
+  /// A live operator's clutch key (indexing, docs/live.md): from the next tick on the clutch is open while `open`
+  /// (as in a clutch interval of the schedule: the command holds, no force), and closing re-anchors the scaling map
+  /// (scaling/scaling_map.h) so the tip goes on from where it stopped. A live session records the toggles as
+  /// scaling.clutch_toggle_at, which replay turns into the same schedule. noexcept.
+  void SetClutchOpen(bool open) noexcept;
   /// A frame of the slave peer that did not come through the transport (e.g. a remote slave's tick record): the
   /// next tick's watchdog counts it as an arrival with this sequence and incarnation. noexcept.
   void NotePeerFrame(std::uint64_t sequence, std::uint64_t incarnation) noexcept;

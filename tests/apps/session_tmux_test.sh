@@ -57,6 +57,15 @@ wait_for 'EMERGENCY STOP' 5 || fail "the E-stop was not shown"
 wait_for 'felt force +0\.0000 N' 5 || fail "the felt force is not zero under the E-stop"
 tmux -L "$socket" send-keys -t test x
 wait_for 'safety +engaged' 10 || fail "the clear did not bring the force back"
+# The clutch (indexing): open, the hand goes up 1 mm without the tip and nothing is felt; closed again.
+tmux -L "$socket" send-keys -t test i
+wait_for 'CLUTCH OPEN' 5 || fail "the open clutch was not shown"
+wait_for 'felt force +0\.0000 N' 5 || fail "the felt force is not zero with the clutch open"
+tmux -L "$socket" send-keys -t test r r
+sleep 0.3
+tmux -L "$socket" send-keys -t test i
+for _ in $(seq 50); do screen | grep -q 'CLUTCH OPEN' || break; sleep 0.1; done
+screen | grep -q 'CLUTCH OPEN' && fail "the clutch did not close"
 tmux -L "$socket" send-keys -t test q
 for _ in $(seq 100); do [[ -f $work/exit ]] && break; sleep 0.1; done
 [[ -f $work/exit ]] || fail "q did not end the session"
@@ -67,6 +76,7 @@ for file in log.csv operator_input.csv events.csv summary.json scenario.resolved
 done
 grep -q ',emergency_stop,' "$work/run/events.csv" || fail "events.csv has no emergency_stop"
 grep -q ',quit,' "$work/run/events.csv" || fail "events.csv has no quit"
+[[ $(grep -c ',clutch_toggle,' "$work/run/events.csv") == 2 ]] || fail "events.csv has not the two clutch presses"
 replay=$("$cli" replay "$work/run") || fail "replay: $replay"
 [[ $replay == "replay matches: "* ]] || fail "replay: $replay"
 echo "ok: gap $gap_before -> $gap_after nm, tip force $tip_before -> $tip_after nN; $replay"

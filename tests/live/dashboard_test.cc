@@ -86,13 +86,17 @@ TEST(DashboardTest, NamesEveryContactState) {
   }
 }
 
-TEST(DashboardTest, ShowsTheEmergencyStopTheDeadManAndALostLink) {
+TEST(DashboardTest, ShowsTheEmergencyStopTheDeadManTheClutchAndALostLink) {
   LiveFrame frame = Frame();
   frame.emergency_stop = true;
   frame.dead_man_released = true;
   frame.link_up = false;
+  frame.clutch_open = true;
   frame.sample.safety_master_mode = static_cast<std::int32_t>(teleop::MasterSafetyMode::kSafeStop);
   const std::string text = Text(RenderDashboard(frame, DashboardHistory{}));
+  EXPECT_NE(text.find("safety       safe_stop  CLUTCH OPEN"), std::string::npos) << text;
+  EXPECT_NE(text.find("i clutch (indexing)"), std::string::npos) << text;
+  EXPECT_NE(RenderLogLine(frame).find(" CLUTCH "), std::string::npos) << RenderLogLine(frame);
   EXPECT_NE(text.find("*** EMERGENCY STOP: no force. x clears (then the safe start) ***"), std::string::npos) << text;
   EXPECT_NE(text.find("*** DEAD-MAN RELEASED"), std::string::npos) << text;
   EXPECT_NE(text.find("link         DOWN"), std::string::npos) << text;

@@ -5,12 +5,14 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <functional>
 #include <string>
 #include <thread>
 
+#include "common/csv_table.h"
 #include "common/error.h"
 #include "config/scenario_schema.h"
 #include "runner/runner.h"
@@ -49,6 +51,12 @@ LiveFrame WaitForFrame(const LiveSession& session, const std::function<bool(cons
     frame = session.frames().Load();
   }
   return frame;
+}
+
+// The master's gate engaged after the safe start: force is rendered.
+bool Engaged(const LiveFrame& f) {
+  return f.sample.safety_master_mode == static_cast<std::int32_t>(teleop::MasterSafetyMode::kEngaged) &&
+         f.sample.sequence > 0;
 }
 
 TEST(LiveSessionTest, APacedRunPublishesEveryTickAndLeavesAReplayableLog) {
@@ -112,12 +120,8 @@ TEST(LiveSessionTest, TheEmergencyStopZeroesTheForceAtOnceAndOnlyTheClearBringsI
   options.out_dir = dir;
   LiveSession session(Touch(), std::move(options));
   session.Start();
-  const auto engaged = [](const LiveFrame& f) {
-    return f.sample.safety_master_mode == static_cast<std::int32_t>(teleop::MasterSafetyMode::kEngaged) &&
-           f.sample.sequence > 0;
-  };
   // The safe start: no force until the gate has rejoined (safety.rejoin_quiet_time, 0.2 s).
-  ASSERT_TRUE(engaged(WaitForFrame(session, engaged)));
+  ASSERT_TRUE(Engaged(WaitForFrame(session, Engaged)));
   const LiveFrame before = session.frames().Load();
   EXPECT_GE(before.sample.time_s, 0.2);
   ASSERT_NE(before.sample.f_H_M[2], 0.0);  // the attraction, felt
@@ -136,7 +140,7 @@ TEST(LiveSessionTest, TheEmergencyStopZeroesTheForceAtOnceAndOnlyTheClearBringsI
   clear.kind = LiveCommandKind::kClearEmergencyStop;
   ASSERT_TRUE(session.commands().Push(clear));
   const LiveFrame again = WaitForFrame(session, [&](const LiveFrame& f) {
-    return !f.emergency_stop && engaged(f) && f.sample.sequence > latched.sample.sequence;
+    return !f.emergency_stop && Engaged(f) && f.sample.sequence > latched.sample.sequence;
   });
   EXPECT_FALSE(again.emergency_stop);
   EXPECT_NE(again.sample.f_H_M[2], 0.0);
@@ -152,14 +156,86 @@ TEST(LiveSessionTest, TheEmergencyStopZeroesTheForceAtOnceAndOnlyTheClearBringsI
   fs::remove_all(dir);
 }
 
+TEST(LiveSessionTest, TheClutchKeyHoldsTheTipWhileOpenAndClosingContinuesWithoutAJump) {
+  const std::string dir = TempDir("clutch");
+  LiveSessionOptions options;
+  options.out_dir = dir;
+  LiveSession session(Touch(), std::move(options));
+  const double alpha_p = session.params().scaling.scale_factors.slave_meters_per_master_meter.z();
+  session.Start();
+  ASSERT_TRUE(Engaged(WaitForFrame(session, Engaged)));
+  LiveCommand clutch;
+  clutch.kind = LiveCommandKind::kClutchToggle;
+  LiveCommand up;
+  up.kind = LiveCommandKind::kMove;
+  up.delta = {0.0, 0.0, 3e-3};
+  LiveCommand down = up;
+  down.delta = {0.0, 0.0, -2e-3};
+  ASSERT_TRUE(session.commands().Push(clutch));
+  ASSERT_TRUE(session.commands().Push(up));
+  const LiveFrame open = WaitForFrame(session, [](const LiveFrame& f) { return f.clutch_open; });
+  ASSERT_TRUE(open.clutch_open);
+  EXPECT_FALSE(open.sample.clutch_engaged);
+  EXPECT_EQ(open.sample.f_H_M[2], 0.0);  // no force feedback while open
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  ASSERT_TRUE(session.commands().Push(clutch));
+  ASSERT_TRUE(session.commands().Push(down));
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  const LiveFrame closed = session.frames().Load();
+  EXPECT_FALSE(closed.clutch_open);
+  EXPECT_TRUE(closed.sample.clutch_engaged);
+  LiveCommand quit;
+  quit.kind = LiveCommandKind::kQuit;
+  ASSERT_TRUE(session.commands().Push(quit));
+  const LiveSessionResult result = session.Wait();
+  ASSERT_TRUE(result.ok) << result.message;
+  EXPECT_NE(result.summary_json.find("\"clutch_toggles\": 2"), std::string::npos) << result.summary_json;
+
+  // Every tick from the log: the first opening after the safe start, the closing after it, the last row.
+  const common::CsvTable log = common::ReadCsvTable((fs::path(dir) / "log.csv").string());
+  const std::vector<double>& engaged_col = log.numeric[*log.Find("clutch_engaged")];
+  const std::vector<double>& hand = log.numeric[*log.Find("master_position_m")];
+  const std::vector<double>& tip = log.numeric[*log.Find("slave_reference_m")];
+  std::size_t first_engaged = 0;
+  while (first_engaged < log.rows() && engaged_col[first_engaged] == 0.0) ++first_engaged;
+  std::size_t opened = first_engaged;
+  while (opened < log.rows() && engaged_col[opened] == 1.0) ++opened;
+  std::size_t closed_at = opened;
+  while (closed_at < log.rows() && engaged_col[closed_at] == 0.0) ++closed_at;
+  ASSERT_LT(closed_at, log.rows());
+  const std::size_t last = log.rows() - 1;
+  // Open: the hand went up by nearly 3 mm (3 nm at the tip at alpha_p), the tip's reference did not move.
+  EXPECT_GT(hand[closed_at - 1] - hand[opened - 1], 2.5e-3);
+  for (std::size_t i = opened; i < closed_at; ++i) ASSERT_EQ(tip[i], tip[opened - 1]) << "row " << i;
+  // Closed: no jump (without re-anchoring the tip would jump by alpha_p * 3 mm = 3 nm) ...
+  EXPECT_LT(std::abs(tip[closed_at] - tip[closed_at - 1]), 1e-12);
+  // ... and the tip follows the hand's 2 mm down from where it stopped: alpha_p * (hand travel since the close).
+  const double hand_travel = hand[last] - hand[closed_at - 1];
+  EXPECT_LT(hand_travel, -1.5e-3);
+  EXPECT_NEAR(tip[last] - tip[closed_at - 1], alpha_p * hand_travel, 0.02 * alpha_p * std::abs(hand_travel));
+
+  std::ifstream events(fs::path(dir) / "events.csv");
+  const std::string text((std::istreambuf_iterator<char>(events)), std::istreambuf_iterator<char>());
+  std::size_t toggles = 0;
+  for (std::size_t at = text.find(",clutch_toggle,"); at != std::string::npos;
+       at = text.find(",clutch_toggle,", at + 1)) {
+    ++toggles;
+  }
+  EXPECT_EQ(toggles, 2u) << text;
+  std::ifstream resolved(fs::path(dir) / "scenario.resolved.yaml");
+  const std::string yaml((std::istreambuf_iterator<char>(resolved)), std::istreambuf_iterator<char>());
+  EXPECT_NE(yaml.find("clutch_toggle_at"), std::string::npos);
+  // The replay opens and closes the clutch at the same ticks, from scaling.clutch_toggle_at.
+  const runner::ReplayReport replay = runner::ReplayExperiment(dir);
+  EXPECT_TRUE(replay.match) << replay.message;
+  EXPECT_EQ(replay.rows_compared, static_cast<long>(log.rows()));
+  fs::remove_all(dir);
+}
+
 TEST(LiveSessionTest, TheSimDeadManKeyStopsTheForce) {
   LiveSession session(Touch(), LiveSessionOptions{});
   session.Start();
-  const auto engaged = [](const LiveFrame& f) {
-    return f.sample.safety_master_mode == static_cast<std::int32_t>(teleop::MasterSafetyMode::kEngaged) &&
-           f.sample.sequence > 0;
-  };
-  ASSERT_TRUE(engaged(WaitForFrame(session, engaged)));
+  ASSERT_TRUE(Engaged(WaitForFrame(session, Engaged)));
   LiveCommand toggle;
   toggle.kind = LiveCommandKind::kDeadManToggle;
   ASSERT_TRUE(session.commands().Push(toggle));
@@ -168,7 +244,7 @@ TEST(LiveSessionTest, TheSimDeadManKeyStopsTheForce) {
   EXPECT_EQ(released.sample.f_H_M[2], 0.0);
   ASSERT_TRUE(session.commands().Push(toggle));
   const LiveFrame back = WaitForFrame(session, [&](const LiveFrame& f) {
-    return !f.dead_man_released && engaged(f) && f.sample.sequence > released.sample.sequence;
+    return !f.dead_man_released && Engaged(f) && f.sample.sequence > released.sample.sequence;
   });
   EXPECT_NE(back.sample.f_H_M[2], 0.0);
   session.RequestStop();
