@@ -3,7 +3,7 @@
 # (tests/architecture/check_dependency_rules.sh).
 add_library(nanoteleop_cli STATIC keys_command.cc materials_command.cc forces_command.cc forces_table.cc
             force_curve_command.cc analyze_command.cc run_command.cc replay_command.cc sweep_command.cc
-            identify_command.cc identify_scenario.cc fit_result_json.cc scenario_fit_arguments.cc plotting.cc
+            identify_command.cc identify_scenario.cc inspect_command.cc fit_result_json.cc scenario_fit_arguments.cc plotting.cc
             progress_bar.cc help_style.cc distributed_commands.cc view_command.cc session_command.cc
             session_devices.cc)
 target_include_directories(nanoteleop_cli PUBLIC ${PROJECT_SOURCE_DIR})

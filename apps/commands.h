@@ -216,6 +216,16 @@ struct IdentifyCommandOptions {
 CLI::App* AddIdentifyCommand(CLI::App& app, IdentifyCommandOptions& options);
 int RunIdentifyCommand(const IdentifyCommandOptions& options);
 
+// --- nanoteleop inspect (identification/readers.h, docs/identify.md "Inspecting a file") ---
+struct InspectOptions {
+  std::vector<std::string> files;
+  bool json = false;
+  std::string spring_constant;
+  std::string sensitivity;
+};
+CLI::App* AddInspectCommand(CLI::App& app, InspectOptions& options);
+int RunInspectCommand(const InspectOptions& options);
+
 /// Installs a SIGINT handler that only sets the returned flag (run_command.cc).
 const std::atomic<bool>* StopOnSigint();
 /// The embedded default, then `path` (if not empty), then each --set.

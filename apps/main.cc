@@ -31,6 +31,7 @@ int main(int argc, char** argv) {
   ReplayCommandOptions replay_options;
   SweepCommandOptions sweep_options;
   IdentifyCommandOptions identify_options;
+  InspectOptions inspect_options;
   ViewCommandOptions view_options;
   SessionCommandOptions session_options;
   CLI::App* forces = AddForcesCommand(app, forces_options);
@@ -44,6 +45,7 @@ int main(int argc, char** argv) {
   CLI::App* replay = AddReplayCommand(app, replay_options);
   CLI::App* sweep = AddSweepCommand(app, sweep_options);
   CLI::App* identify = AddIdentifyCommand(app, identify_options);
+  CLI::App* inspect = AddInspectCommand(app, inspect_options);
   CLI::App* view = AddViewCommand(app, view_options);
   CLI::App* session = AddSessionCommand(app, session_options);
 
@@ -72,6 +74,7 @@ int main(int argc, char** argv) {
     if (replay->parsed()) return RunReplayCommand(replay_options);
     if (sweep->parsed()) return RunSweepCommand(sweep_options);
     if (identify->parsed()) return RunIdentifyCommand(identify_options);
+    if (inspect->parsed()) return RunInspectCommand(inspect_options);
     if (view->parsed()) return RunViewCommand(view_options);
     if (session->parsed()) return RunSessionCommand(session_options);
   } catch (const nanoteleop::common::Error& error) {

@@ -563,3 +563,46 @@ TEST(CliTest, IdentifyCantileverThermalRecoversTheResonance) {
 }
 
 }  // namespace
+
+namespace {
+
+const std::string kMap2x2 = kAfmDir + "/fmt-jpk-fd_map2x2_extracted.jpk-force-map";
+
+TEST(CliTest, InspectShowsEveryCurveOfAMap) {
+  const Result r = RunCli("inspect " + kMap2x2);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("jpk-force-map, 4 curves"));
+  EXPECT_THAT(r.out, HasSubstr("grid 10 x 10 pixels, 600 µm x 600 µm"));
+  EXPECT_THAT(r.out, HasSubstr("index grid_x grid_y position_x"));
+  EXPECT_THAT(r.out, HasSubstr("approach 1627, retract 1599"));  // curve 2
+  EXPECT_EQ(CountLines(r.out), 3 + 1 + 4);
+  EXPECT_EQ(r.err, "");
+}
+
+TEST(CliTest, InspectJsonHoldsTheContractNamesAndColumns) {
+  const Result r = RunCli("inspect --json " + kMap2x2);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  for (const char* name : {"\"index\":", "\"grid_index_x\":", "\"grid_index_y\":", "\"position_x_m\":",
+                           "\"position_y_m\":", "\"spring_constant_N_per_m\":", "\"sensitivity_m_per_V\":",
+                           "\"force_N\":", "\"height_measured_m\":", "\"height_piezo_m\":", "\"time_s\":",
+                           "\"segment\":", "\"instrument\":\"JPK00758-CellHesion-200\"", "\"software_version\":",
+                           "\"imaging_mode\":\"force-distance\"", "\"date\":", "\"time\":"}) {
+    EXPECT_THAT(r.out, HasSubstr(name));
+  }
+  // Curve 2's first force (SOURCES.md), printed by nlohmann::json with 17 significant digits.
+  EXPECT_THAT(r.out, HasSubstr("\"force_N\":[-5.854019294383471e-10"));
+  EXPECT_THAT(r.out, HasSubstr("\"grid_index_x\":9,\"grid_index_y\":9"));
+}
+
+TEST(CliTest, InspectRefusalNamesTheFlag) {
+  const Result r = RunCli("inspect " + kJpk);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.err, "nanoteleop: error: fmt-jpk-fd_single-modified_2023.jpk-force: spring constant missing from the "
+                   "file (vDeflection has no 'force' conversion); give --spring-constant\n");
+  const Result k = RunCli("inspect --spring-constant \"12 N/m\" --json " + kJpk);
+  ASSERT_EQ(k.exit_code, 0) << k.err;
+  EXPECT_THAT(k.out, HasSubstr("\"force_N\":[-5.261711536426128e-07"));
+  EXPECT_THAT(k.out, HasSubstr("\"spring_constant_N_per_m\":12.0"));
+}
+
+}  // namespace
