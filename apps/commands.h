@@ -135,6 +135,11 @@ struct ViewServerCommandOptions {
 };
 /// --port and --bind of the commands that serve the browser view.
 void AddViewServerOptions(CLI::App* command, ViewServerCommandOptions& options);
+}  // namespace nanoteleop::apps
+namespace nanoteleop::liveview { struct ViewServerOptions; }
+namespace nanoteleop::apps {
+/// The options of liveview::ViewServer from the command's.
+liveview::ViewServerOptions ToViewServerOptions(const ViewServerCommandOptions& options);
 
 struct ViewCommandOptions {
   std::string dir;
@@ -154,9 +159,7 @@ struct SessionCommandOptions {
   std::string out_dir;               ///< "" = runs/session-<UTC date and time>
   bool force = false;
   bool quiet = false;
-  /// The browser view's seam: called once the session is built and before anything is printed, with the frames
-  /// the loop publishes; returns the line to print first (the URL it serves), "" for none. Empty: no view.
-  std::function<std::string(const common::LatestValue<live::LiveFrame>&)> start_view;
+  ViewServerCommandOptions view{0, "127.0.0.1"};  ///< the browser view's server (--port 0: a free port)
 };
 CLI::App* AddSessionCommand(CLI::App& app, SessionCommandOptions& options);
 int RunSessionCommand(const SessionCommandOptions& options);

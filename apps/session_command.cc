@@ -18,6 +18,9 @@
 
 #include "apps/commands.h"
 #include "apps/session_devices.h"
+#include "liveview/browser_driver.h"
+#include "liveview/run_frames.h"
+#include "liveview/view_server.h"
 #include "common/error.h"
 #include "common/text.h"
 #include "config/scenario_schema.h"
@@ -262,6 +265,7 @@ CLI::App* AddSessionCommand(CLI::App& app, SessionCommandOptions& options) {
   command->add_option("--set", options.sets, "Override one scenario key (repeatable).")->allow_extra_args(false);
   command->add_flag("--force", options.force, "Allow a non-empty run directory (its run files are replaced).");
   command->add_flag("--quiet", options.quiet, "No notes and no closing summary on stderr.");
+  AddViewServerOptions(command, options.view);
   SetExamples(command, {"nanoteleop session --device sim --duration 0.5 --out runs/session-example --force",
                         "nanoteleop replay runs/session-example"});
   return command;
@@ -307,11 +311,12 @@ int RunSessionCommand(const SessionCommandOptions& options) {
   live_options.scenario_file = options.scenario_path;
   live_options.driver = driver.get();
   live::LiveSession session(scenario, std::move(live_options));
-  // The first line on stdout is the view's URL, when a view serves the session.
-  if (options.start_view) {
-    const std::string url = options.start_view(session.frames());
-    if (!url.empty()) std::cout << url << std::endl;
-  }
+  // The browser view serves the session (liveview/); its URL is the first line on stdout. With --device browser
+  // the page's mouse is the hand. Declared after the session, so it stops before the frames it reads go.
+  const liveview::ViewServer view(ToViewServerOptions(options.view), session.frames(),
+                                  liveview::DescribeScene(scenario),
+                                  dynamic_cast<liveview::BrowserDriver*>(driver.get()));
+  std::cout << view.url() << std::endl;
   InstallStopSignals();
   session.Start();
   RunInterface(session);

@@ -8,18 +8,20 @@
 #include "assembly/ros2_setup.h"
 #include "common/enum_names.h"
 #include "devices/evdev_driver.h"
+#include "liveview/browser_driver.h"
 #include "teleop_dds/ros2_device.h"
 
 namespace nanoteleop::apps {
 
 namespace {
 
-enum class SessionDevice { kSim, kEvdev, kRos2 };
+enum class SessionDevice { kSim, kEvdev, kRos2, kBrowser };
 
-constexpr common::NameTable<SessionDevice, 3> kSessionDeviceNames = {{
+constexpr common::NameTable<SessionDevice, 4> kSessionDeviceNames = {{
     {SessionDevice::kSim, "sim"},
     {SessionDevice::kEvdev, "evdev"},
     {SessionDevice::kRos2, "ros2"},
+    {SessionDevice::kBrowser, "browser"},
 }};
 
 }  // namespace
@@ -41,6 +43,12 @@ std::unique_ptr<teleop::HapticDriver> MakeHapticDriver(const std::string& name, 
       topics.domain_id = assembly::BuildDistributedSetup(*options.scenario).domain_id;
       topics.topics = assembly::BuildRos2TopicNames(*options.scenario);
       return std::make_unique<teleop_dds::Ros2Device>(topics, assembly::BuildRos2DeviceParams(*options.scenario));
+    }
+    case SessionDevice::kBrowser: {
+      // The page's mouse as the hand (liveview/browser_driver.h), with the master's limits.
+      liveview::BrowserDriverProfile profile;
+      profile.limits = assembly::BuildHapticDeviceLimits(*options.scenario);
+      return std::make_unique<liveview::BrowserDriver>(profile);
     }
   }
   return nullptr;

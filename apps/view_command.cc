@@ -11,7 +11,9 @@
 namespace nanoteleop::apps {
 
 void AddViewServerOptions(CLI::App* command, ViewServerCommandOptions& options) {
-  command->add_option("--port", options.port, "TCP port to serve on; 0 picks a free one (default: 8765).")
+  command->add_option("--port", options.port,
+                      "TCP port of the browser view; 0 picks a free one (default: " + std::to_string(options.port) +
+                          ").")
       ->check(CLI::Range(0, 65535));
   command->add_option("--bind", options.bind,
                       "IPv4 address to listen on (default: 127.0.0.1). Any other address, e.g. 0.0.0.0, adds a random "

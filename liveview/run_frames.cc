@@ -102,18 +102,11 @@ RunScene ReadScene(const config::Scenario& scenario, const fs::path& dir) {
       scene.title = summary["experiment_name"].get<std::string>();
     }
   }
-  const assembly::SlaveSetup slave = assembly::BuildSlaveSetup(scenario);
-  scene.tip_radius_m = slave.slave.tip_sample.interaction.van_der_waals.tip_radius;
-  scene.cantilever_stiffness_N_per_m = slave.slave.cantilever.stiffness;  // as resolved (auto: from the geometry)
-  const runner::ExperimentKind& kind = runner::FindExperimentKind(scenario);
-  if (kind.name == "particle_pushing") {
-    const assembly::PushingSetup setup = assembly::BuildPushingSetup(scenario);
-    scene.particle_radius_m = setup.model.particle_radius;
-    if (setup.params.master.path_fixture_enabled) {
-      for (const Eigen::Vector2d& p : setup.fixture_line) scene.fixture_path_m.push_back({p.x(), p.y()});
-    }
-  }
-  if (kind.replays_operator_input) {  // a session: its scaling
+  const std::string title = scene.title;
+  scene = DescribeScene(scenario);
+  scene.title = title;
+  if (runner::FindExperimentKind(scenario).replays_operator_input) {  // a session: its scaling
+    const assembly::SlaveSetup slave = assembly::BuildSlaveSetup(scenario);
     const scaling::ScaleFactors& scales = assembly::BuildClosedLoopParams(scenario, slave).scaling.scale_factors;
     run.force_scale = scales.master_newtons_per_tip_newton.z();
     run.position_scale = scales.slave_meters_per_master_meter.z();
@@ -122,6 +115,21 @@ RunScene ReadScene(const config::Scenario& scenario, const fs::path& dir) {
 }
 
 }  // namespace
+
+SceneDescription DescribeScene(const config::Scenario& scenario) {
+  SceneDescription scene;
+  const assembly::SlaveSetup slave = assembly::BuildSlaveSetup(scenario);
+  scene.tip_radius_m = slave.slave.tip_sample.interaction.van_der_waals.tip_radius;
+  scene.cantilever_stiffness_N_per_m = slave.slave.cantilever.stiffness;  // as resolved (auto: from the geometry)
+  if (runner::FindExperimentKind(scenario).name == "particle_pushing") {
+    const assembly::PushingSetup setup = assembly::BuildPushingSetup(scenario);
+    scene.particle_radius_m = setup.model.particle_radius;
+    if (setup.params.master.path_fixture_enabled) {
+      for (const Eigen::Vector2d& p : setup.fixture_line) scene.fixture_path_m.push_back({p.x(), p.y()});
+    }
+  }
+  return scene;
+}
 
 RunFrames ReadRunFrames(const std::string& dir) {
   const fs::path base(dir);

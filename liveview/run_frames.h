@@ -17,6 +17,7 @@
 
 #include <string>
 
+#include "config/scenario.h"
 #include "liveview/view_server.h"
 
 namespace nanoteleop::liveview {
@@ -28,5 +29,9 @@ struct RunFrames {
 
 /// Reads the run directory `dir`.
 RunFrames ReadRunFrames(const std::string& dir);
+
+/// The scene of a scenario as its builders resolve it (tip radius, k_c, a pushing run's particle and fixture), the
+/// title empty: what a live session's view shows. Throws config::ScenarioError.
+SceneDescription DescribeScene(const config::Scenario& scenario);
 
 }  // namespace nanoteleop::liveview
