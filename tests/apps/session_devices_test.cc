@@ -21,14 +21,14 @@ config::Scenario Scenario(const std::vector<std::string>& sets) {
 }
 
 TEST(SessionDevicesTest, NamesAndRefusal) {
-  EXPECT_EQ(SessionDeviceNames(), (std::vector<std::string>{"sim", "evdev", "ros2"}));
+  EXPECT_EQ(SessionDeviceNames(), (std::vector<std::string>{"sim", "evdev", "ros2", "browser"}));
   const config::Scenario scenario = Scenario({});
   EXPECT_EQ(MakeHapticDriver("sim", {&scenario}), nullptr);
   try {
     MakeHapticDriver("phantom", {&scenario});
     ADD_FAILURE() << "accepted";
   } catch (const common::ValidationError& e) {
-    EXPECT_STREQ(e.what(), "--device (\"phantom\") must be one of sim, evdev, ros2");
+    EXPECT_STREQ(e.what(), "--device (\"phantom\") must be one of sim, evdev, ros2, browser");
   }
 }
 
