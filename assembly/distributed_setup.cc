@@ -21,8 +21,8 @@ bool PartitionCharacter(char c) {
          c == '-' || c == '/';
 }
 
-// Keys only one process reads for itself: the master alone writes the log.
-bool LocalToOneSide(std::string_view key) { return key.starts_with("logging."); }
+// Keys only one process reads for itself: the master alone writes the log and drives the device under the hand.
+bool LocalToOneSide(std::string_view key) { return key.starts_with("logging.") || key.starts_with("device."); }
 
 // "key: value" lines → key → value.
 std::map<std::string, std::string, std::less<>> ParseExchangeText(std::string_view text) {

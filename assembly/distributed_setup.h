@@ -12,8 +12,8 @@
 /// the same file under different paths agree (as written when the file cannot be read); every other value, and
 /// `auto`, as written) and refuses to start when
 /// `DifferingScenarioKeys` of its own and the peer's is not empty. The keys only one side reads for itself
-/// (`logging.*`: only the master writes the log) are left out, so a slave started with other logging settings
-/// still joins.
+/// (`logging.*`: only the master writes the log; `device.*`: only the master drives the device under the hand) are
+/// left out, so a slave started with other logging or device settings still joins.
 
 #include <cstdint>
 #include <string>

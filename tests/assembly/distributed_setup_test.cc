@@ -59,6 +59,16 @@ TEST(DistributedSetupTest, QuantitiesCompareByValueAndEveryOtherKeyAsWritten) {
   EXPECT_EQ(extra[0], "future.key: '1' here, (absent) at the peer");
 }
 
+// The master alone reads logging.* and device.*: a slave with other values there still joins.
+TEST(DistributedSetupTest, KeysOnlyTheMasterReadsAreNotCompared) {
+  const std::string master = ScenarioExchangeText(
+      Scenario({"logging.every=10", "device.evdev.path=/dev/input/event7", "device.ros2.timeout=0.5 s"}));
+  const std::string slave = ScenarioExchangeText(Scenario({}));
+  EXPECT_TRUE(DifferingScenarioKeys(master, slave).empty());
+  EXPECT_EQ(master.find("device."), std::string::npos);
+  EXPECT_EQ(DifferingScenarioKeys(ScenarioExchangeText(Scenario({"tip.radius=25 nm"})), slave).size(), 1u);
+}
+
 // A file-valued key compares by the file's content: the same bytes under two paths (two hosts' checkouts) agree,
 // one changed byte differs and the refusal names the key with both paths as written.
 TEST(DistributedSetupTest, FileValuedKeysCompareByContentNotPath) {
